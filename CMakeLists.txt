@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(drumdem VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the kernel's throughput is part of what this toolkit reports.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -O3 without -ffast-math: results must be bit-reproducible and IEEE-faithful.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial)
+find_package(GSL REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+find_package(toml11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(benchmark QUIET)
+find_program(GNUPLOT_EXECUTABLE gnuplot REQUIRED)
+
+# The version string written into every run manifest.
+execute_process(
+  COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE DRUMDEM_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET)
+if(NOT DRUMDEM_GIT_VERSION)
+  set(DRUMDEM_GIT_VERSION "unknown")
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/drumdem/version.hpp @ONLY)
+
+# One-way dependencies: src <- integrators <- verification, studies <- app, tests.
+add_subdirectory(src)
+add_subdirectory(integrators)
+add_subdirectory(verification)
+add_subdirectory(studies)
+add_subdirectory(app)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,35 @@
+// drumdem: 2D DEM of granular flow in a rotating drum, with measured accuracy.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "app/run_command.hpp"
+#include "drumdem/version.hpp"
+#include "scene/scene.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"drumdem: 2D discrete-element simulation of a rotating drum, with measured accuracy"};
+  app.set_version_flag("--version", drumdem::version);
+  app.require_subcommand(1);
+
+  drumdem::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Simulate a scene; writes frames, ParaView files, run.json, snapshot.png");
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--out", run.out, "Output directory")->required();
+  run_cmd->add_option("--set", run.overrides, "Override a scene key: section.key=value (repeatable)");
+  run_cmd->add_flag("--force", run.force, "Replace a run already in the output directory");
+  run_cmd->add_flag("--allow-coarse-dt", run.allow_coarse_dt, "Run even if dt resolves a collision in < 10 steps");
+  run_cmd->add_flag("--no-snapshot", [&](std::int64_t) { run.snapshot = false; }, "Do not draw snapshot.png");
+  run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run_cmd) return drumdem::run_command(run);
+  } catch (const drumdem::SceneError& e) {
+    std::fprintf(stderr, "drumdem: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drumdem: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

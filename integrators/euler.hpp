@@ -1,0 +1,33 @@
+#pragma once
+// Explicit Euler (thesis §3.1.1):
+//   x_{n+1} = x_n + v_n dt,   v_{n+1} = v_n + f(x_n, v_n) dt   (and omega like v).
+// Velocity fed to velocity-dependent forces: v_n, omega_n (the state at the start of the step).
+// One force evaluation per step. First order; not symplectic: an elastic contact gains energy.
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+struct Euler {
+  static constexpr const char* name = "euler";
+  static constexpr int force_evaluations_per_step = 1;
+  static constexpr const char* velocity_feeding =
+      "force at (x_n, v_n): the velocity at the start of the step";
+  Accelerations acc;
+
+  template <class Kernel>
+  void start(Grains&, Kernel&, double) {}
+
+  template <class Kernel>
+  void step(Grains& g, Kernel& kernel, double t, double dt) {
+    kernel.compute(g, t, acc);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.x[i] += g.vx[i] * dt;
+      g.y[i] += g.vy[i] * dt;
+      g.vx[i] += acc.ax[i] * dt;
+      g.vy[i] += acc.ay[i] * dt;
+      g.omega[i] += acc.alpha[i] * dt;
+    }
+  }
+};
+
+}  // namespace drumdem

@@ -1,0 +1,39 @@
+#pragma once
+// Position leapfrog, drift-kick-drift (thesis §3.1.3, second form; the thesis's choice):
+//   x_{n+1/2} = x_n + v_n dt/2,   v_{n+1} = v_n + f(x_{n+1/2}) dt,   x_{n+1} = x_{n+1/2} + v_{n+1} dt/2.
+// Velocity fed to velocity-dependent forces: v_n, omega_n, the start-of-step velocity, half a
+// step behind the midpoint where the force is evaluated.
+// One force evaluation per step.
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+struct PositionLeapfrog {
+  static constexpr const char* name = "position-leapfrog";
+  static constexpr int force_evaluations_per_step = 1;
+  static constexpr const char* velocity_feeding =
+      "force at (x_{n+1/2}, v_n): the start-of-step velocity, half a step behind the midpoint";
+  Accelerations acc;
+
+  template <class Kernel>
+  void start(Grains&, Kernel&, double) {}
+
+  template <class Kernel>
+  void step(Grains& g, Kernel& kernel, double t, double dt) {
+    const double half = 0.5 * dt;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.x[i] += g.vx[i] * half;
+      g.y[i] += g.vy[i] * half;
+    }
+    kernel.compute(g, t + half, acc);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.vx[i] += acc.ax[i] * dt;
+      g.vy[i] += acc.ay[i] * dt;
+      g.omega[i] += acc.alpha[i] * dt;
+      g.x[i] += g.vx[i] * half;
+      g.y[i] += g.vy[i] * half;
+    }
+  }
+};
+
+}  // namespace drumdem

@@ -1,0 +1,35 @@
+#pragma once
+// Trapezoid, as the thesis writes it (§3.1.2):
+//   v_{n+1} = v_n + f(x_n, v_n) dt,   x_{n+1} = x_n + (v_n + v_{n+1}) dt / 2.
+// Velocity fed to velocity-dependent forces: v_n, omega_n (the state at the start of the step).
+// One force evaluation per step. The force is still evaluated only at x_n, so this is
+// x_{n+1} = x_n + v_n dt + f dt^2/2: second order in x for one step, first order overall.
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+struct Trapezoid {
+  static constexpr const char* name = "trapezoid";
+  static constexpr int force_evaluations_per_step = 1;
+  static constexpr const char* velocity_feeding =
+      "force at (x_n, v_n): the velocity at the start of the step";
+  Accelerations acc;
+
+  template <class Kernel>
+  void start(Grains&, Kernel&, double) {}
+
+  template <class Kernel>
+  void step(Grains& g, Kernel& kernel, double t, double dt) {
+    kernel.compute(g, t, acc);
+    const double half_dt2 = 0.5 * dt * dt;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;
+      g.y[i] += g.vy[i] * dt + acc.ay[i] * half_dt2;
+      g.vx[i] += acc.ax[i] * dt;
+      g.vy[i] += acc.ay[i] * dt;
+      g.omega[i] += acc.alpha[i] * dt;
+    }
+  }
+};
+
+}  // namespace drumdem

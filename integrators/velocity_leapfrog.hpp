@@ -1,0 +1,42 @@
+#pragma once
+// Velocity leapfrog, kick-drift-kick (thesis §3.1.3, first form):
+//   v_{n+1/2} = v_n + f_n dt/2,   x_{n+1} = x_n + v_{n+1/2} dt,   v_{n+1} = v_{n+1/2} + f_{n+1} dt/2.
+// Velocity fed to velocity-dependent forces: f_{n+1} = f(x_{n+1}, v_{n+1/2}), the half-step
+// velocity, because v_{n+1} is not known yet; the dashpot and friction lag half a step.
+// One force evaluation per step (f_{n+1} serves the next step's first kick), plus one at start.
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+struct VelocityLeapfrog {
+  static constexpr const char* name = "velocity-leapfrog";
+  static constexpr int force_evaluations_per_step = 1;
+  static constexpr const char* velocity_feeding =
+      "force at (x_{n+1}, v_{n+1/2}): the half-step velocity, half a step behind";
+  Accelerations acc;
+
+  template <class Kernel>
+  void start(Grains& g, Kernel& kernel, double t) {
+    kernel.compute(g, t, acc);
+  }
+
+  template <class Kernel>
+  void step(Grains& g, Kernel& kernel, double t, double dt) {
+    const double half = 0.5 * dt;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.vx[i] += acc.ax[i] * half;
+      g.vy[i] += acc.ay[i] * half;
+      g.omega[i] += acc.alpha[i] * half;
+      g.x[i] += g.vx[i] * dt;
+      g.y[i] += g.vy[i] * dt;
+    }
+    kernel.compute(g, t + dt, acc);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.vx[i] += acc.ax[i] * half;
+      g.vy[i] += acc.ay[i] * half;
+      g.omega[i] += acc.alpha[i] * half;
+    }
+  }
+};
+
+}  // namespace drumdem

@@ -1,0 +1,52 @@
+#pragma once
+// The state of every grain, as plain arrays (structure of arrays) so the hot loops stream
+// through memory. SI units: m, m/s, rad/s, kg, kg m^2.
+#include <cstddef>
+#include <vector>
+
+namespace drumdem {
+
+struct Grains {
+  std::vector<double> x, y;          // centre position, m
+  std::vector<double> vx, vy;        // centre velocity, m/s
+  std::vector<double> omega;         // spin about z, rad/s (counter-clockwise positive)
+  std::vector<double> radius;        // m
+  std::vector<double> mass;          // kg
+  std::vector<double> inertia;       // moment of inertia, kg m^2
+  std::vector<double> inverse_mass;  // 1/kg, cached: the integrators divide by mass every step
+  std::vector<double> inverse_inertia;
+
+  std::size_t size() const { return x.size(); }
+
+  void resize(std::size_t n) {
+    for (auto* a : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inertia, &inverse_mass, &inverse_inertia})
+      a->assign(n, 0.0);
+  }
+
+  void add(double px, double py, double pvx, double pvy, double spin, double r, double m,
+           double inertia_factor) {
+    x.push_back(px);
+    y.push_back(py);
+    vx.push_back(pvx);
+    vy.push_back(pvy);
+    omega.push_back(spin);
+    radius.push_back(r);
+    mass.push_back(m);
+    const double moment = inertia_factor * m * r * r;
+    inertia.push_back(moment);
+    inverse_mass.push_back(1.0 / m);
+    inverse_inertia.push_back(1.0 / moment);
+  }
+};
+
+// Accelerations produced by the force kernel: linear (m/s^2) and angular (rad/s^2).
+struct Accelerations {
+  std::vector<double> ax, ay, alpha;
+  void resize(std::size_t n) {
+    ax.assign(n, 0.0);
+    ay.assign(n, 0.0);
+    alpha.assign(n, 0.0);
+  }
+};
+
+}  // namespace drumdem

@@ -1,0 +1,99 @@
+#include "io/frame_writer.hpp"
+
+#include <charconv>
+#include <cstdio>
+
+#include "io/atomic_file.hpp"
+
+namespace drumdem {
+
+std::string exact_text(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+namespace {
+void append(std::string& out, double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, result.ptr);
+}
+
+std::string frame_name(int frame) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "frame_%06d", frame);
+  return buffer;
+}
+
+std::string frame_vtp(const Grains& g) {
+  const std::size_t n = g.size();
+  std::string out;
+  out.reserve(n * 160 + 1024);
+  out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+  out += "<PolyData>\n<Piece NumberOfPoints=\"" + std::to_string(n) +
+         "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  out += "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  out += "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) { append(out, g.radius[i]); out += '\n'; }
+  out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    append(out, g.vx[i]); out += ' '; append(out, g.vy[i]); out += " 0\n";
+  }
+  out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"omega\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) { append(out, g.omega[i]); out += '\n'; }
+  out += "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += std::to_string(i) + '\n';
+  out += "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    append(out, g.x[i]); out += ' '; append(out, g.y[i]); out += " 0\n";
+  }
+  out += "</DataArray>\n</Points>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  return out;
+}
+}  // namespace
+
+FrameWriter::FrameWriter(std::filesystem::path run_directory) : directory_(std::move(run_directory)) {
+  std::filesystem::create_directories(directory_ / "frames");
+}
+
+std::string FrameWriter::frame_csv(const Grains& g) {
+  std::string out = "id,x,y,vx,vy,omega,radius\n";
+  out.reserve(g.size() * 140 + 64);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    out += std::to_string(i);
+    for (double v : {g.x[i], g.y[i], g.vx[i], g.vy[i], g.omega[i], g.radius[i]}) {
+      out += ',';
+      append(out, v);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void FrameWriter::write(const Grains& grains, int frame, double time) {
+  const std::string name = frame_name(frame);
+  write_file_atomically(directory_ / "frames" / (name + ".csv"), frame_csv(grains));
+  write_file_atomically(directory_ / "frames" / (name + ".vtp"), frame_vtp(grains));
+  entries_.push_back({frame, time, name});
+}
+
+void FrameWriter::write_indexes() const {
+  std::string index = "frame,time,file\n";
+  std::string pvd =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  for (const auto& e : entries_) {
+    index += std::to_string(e.frame) + "," + exact_text(e.time) + "," + e.name + ".csv\n";
+    pvd += "<DataSet timestep=\"" + exact_text(e.time) + "\" group=\"\" part=\"0\" file=\"frames/" + e.name + ".vtp\"/>\n";
+  }
+  pvd += "</Collection>\n</VTKFile>\n";
+  write_file_atomically(directory_ / "frames" / "index.csv", index);
+  write_file_atomically(directory_ / "frames.pvd", pvd);
+}
+
+std::filesystem::path FrameWriter::last_frame_csv() const {
+  if (entries_.empty()) return {};
+  return directory_ / "frames" / (entries_.back().name + ".csv");
+}
+
+}  // namespace drumdem

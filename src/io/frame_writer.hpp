@@ -1,0 +1,40 @@
+#pragma once
+// Writes a run's frames: DIR/frames/frame_NNNNNN.csv (header id,x,y,vx,vy,omega,radius, SI,
+// lab frame), DIR/frames/index.csv (frame,time,file), and the same frames for ParaView:
+// DIR/frames/frame_NNNNNN.vtp and the collection DIR/frames.pvd. Numbers are written in their
+// shortest round-trip form, so a frame holds the state bit for bit.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+class FrameWriter {
+ public:
+  explicit FrameWriter(std::filesystem::path run_directory);
+
+  void write(const Grains& grains, int frame, double time);
+  // Rewrites index.csv and frames.pvd with every frame written so far.
+  void write_indexes() const;
+
+  int frames_written() const { return static_cast<int>(entries_.size()); }
+  std::filesystem::path last_frame_csv() const;
+
+  static std::string frame_csv(const Grains& grains);
+
+ private:
+  struct Entry {
+    int frame;
+    double time;
+    std::string name;  // without extension
+  };
+  std::filesystem::path directory_;
+  std::vector<Entry> entries_;
+};
+
+// Shortest decimal text that reads back to exactly v.
+std::string exact_text(double v);
+
+}  // namespace drumdem

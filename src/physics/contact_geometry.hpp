@@ -1,0 +1,23 @@
+#pragma once
+// The geometry and kinematics of one contact, computed once and passed by const& to every
+// contact effect. The same value describes a grain-grain pair and a grain-wall contact, so the
+// wall goes through exactly the same contact laws (MODEL.md §2).
+namespace drumdem {
+
+struct ContactGeometry {
+  double gap;              // delta: surface-to-surface distance, m (< 0 when overlapping)
+  double nx, ny;           // unit normal from the partner towards grain i
+  double normal_velocity;  // d(delta)/dt = (v_i - v_partner) . n, m/s
+  double slip_x, slip_y;   // tangential part of the contact-point velocity of i relative to the partner, m/s
+  double effective_mass;   // m* = m_i m_j / (m_i + m_j) for a pair, m_i for the wall, kg
+};
+
+// What a contact law returns: the force on grain i, split along the normal (positive =
+// repulsive, pushes i along +n) and in the tangent plane. The partner gets the opposite.
+struct ContactForce {
+  double normal = 0;        // N
+  double tangential_x = 0;  // N
+  double tangential_y = 0;  // N
+};
+
+}  // namespace drumdem

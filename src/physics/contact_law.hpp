@@ -1,0 +1,38 @@
+#pragma once
+// A contact law is the composition of one effect of each kind, chosen by the scene once,
+// before the time loop. An effect the scene does not call for is an empty type whose force
+// folds away at compile time: no branch per contact, no field loaded for it.
+#include "physics/contact_geometry.hpp"
+#include "physics/effects/normal_spring.hpp"
+
+namespace drumdem {
+
+template <class Damping, class Friction, class Cohesion>
+struct ContactLaw {
+  using damping_type = Damping;
+  using friction_type = Friction;
+  using cohesion_type = Cohesion;
+  static constexpr bool has_torque = Friction::has_torque;
+
+  NormalSpring spring;
+  Damping damping;
+  Friction friction;
+  Cohesion cohesion;
+
+  // Largest gap (m) at which the law still exerts a force.
+  double reach() const { return cohesion.reach(); }
+
+  ContactForce evaluate(const ContactGeometry& c) const {
+    ContactForce f;
+    if (c.gap < 0.0) {
+      const double spring_force = spring.normal_force(c);
+      f.normal = spring_force + damping.normal_force(c, spring_force);
+      friction.add_tangential(c, f);
+    } else {
+      f.normal = cohesion.normal_force(c);
+    }
+    return f;
+  }
+};
+
+}  // namespace drumdem

@@ -1,0 +1,35 @@
+#pragma once
+// The rotating drum wall (thesis §3.3.1): a circle of radius R centred at the origin turning
+// at angular velocity omega_d. A grain touching it is a contact like any other; this builds
+// its geometry so the wall goes through the same contact law as a grain pair:
+//   gap = R - |r_i| - R_i, normal n = -r_i/|r_i| (from the wall towards the grain),
+//   slip = v_i + omega_i x (-n R_i) + omega_d x (n R), effective mass m_i.
+#include <cmath>
+
+#include "physics/contact_geometry.hpp"
+
+namespace drumdem {
+
+struct DrumWall {
+  double radius;            // R, m
+  double angular_velocity;  // omega_d, rad/s, counter-clockwise positive
+
+  // True when grain i (centre at distance^2 r2 from the axis) touches the wall.
+  bool touches(double r2, double grain_radius) const {
+    const double free_distance = radius - grain_radius;
+    return free_distance <= 0.0 || r2 > free_distance * free_distance;
+  }
+
+  ContactGeometry geometry(double x, double y, double vx, double vy, double spin,
+                           double grain_radius, double mass) const {
+    const double d = std::sqrt(x * x + y * y);
+    const double nx = -x / d, ny = -y / d;
+    const double vn = vx * nx + vy * ny;
+    const double rolling = grain_radius * spin - radius * angular_velocity;
+    const double sx = vx + rolling * ny;
+    const double sy = vy - rolling * nx;
+    return {radius - d - grain_radius, nx, ny, vn, sx - vn * nx, sy - vn * ny, mass};
+  }
+};
+
+}  // namespace drumdem

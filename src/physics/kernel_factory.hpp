@@ -1,0 +1,48 @@
+#pragma once
+// Turns a scene into its force kernel, once, outside the time loop: each run-time choice
+// (restitution 1 or not, clipping, mu = 0 or not, cohesion on or off) picks an effect type,
+// and std::visit hands the caller a kernel whose contact law is that composition.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "physics/effects/cohesion.hpp"
+#include "physics/effects/coulomb_friction.hpp"
+#include "physics/effects/normal_damping.hpp"
+#include "physics/force_kernel.hpp"
+#include "scene/scene.hpp"
+
+namespace drumdem {
+
+using DampingChoice = std::variant<NoDamping, LinearDashpot, ClippedLinearDashpot>;
+using FrictionChoice = std::variant<Frictionless, CoulombSlipFriction>;
+using CohesionChoice = std::variant<NoCohesion, QuadraticWellCohesion>;
+
+struct EffectChoice {
+  DampingChoice damping;
+  FrictionChoice friction;
+  CohesionChoice cohesion;
+};
+
+EffectChoice choose_effects(const Scene& scene);
+KernelSettings kernel_settings(const Scene& scene);
+// Human-readable list of the effects a scene simulates, for the run manifest.
+std::vector<std::string> active_effects(const Scene& scene);
+
+template <class Visitor>
+decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit) {
+  const EffectChoice choice = choose_effects(scene);
+  const KernelSettings settings = kernel_settings(scene);
+  const NormalSpring spring{scene.contact.stiffness};
+  return std::visit(
+      [&](auto damping, auto friction, auto cohesion) -> decltype(auto) {
+        using Grain = ContactLaw<decltype(damping), decltype(friction), decltype(cohesion)>;
+        using Wall = ContactLaw<decltype(damping), decltype(friction), NoCohesion>;
+        ForceKernel<Grain, Wall> kernel(Grain{spring, damping, friction, cohesion},
+                                        Wall{spring, damping, friction, NoCohesion{}}, settings);
+        return visit(kernel);
+      },
+      choice.damping, choice.friction, choice.cohesion);
+}
+
+}  // namespace drumdem

@@ -1,0 +1,103 @@
+#pragma once
+// A scene: everything one run needs, read from a TOML file (see scenes/*.toml and README.md
+// for every key). Values are SI. Parsing validates every value and throws SceneError naming the
+// key, the value and the allowed range before anything is written.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace drumdem {
+
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ExplicitGrain {
+  double x = 0, y = 0, vx = 0, vy = 0, omega = 0;
+  double radius = 0, mass = 0;
+  double inertia_factor = 0.5;
+};
+
+// Generated polydisperse fill of the drum (needs a drum).
+struct FillSpec {
+  int count = 0;
+  double radius = 0;        // mean radius, m
+  double spread = 0;        // relative half-width of the uniform radius distribution
+  double mass = 0;          // fixed mass per grain, kg (thesis), or 0 when density is used
+  double density = 0;       // areal density, kg/m^2 (mass = density * pi r^2), or 0
+  double inertia_factor = 0.5;  // I = factor * m r^2 (1/2: disk, 2/5: sphere)
+};
+
+struct DrumSpec {
+  double radius = 0;  // m
+  double rpm = 0;     // counter-clockwise positive
+  double angular_velocity() const;  // rad/s
+};
+
+enum class FrictionModel { coulomb_slip };
+
+struct ContactSpec {
+  double stiffness = 0;             // k_n, N/m (given, or from delta_max)
+  std::optional<double> delta_max;  // m, when the stiffness comes from the allowed overlap
+  std::optional<double> characteristic_speed;  // m/s, with delta_max
+  double restitution = 1;           // epsilon in (0, 1]
+  double friction = 0;              // mu >= 0
+  FrictionModel friction_model = FrictionModel::coulomb_slip;
+  bool clip_attractive = false;     // clip an attractive spring+dashpot force to 0 (off: thesis)
+};
+
+struct CohesionSpec {
+  double bond = 0;      // Bo = F_c / (m g); 0 = off
+  double range = 0;     // p, surface-to-surface, m
+  bool enabled() const { return bond > 0; }
+};
+
+struct IntegratorSpec {
+  std::string scheme = "position-leapfrog";
+  double dt = 0;                    // s (given, or from dt_factor)
+  std::optional<double> dt_factor;  // c in dt = c pi sqrt(m/k)
+};
+
+struct RunSpec {
+  double duration = 0;   // simulated seconds
+  double fps = 0;        // frames per simulated second
+  double transient = 0;  // seconds the analysis skips
+  std::uint64_t seed = 1;
+};
+
+struct Scene {
+  std::string name;
+  std::optional<DrumSpec> drum;
+  double gravity = 9.81;  // m/s^2 along -y, 0 = off
+  ContactSpec contact;
+  CohesionSpec cohesion;
+  IntegratorSpec integrator;
+  RunSpec run;
+  std::optional<FillSpec> fill;
+  std::vector<ExplicitGrain> grains;
+
+  // Mass the thesis's formulas use (k from delta_max, dt from c, F_c = Bo m g): the fill's
+  // fixed or mean mass, or the mean of the explicit grains.
+  double reference_mass() const;
+  double max_radius() const;
+  double cohesion_force() const { return cohesion.bond * reference_mass() * gravity_for_bond(); }
+  // Bo is defined with g; a scene without gravity still uses 9.81 to turn Bo into a force.
+  double gravity_for_bond() const { return gravity > 0 ? gravity : 9.81; }
+};
+
+// One "--set section.key=value" override; value is TOML (a bare word is read as a string).
+struct Override {
+  std::string key;
+  std::string value;
+};
+Override parse_override(const std::string& text);
+
+// Reads, applies the overrides, validates, resolves stiffness and dt. Throws SceneError.
+Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+Scene load_scene_from_string(const std::string& toml_text, const std::vector<Override>& overrides = {},
+                             const std::string& origin = "scene");
+
+}  // namespace drumdem

@@ -1,0 +1,34 @@
+#include "scene/scene_json.hpp"
+
+namespace drumdem {
+
+nlohmann::ordered_json scene_to_json(const Scene& s) {
+  nlohmann::ordered_json j;
+  j["name"] = s.name;
+  j["gravity"] = s.gravity;
+  if (s.drum) j["drum"] = {{"radius", s.drum->radius}, {"rpm", s.drum->rpm}};
+  auto& c = j["contact"];
+  c["stiffness"] = s.contact.stiffness;
+  if (s.contact.delta_max) {
+    c["delta_max"] = *s.contact.delta_max;
+    c["characteristic_speed"] = *s.contact.characteristic_speed;
+  }
+  c["restitution"] = s.contact.restitution;
+  c["friction"] = s.contact.friction;
+  c["friction_model"] = "coulomb";
+  c["clip_attractive"] = s.contact.clip_attractive;
+  if (s.cohesion.enabled()) j["cohesion"] = {{"bond", s.cohesion.bond}, {"range", s.cohesion.range}};
+  auto& i = j["integrator"];
+  i["scheme"] = s.integrator.scheme;
+  i["dt"] = s.integrator.dt;
+  if (s.integrator.dt_factor) i["dt_factor"] = *s.integrator.dt_factor;
+  j["run"] = {{"duration", s.run.duration}, {"fps", s.run.fps}, {"transient", s.run.transient}, {"seed", s.run.seed}};
+  if (s.fill)
+    j["fill"] = {{"count", s.fill->count},   {"radius", s.fill->radius},   {"spread", s.fill->spread},
+                 {"mass", s.fill->mass},     {"density", s.fill->density}, {"inertia_factor", s.fill->inertia_factor}};
+  else
+    j["explicit_grains"] = s.grains.size();
+  return j;
+}
+
+}  // namespace drumdem
