@@ -83,7 +83,7 @@ int run_command(const RunOptions& options) {
   for (const auto& o : options.overrides) overrides.push_back(parse_override(o));
   const Scene scene = load_scene(options.scene, overrides);
   const AnyIntegrator integrator = make_integrator(scene.integrator.scheme);
-  Grains grains = initial_grains(scene);
+  Grains grains = starting_grains(scene);
   const DerivedValues derived = derive(scene, grains);
   if (derived.steps_per_collision < min_steps_per_collision && !options.allow_coarse_dt) {
     std::ostringstream s;

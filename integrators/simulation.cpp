@@ -7,6 +7,7 @@
 #include "integrators/integrators.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/derived.hpp"
+#include "scene/initial_state.hpp"
 
 namespace drumdem {
 
@@ -136,6 +137,27 @@ SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver
         return with_force_kernel(scene, [&](auto& kernel) { return time_loop(scene, grains, scheme, kernel, observer); });
       },
       integrator);
+}
+
+}  // namespace drumdem
+
+namespace drumdem {
+
+Grains starting_grains(const Scene& scene) {
+  Grains grains = initial_grains(scene);
+  if (!scene.fill || scene.fill->settle <= 0) return grains;
+  Scene settling = scene;
+  settling.cohesion = {};
+  settling.drum->rpm = 0;
+  settling.run.duration = scene.fill->settle;
+  settling.run.fps = 1.0 / scene.fill->settle;
+  settling.run.transient = 0;
+  struct Discard : SimulationObserver {
+    void frame(const Grains&, int, double) override {}
+  } discard;
+  const SimulationReport report = simulate(settling, grains, discard);
+  if (report.fault) throw SceneError("fill.settle: the settling stage failed: " + report.fault->what);
+  return grains;
 }
 
 }  // namespace drumdem

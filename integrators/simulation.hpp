@@ -46,4 +46,9 @@ int frame_count(const Scene& scene);
 
 SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver& observer);
 
+// The grains a run starts from: initial_grains(scene), then, for a fill with settle > 0, that
+// many seconds in the stopped drum without cohesion (same contact law and integrator),
+// velocities kept. Throws SceneError if the settling itself faults.
+Grains starting_grains(const Scene& scene);
+
 }  // namespace drumdem

@@ -6,6 +6,7 @@ add_library(drumdem_core
   scene/initial_state.cpp
   scene/derived.cpp
   physics/cell_grid.cpp
+  physics/neighbour_list.cpp
   physics/kernel_factory.cpp
   io/atomic_file.cpp
   io/frame_writer.cpp)

@@ -2,7 +2,8 @@
 // The one force kernel. Every integrator, every verification case and every production run
 // calls compute(grains, t, accelerations): it finds the interacting pairs with the cell grid,
 // builds each contact's geometry once, evaluates the scene's contact law on it, adds the drum
-// wall through the same law, and gravity. Types of the law are fixed at compile time, so an
+// wall through the same law, and gravity. Pairs come from a neighbour list built with the
+// linked-cell grid (physics/neighbour_list.hpp). Types of the law are fixed at compile time, so an
 // effect a scene does not use costs nothing here.
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "core/grains.hpp"
 #include "physics/cell_grid.hpp"
+#include "physics/neighbour_list.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/effects/drum_wall.hpp"
 #include "physics/effects/gravity.hpp"
@@ -32,6 +34,7 @@ struct KernelSettings {
   Gravity gravity{0.0};
   double max_radius = 0;                 // m, sets the cell side
   double overlap_fault_fraction = 0.2;   // an overlap above this fraction of a radius is a fault
+  double skin_fraction = 0.2;            // neighbour-list skin, as a fraction of max_radius
 };
 
 template <class GrainLaw, class WallLaw>
@@ -62,8 +65,8 @@ class ForceKernel {
     const double reach = grain_law_.reach();
     const double fault_fraction = settings_.overlap_fault_fraction;
 
-    grid_.build(x, y, n, 2.0 * settings_.max_radius + reach, bounds(g));
-    grid_.for_each_candidate_pair([&](int i, int j) {
+    neighbours_.update(g, reach, settings_.max_radius, settings_.skin_fraction * settings_.max_radius, bounds(g));
+    neighbours_.for_each_pair([&](int i, int j) {
       const double dx = x[i] - x[j], dy = y[i] - y[j];
       const double d2 = dx * dx + dy * dy;
       const double radii = radius[i] + radius[j];
@@ -130,7 +133,7 @@ class ForceKernel {
   const GrainLaw& grain_law() const { return grain_law_; }
   const WallLaw& wall_law() const { return wall_law_; }
   const KernelSettings& settings() const { return settings_; }
-  const CellGrid& grid() const { return grid_; }
+  const NeighbourList& neighbours() const { return neighbours_; }
 
  private:
   Box bounds(const Grains& g) const {
@@ -158,7 +161,7 @@ class ForceKernel {
   GrainLaw grain_law_;
   WallLaw wall_law_;
   KernelSettings settings_;
-  CellGrid grid_;
+  NeighbourList neighbours_;
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
 };

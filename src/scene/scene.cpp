@@ -334,6 +334,8 @@ Scene build(const toml::value& root, const std::string& origin) {
       f.density = r.positive("density");
     f.inertia_factor = r.number_or("inertia_factor", 0.5);
     r.within("inertia_factor", f.inertia_factor, 0.0, 1.0, true, false);
+    f.settle = r.number_or("settle", 0.0);
+    r.within("settle", f.settle, 0.0, 100.0, false, false);
     r.refuse_unknown_keys();
     scene.fill = f;
   }

@@ -29,6 +29,10 @@ struct FillSpec {
   double mass = 0;          // fixed mass per grain, kg (thesis), or 0 when density is used
   double density = 0;       // areal density, kg/m^2 (mass = density * pi r^2), or 0
   double inertia_factor = 0.5;  // I = factor * m r^2 (1/2: disk, 2/5: sphere)
+  // Seconds of settling before t = 0: the lattice fill falls into a pile in the stopped drum,
+  // with the scene's contact law but without cohesion, so a cohesive scene starts from a
+  // packed pile instead of a gapped lattice that cohesion would snap shut. 0 = start at once.
+  double settle = 0;
 };
 
 struct DrumSpec {

@@ -1,0 +1,76 @@
+// Throughput of the force kernel + integrator on the thesis drum (4000 grains), after the
+// pile has formed: grain-steps per second for every integrator, without and with cohesion.
+// The kernel is single-threaded; every figure is one core.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+
+#include "integrators/integrators.hpp"
+#include "integrators/simulation.hpp"
+#include "physics/kernel_factory.hpp"
+#include "scene/initial_state.hpp"
+
+namespace {
+
+using namespace drumdem;
+
+struct NoFrames : SimulationObserver {
+  void frame(const Grains&, int, double) override {}
+};
+
+const Scene& thesis_scene(bool cohesive) {
+  static const Scene plain = load_scene(DRUMDEM_SOURCE_DIR "/scenes/thesis-drum.toml");
+  static const Scene sticky = load_scene(DRUMDEM_SOURCE_DIR "/scenes/thesis-drum-cohesive.toml");
+  return cohesive ? sticky : plain;
+}
+
+// The pile after 0.3 s of the thesis drum from its fill (the grains have fallen and the pile
+// rotates); computed once per process.
+const Grains& settled_pile(bool cohesive) {
+  auto settle = [](bool c) {
+    const Scene scene = load_scene(DRUMDEM_SOURCE_DIR + std::string(c ? "/scenes/thesis-drum-cohesive.toml"
+                                                                         : "/scenes/thesis-drum.toml"),
+                                   {{"run.duration", "0.3"}, {"run.transient", "0"}, {"run.fps", "10"}});
+    Grains g = initial_grains(scene);
+    NoFrames none;
+    const auto report = simulate(scene, g, none);
+    std::fprintf(stderr, "settled %s pile: %llu steps at %.3g grain-steps/s\n", c ? "cohesive" : "cohesionless",
+                 static_cast<unsigned long long>(report.steps), report.grain_steps_per_second);
+    return g;
+  };
+  static const Grains plain = settle(false);
+  static const Grains sticky = settle(true);
+  return cohesive ? sticky : plain;
+}
+
+template <class Scheme>
+void drum_steps(benchmark::State& state) {
+  const bool cohesive = state.range(0) != 0;
+  const Scene& scene = thesis_scene(cohesive);
+  Grains grains = settled_pile(cohesive);
+  with_force_kernel(scene, [&](auto& kernel) {
+    Scheme scheme;
+    scheme.start(grains, kernel, 0.0);
+    double t = 0;
+    for (auto _ : state) {
+      scheme.step(grains, kernel, t, scene.integrator.dt);
+      t += scene.integrator.dt;
+    }
+    state.counters["neighbour_builds_per_step"] =
+        static_cast<double>(kernel.neighbours().builds()) / static_cast<double>(state.iterations());
+    state.counters["listed_pairs_per_grain"] =
+        static_cast<double>(kernel.neighbours().pairs()) / static_cast<double>(grains.size());
+    return 0;
+  });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
+  state.SetLabel(std::string(Scheme::name) + (cohesive ? ", Bo = 10" : ", Bo = 0"));
+}
+
+}  // namespace
+
+BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::Trapezoid>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::Euler>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,59 @@
+#include "physics/neighbour_list.hpp"
+
+#include <algorithm>
+
+namespace drumdem {
+
+bool NeighbourList::update(const Grains& g, double reach, double max_radius, double skin, Box box) {
+  const std::size_t n = g.size();
+  bool stale = x_at_build_.size() != n || reach != reach_ || skin != skin_;
+  if (!stale) {
+    const double limit2 = 0.25 * skin * skin;
+    // !(d2 <= limit2) also rebuilds on NaN, so a broken state never hides behind an old list.
+    int moved = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = g.x[i] - x_at_build_[i], dy = g.y[i] - y_at_build_[i];
+      moved += !(dx * dx + dy * dy <= limit2);
+    }
+    stale = moved != 0;
+  }
+  if (stale) build(g, reach, max_radius, skin, box);
+  return stale;
+}
+
+void NeighbourList::build(const Grains& g, double reach, double max_radius, double skin, Box box) {
+  const std::size_t n = g.size();
+  reach_ = reach;
+  skin_ = skin;
+  ++builds_;
+  x_at_build_ = g.x;
+  y_at_build_ = g.y;
+  const double* x = g.x.data();
+  const double* y = g.y.data();
+  const double* r = g.radius.data();
+  grid_.build(x, y, n, 2.0 * max_radius + reach + skin, box);
+
+  std::vector<int> count(n + 1, 0);
+  pending_.clear();
+  grid_.for_each_candidate_pair([&](int i, int j) {
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double listed = r[i] + r[j] + reach + skin;
+    if (!(dx * dx + dy * dy < listed * listed)) return;
+    const int a = std::min(i, j), b = std::max(i, j);
+    pending_.push_back((static_cast<std::int64_t>(a) << 32) | b);
+    ++count[a + 1];
+  });
+  start_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i + 1];
+  partner_.resize(pending_.size());
+  std::vector<int>& cursor = count;  // reuse as fill cursors
+  std::copy(start_.begin(), start_.end() - 1, cursor.begin());
+  for (const std::int64_t p : pending_) {
+    const int a = static_cast<int>(p >> 32), b = static_cast<int>(p & 0xffffffff);
+    partner_[cursor[a]++] = b;
+  }
+  // Each grain has a handful of partners: an insertion sort puts them in canonical order.
+  for (std::size_t i = 0; i < n; ++i) std::sort(partner_.begin() + start_[i], partner_.begin() + start_[i + 1]);
+}
+
+}  // namespace drumdem

@@ -1,0 +1,46 @@
+#pragma once
+// Verlet neighbour list built with the linked-cell grid: every pair closer than
+// R_i + R_j + reach + skin is listed, and the list is rebuilt only once some grain has moved
+// more than skin/2 since the last build (two grains closing in then still cannot have crossed
+// into interaction unseen). Between builds a step checks ~3 listed pairs per grain instead of
+// ~6 cell candidates, and bins nothing.
+//
+// The list is kept in canonical order (by the smaller index, then the larger), so the order in
+// which forces are summed does not depend on when the list was built: a run restarted from a
+// checkpoint, which rebuilds at once, sums exactly as the uninterrupted run did.
+#include <cstdint>
+#include <vector>
+
+#include "core/grains.hpp"
+#include "physics/cell_grid.hpp"
+
+namespace drumdem {
+
+class NeighbourList {
+ public:
+  // Rebuilds when needed; returns true when it did.
+  bool update(const Grains& g, double reach, double max_radius, double skin, Box box);
+
+  template <class Visit>
+  void for_each_pair(Visit&& visit) const {
+    const int n = static_cast<int>(start_.size()) - 1;
+    for (int i = 0; i < n; ++i)
+      for (int k = start_[i]; k < start_[i + 1]; ++k) visit(i, partner_[k]);
+  }
+
+  std::uint64_t builds() const { return builds_; }
+  std::size_t pairs() const { return partner_.size(); }
+
+ private:
+  void build(const Grains& g, double reach, double max_radius, double skin, Box box);
+
+  CellGrid grid_;
+  std::vector<int> start_;    // partners of i are partner_[start_[i] .. start_[i+1])
+  std::vector<int> partner_;  // always > i
+  std::vector<double> x_at_build_, y_at_build_;
+  std::vector<std::int64_t> pending_;  // (i << 32 | j) pairs found during a build
+  double reach_ = -1, skin_ = -1;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace drumdem
