@@ -1,1 +1,23 @@
+# Tests by tier (ctest labels): unit (fast), verification (analytic references, seconds).
+# Every Boost.Test case is registered as its own ctest test.
+function(drumdem_test name labels)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE drumdem_app Boost::unit_test_framework)
+  target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK)
+  target_compile_definitions(${name} PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DRUMDEM_BINARY="$<TARGET_FILE:drumdem>")
+  set(listing ${CMAKE_CURRENT_BINARY_DIR}/${name}_tests.cmake)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DTEST_EXECUTABLE=$<TARGET_FILE:${name}> -DTEST_PREFIX=${name}/
+            -DTEST_LABELS=${labels} -DOUTPUT_FILE=${listing} -DWORKING_DIRECTORY=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${PROJECT_SOURCE_DIR}/cmake/BoostTestDiscover.cmake
+    BYPRODUCTS ${listing} VERBATIM)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${listing})
+  add_dependencies(${name} drumdem)
+endfunction()
 
+drumdem_test(test_effects unit test_main.cpp test_effects.cpp)
+drumdem_test(test_kernel unit test_main.cpp test_kernel.cpp)
+drumdem_test(test_scene unit test_main.cpp test_scene.cpp)
+drumdem_test(test_run unit test_main.cpp test_run.cpp)
+drumdem_test(test_collision verification test_main.cpp test_collision.cpp)

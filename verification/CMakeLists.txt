@@ -1,4 +1,5 @@
-# Verification catalogue (analytic and SUNDIALS references): see verification/README.md.
-add_library(drumdem_verification INTERFACE)
-target_include_directories(drumdem_verification INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(drumdem_verification INTERFACE drumdem_integrators)
+# Verification catalogue: analytic references driven through the production kernel and
+# integrators (never a copy of them).
+add_library(drumdem_verification two_grain_collision.cpp)
+target_include_directories(drumdem_verification PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(drumdem_verification PUBLIC drumdem_integrators)

@@ -77,7 +77,8 @@ class ForceKernel {
         return;
       }
       const double d = std::sqrt(d2);
-      const double nx = dx / d, ny = dy / d;
+      const double inverse_d = 1.0 / d;
+      const double nx = dx * inverse_d, ny = dy * inverse_d;
       const double gap = d - radii;
       if (gap < -fault_fraction * std::min(radius[i], radius[j])) [[unlikely]]
         record_fault(i, j, gap, std::min(radius[i], radius[j]));

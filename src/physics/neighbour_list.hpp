@@ -30,6 +30,7 @@ class NeighbourList {
 
   std::uint64_t builds() const { return builds_; }
   std::size_t pairs() const { return partner_.size(); }
+  const CellGrid& grid() const { return grid_; }
 
  private:
   void build(const Grains& g, double reach, double max_radius, double skin, Box box);

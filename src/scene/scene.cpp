@@ -1,5 +1,6 @@
 #include "scene/scene.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -36,11 +37,11 @@ namespace {
 constexpr int max_grain_count = 2'000'000;
 constexpr double max_frames = 1e6;
 
+// Shortest text that reads back to v, so messages quote exactly what the user wrote.
 std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return std::string(buffer, end);
 }
 
 std::string where(const toml::value& v, const std::string& origin) {

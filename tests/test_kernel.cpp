@@ -1,0 +1,238 @@
+// The force kernel: contact detection against brute force, the third law and momentum for
+// every integrator, the friction torque, the drum wall, and the neighbour-list invariants.
+#include <boost/mpl/list.hpp>
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "integrators/integrators.hpp"
+#include "physics/kernel_factory.hpp"
+#include "scene/initial_state.hpp"
+
+using namespace drumdem;
+
+namespace {
+
+Scene pair_scene(double restitution, double friction, double bond) {
+  Scene s;
+  s.gravity = 0.0;
+  s.contact.stiffness = 200.0;
+  s.contact.restitution = restitution;
+  s.contact.friction = friction;
+  if (bond > 0) s.cohesion = {bond, 5e-4};
+  s.integrator.dt = 2e-6;
+  return s;
+}
+
+Grains random_grains(int n, double box, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  Grains g;
+  for (int i = 0; i < n; ++i)
+    g.add(box * u(), box * u(), u() - 0.5, u() - 0.5, 100 * (u() - 0.5), 5e-4 * (0.5 + u()), 4e-6 * (0.5 + u()), 0.5);
+  return g;
+}
+
+std::set<std::pair<int, int>> brute_force_pairs(const Grains& g, double extra) {
+  std::set<std::pair<int, int>> out;
+  for (int i = 0; i < static_cast<int>(g.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(g.size()); ++j) {
+      const double d = std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]);
+      if (d < g.radius[i] + g.radius[j] + extra) out.insert({i, j});
+    }
+  return out;
+}
+
+double max_radius(const Grains& g) { return *std::max_element(g.radius.begin(), g.radius.end()); }
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(kernel)
+
+BOOST_AUTO_TEST_CASE(cell_grid_finds_exactly_the_brute_force_pairs) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    for (double reach : {0.0, 5e-4}) {
+      const Grains g = random_grains(600, 0.02, seed);
+      CellGrid grid;
+      grid.build(g.x.data(), g.y.data(), g.size(), 2 * max_radius(g) + reach, {0, 0, 0.02, 0.02});
+      std::set<std::pair<int, int>> found;
+      int visits = 0;
+      grid.for_each_candidate_pair([&](int i, int j) {
+        ++visits;
+        const double d = std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]);
+        if (d < g.radius[i] + g.radius[j] + reach) {
+          const bool fresh = found.insert({std::min(i, j), std::max(i, j)}).second;
+          BOOST_TEST(fresh);  // every pair is visited once
+        }
+      });
+      const auto expected = brute_force_pairs(g, reach);
+      BOOST_TEST(expected.size() > 100u);
+      BOOST_TEST((found == expected));
+      BOOST_TEST(visits < 600 * 599 / 2 / 4);  // and the grid does prune
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
+  for (std::uint64_t seed : {5u, 6u}) {
+    const Grains g = random_grains(500, 0.02, seed);
+    NeighbourList list;
+    const double reach = 5e-4, skin = 1e-4;
+    list.update(g, reach, max_radius(g), skin, {0, 0, 0.02, 0.02});
+    std::set<std::pair<int, int>> listed;
+    int previous_i = -1, previous_j = -1;
+    list.for_each_pair([&](int i, int j) {
+      BOOST_TEST(i < j);
+      BOOST_TEST((i > previous_i || (i == previous_i && j > previous_j)));  // canonical order
+      previous_i = i;
+      previous_j = j;
+      listed.insert({i, j});
+    });
+    BOOST_TEST((listed == brute_force_pairs(g, reach + skin)));
+    BOOST_TEST(list.grid().cell_side() >= 2 * max_radius(g) + reach + skin);
+    // Not rebuilt until some grain has moved more than skin / 2.
+    Grains moved = g;
+    moved.x[7] += 0.49 * skin;
+    BOOST_TEST(!list.update(moved, reach, max_radius(g), skin, {0, 0, 0.02, 0.02}));
+    moved.x[7] += 0.02 * skin;
+    BOOST_TEST(list.update(moved, reach, max_radius(g), skin, {0, 0, 0.02, 0.02}));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(cells_grow_with_the_cohesion_range_only_when_cohesion_is_on) {
+  Scene s = pair_scene(0.9, 0.5, 0.0);
+  s.grains = {{0, 0, 0, 0, 0, 5e-4, 4e-6, 0.5}, {1.2e-3, 0, 0, 0, 0, 5e-4, 4e-6, 0.5}};
+  Grains g = initial_grains(s);
+  auto side = [&](const Scene& scene) {
+    return with_force_kernel(scene, [&](auto& kernel) {
+      Accelerations a;
+      kernel.compute(g, 0.0, a);
+      return kernel.neighbours().grid().cell_side();
+    });
+  };
+  const double plain = side(s);
+  s.cohesion = {10.0, 5e-4};
+  const double cohesive = side(s);
+  BOOST_TEST(plain < 2 * 5e-4 * 1.5);
+  BOOST_TEST(cohesive >= 2 * 5e-4 + 5e-4);
+}
+
+BOOST_AUTO_TEST_CASE(third_law_holds_for_every_effect) {
+  const Grains g = random_grains(300, 0.01, 11);  // dense: many overlaps and cohesive gaps
+  for (double eps : {1.0, 0.5})
+    for (double mu : {0.0, 0.6})
+      for (double bond : {0.0, 10.0}) {
+        Scene s = pair_scene(eps, mu, bond);
+        s.grains.resize(1);
+        s.grains[0].radius = max_radius(g);
+        s.grains[0].mass = 4e-6;
+        with_force_kernel(s, [&](auto& kernel) {
+          Accelerations a;
+          kernel.compute(g, 0.0, a);
+          double px = 0, py = 0, scale = 0;
+          for (std::size_t i = 0; i < g.size(); ++i) {
+            px += g.mass[i] * a.ax[i];
+            py += g.mass[i] * a.ay[i];
+            scale += g.mass[i] * std::hypot(a.ax[i], a.ay[i]);
+          }
+          BOOST_TEST(scale > 0.0);
+          BOOST_TEST(std::abs(px) < 1e-13 * scale);
+          BOOST_TEST(std::abs(py) < 1e-13 * scale);
+          return 0;
+        });
+      }
+}
+
+BOOST_AUTO_TEST_CASE(friction_torque_sign) {
+  // i at +x spinning counter-clockwise against j at -x, overlapping: the slip of i's contact
+  // point is along -y, so friction on i points +y and its torque slows the spin; j, pushed
+  // along -y at its contact point on its +x side, is spun clockwise too.
+  Scene s = pair_scene(1.0, 0.5, 0.0);
+  const double r = 5e-4, overlap = 1e-5, m = 4e-6;
+  s.grains = {{(2 * r - overlap) / 2, 0, 0, 0, 40.0, r, m, 0.5}, {-(2 * r - overlap) / 2, 0, 0, 0, 0, r, m, 0.5}};
+  Grains g = initial_grains(s);
+  with_force_kernel(s, [&](auto& kernel) {
+    Accelerations a;
+    kernel.compute(g, 0.0, a);
+    const double fn = 200.0 * overlap;
+    const double inertia = 0.5 * m * r * r;
+    BOOST_TEST(a.ax[0] == fn / m, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(a.ay[0] == 0.5 * fn / m, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(a.ay[1] == -0.5 * fn / m, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(a.alpha[0] == -r * 0.5 * fn / inertia, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(a.alpha[1] == -r * 0.5 * fn / inertia, boost::test_tools::tolerance(1e-9));
+    return 0;
+  });
+}
+
+using all_integrators = boost::mpl::list<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog>;
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all_integrators) {
+  // An oblique, spinning, cohesive, frictional, damped collision of unequal grains.
+  Scene s = pair_scene(0.7, 0.4, 5.0);
+  s.grains = {{-6e-4, 1e-4, 0.15, 0.0, 20.0, 5e-4, 4e-6, 0.5}, {6e-4, -1e-4, -0.1, 0.02, -5.0, 4.5e-4, 3e-6, 0.5}};
+  Grains g = initial_grains(s);
+  auto momentum = [&] {
+    return std::pair{g.mass[0] * g.vx[0] + g.mass[1] * g.vx[1], g.mass[0] * g.vy[0] + g.mass[1] * g.vy[1]};
+  };
+  const auto [px0, py0] = momentum();
+  with_force_kernel(s, [&](auto& kernel) {
+    Scheme scheme;
+    scheme.start(g, kernel, 0.0);
+    for (int step = 0; step < 3000; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
+    BOOST_TEST(kernel.evaluations() >= 3000u);
+    return 0;
+  });
+  const auto [px, py] = momentum();
+  BOOST_TEST(std::abs(g.vx[0] - 0.15) > 1e-3);  // they did interact
+  BOOST_TEST(std::abs(px - px0) < 1e-12 * std::abs(px0));
+  BOOST_TEST(std::abs(py - py0) < 1e-18);
+}
+
+BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
+  Scene s = pair_scene(0.5, 0.6, 0.0);
+  s.gravity = 9.81;
+  s.drum = DrumSpec{0.05, 30.0};
+  s.grains = {{0.0, -0.05 + 5e-4 + 1e-6, 0, 0, 0, 5e-4, 4e-6, 0.5}};
+  s.integrator.dt = 5e-6;
+  Grains g = initial_grains(s);
+  with_force_kernel(s, [&](auto& kernel) {
+    PositionLeapfrog scheme;
+    for (int step = 0; step < 10000; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
+    return 0;
+  });
+  // Counter-clockwise rotation drags the grain towards +x and up the wall.
+  BOOST_TEST(g.x[0] > 1e-3);
+  BOOST_TEST(g.y[0] > -0.05 + 5e-4);
+  BOOST_TEST(g.vx[0] > 0.0);
+  BOOST_TEST(std::hypot(g.x[0], g.y[0]) > 0.05 - 5e-4 - 2e-5);  // still on the wall
+}
+
+BOOST_AUTO_TEST_CASE(neighbour_skin_does_not_change_a_single_bit) {
+  Scene s = pair_scene(0.9, 0.6, 10.0);
+  s.gravity = 9.81;
+  s.drum = DrumSpec{0.01, 60.0};
+  s.fill = FillSpec{150, 5e-4, 0.1, 4e-6, 0, 0.5};
+  s.integrator.dt = 5e-6;
+  auto run = [&](double skin_fraction) {
+    Grains g = initial_grains(s);
+    with_force_kernel(s, [&](auto& kernel) {
+      auto settings = kernel.settings();
+      settings.skin_fraction = skin_fraction;
+      std::decay_t<decltype(kernel)> tuned(kernel.grain_law(), kernel.wall_law(), settings);
+      VelocityLeapfrog scheme;
+      scheme.start(g, tuned, 0.0);
+      for (int step = 0; step < 4000; ++step) scheme.step(g, tuned, step * s.integrator.dt, s.integrator.dt);
+      return 0;
+    });
+    return g;
+  };
+  const Grains a = run(0.05), b = run(0.5);
+  BOOST_TEST(a.x == b.x);
+  BOOST_TEST(a.vy == b.vy);
+  BOOST_TEST(a.omega == b.omega);
+}
+
+BOOST_AUTO_TEST_SUITE_END()

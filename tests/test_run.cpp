@@ -1,0 +1,209 @@
+// `drumdem run` end to end: what it writes, reproducibility, refusals and numerical faults.
+#include <boost/test/unit_test.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string small_drum = R"(
+name = "small-drum"
+[drum]
+radius = 0.012
+rpm = 40
+[fill]
+count = 200
+radius = 5e-4
+spread = 0.1
+mass = 4e-6
+[contact]
+stiffness = 200.0
+restitution = 0.9
+friction = 0.6
+[integrator]
+dt = 5e-6
+[run]
+duration = 0.05
+fps = 100
+seed = 7
+)";
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("drumdem-test-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+fs::path write_scene(const std::string& name, const std::string& text) {
+  const fs::path p = scratch(name + ".toml");
+  std::ofstream(p) << text;
+  return p;
+}
+
+Result drumdem(const std::string& args) {
+  const fs::path log = scratch("log.txt");
+  const std::string command = std::string(DRUMDEM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const int raw = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WEXITSTATUS(raw), text.str()};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string first_line(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(run_command)
+
+BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot) {
+  const fs::path scene = write_scene("small", small_drum);
+  const fs::path out = scratch("out");
+  const Result r = drumdem("run " + scene.string() + " --out " + out.string());
+  BOOST_TEST_INFO(r.output);
+  BOOST_TEST(r.status == 0);
+  BOOST_TEST(first_line(out / "frames/frame_000000.csv") == "id,x,y,vx,vy,omega,radius");
+  BOOST_TEST(first_line(out / "frames/index.csv") == "frame,time,file");
+  BOOST_TEST(fs::exists(out / "frames/frame_000005.csv"));
+  BOOST_TEST(fs::exists(out / "frames/frame_000005.vtp"));
+  BOOST_TEST(!fs::exists(out / "frames/frame_000006.csv"));
+  BOOST_TEST(contains(slurp(out / "frames.pvd"), "file=\"frames/frame_000005.vtp\""));
+  BOOST_TEST(fs::file_size(out / "snapshot.png") > 1000u);
+  const auto manifest = nlohmann::json::parse(slurp(out / "run.json"));
+  BOOST_TEST(manifest["status"] == "completed");
+  BOOST_TEST(manifest["steps"] == 10000);
+  BOOST_TEST(manifest["grains"] == 200);
+  BOOST_TEST(manifest["integrator"]["force_evaluations_per_step"] == 1);
+  BOOST_TEST(contains(manifest["integrator"]["velocity_feeding"].get<std::string>(), "v_n"));
+  BOOST_TEST(manifest["derived"]["steps_per_collision"].get<double>() > 60.0);
+  BOOST_TEST(manifest["derived"]["froude"].get<double>() > 0.0);
+  BOOST_TEST(manifest["grain_steps_per_second"].get<double>() > 0.0);
+  BOOST_TEST(manifest["active_effects"].size() == 5u);  // spring, dashpot, friction, gravity, wall
+  BOOST_TEST(fs::file_size(out / "frames/index.csv") > 0u);
+  // 6 frames listed, times 0 .. 0.05 s
+  std::ifstream index(out / "frames/index.csv");
+  int lines = 0;
+  for (std::string line; std::getline(index, line);) ++lines;
+  BOOST_TEST(lines == 7);
+}
+
+BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
+  const fs::path scene = write_scene("repro", small_drum);
+  const fs::path a = scratch("a"), b = scratch("b"), c = scratch("c");
+  BOOST_TEST(drumdem("run " + scene.string() + " --out " + a.string() + " --no-snapshot --quiet").status == 0);
+  BOOST_TEST(drumdem("run " + scene.string() + " --out " + b.string() + " --no-snapshot --quiet").status == 0);
+  BOOST_TEST(drumdem("run " + scene.string() + " --out " + c.string() + " --no-snapshot --quiet --set run.seed=8").status == 0);
+  for (int f = 0; f <= 5; ++f) {
+    const std::string name = "frames/frame_00000" + std::to_string(f) + ".csv";
+    BOOST_TEST(slurp(a / name) == slurp(b / name));
+  }
+  BOOST_TEST(slurp(a / "frames/frame_000005.csv") != slurp(c / "frames/frame_000005.csv"));
+}
+
+BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced) {
+  const fs::path scene = write_scene("keep", small_drum);
+  const fs::path out = scratch("keep");
+  BOOST_TEST(drumdem("run " + scene.string() + " --out " + out.string() + " --no-snapshot --quiet --set run.duration=0.01").status == 0);
+  const Result again = drumdem("run " + scene.string() + " --out " + out.string() + " --quiet");
+  BOOST_TEST(again.status == 2);
+  BOOST_TEST(contains(again.output, "already holds a run"));
+  BOOST_TEST(drumdem("run " + scene.string() + " --out " + out.string() + " --quiet --no-snapshot --force --set run.duration=0.01").status == 0);
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
+  const fs::path scene = write_scene("bad", small_drum);
+  const fs::path out = scratch("bad-out");
+  const Result r = drumdem("run " + scene.string() + " --out " + out.string() + " --set contact.restitution=2");
+  BOOST_TEST(r.status == 2);
+  BOOST_TEST(contains(r.output, "contact.restitution = 2 is out of range; allowed: (0, 1]"));
+  BOOST_TEST(!fs::exists(out));
+}
+
+BOOST_AUTO_TEST_CASE(coarse_dt_is_refused_unless_allowed) {
+  const fs::path scene = write_scene("coarse", small_drum);
+  const fs::path out = scratch("coarse-out");
+  const Result r = drumdem("run " + scene.string() + " --out " + out.string() + " --set integrator.dt=5e-5");
+  BOOST_TEST(r.status == 2);
+  BOOST_TEST(contains(r.output, "in only 6.28"));
+  BOOST_TEST(contains(r.output, "--allow-coarse-dt"));
+  BOOST_TEST(!fs::exists(out));
+  const Result allowed = drumdem("run " + scene.string() + " --out " + out.string() +
+                                 " --quiet --no-snapshot --allow-coarse-dt --set integrator.dt=5e-5");
+  BOOST_TEST(allowed.status == 0);
+}
+
+BOOST_AUTO_TEST_CASE(a_blow_up_stops_with_a_diagnostic_and_keeps_the_frames) {
+  // 20 m/s head-on with the thesis's soft contact: the overlap passes 20% of a radius.
+  const std::string violent = R"(
+name = "violent"
+gravity = 0
+[contact]
+stiffness = 200.0
+restitution = 0.9
+[integrator]
+dt = 5e-6
+[run]
+duration = 0.01
+fps = 20000
+[[grains]]
+x = -0.0006
+y = 0
+vx = 10
+radius = 5e-4
+mass = 4e-6
+[[grains]]
+x = 0.0006
+y = 0
+vx = -10
+radius = 5e-4
+mass = 4e-6
+)";
+  const fs::path scene = write_scene("violent", violent);
+  const fs::path out = scratch("violent-out");
+  const Result r = drumdem("run " + scene.string() + " --out " + out.string());
+  BOOST_TEST_INFO(r.output);
+  BOOST_TEST(r.status == 3);
+  BOOST_TEST(contains(r.output, "grain 0 overlaps grain 1"));
+  BOOST_TEST(contains(r.output, "try integrator.dt ="));
+  const auto manifest = nlohmann::json::parse(slurp(out / "run.json"));
+  BOOST_TEST(manifest["status"] == "failed");
+  const int step = manifest["fault"]["step"].get<int>();
+  BOOST_TEST(step >= 2);  // contact begins in step 2
+  BOOST_TEST(step <= 5);  // 20% of a radius is 1e-4 m, two steps at 20 m/s
+  BOOST_TEST(contains(r.output, "step " + std::to_string(step) + " (t = "));
+  BOOST_TEST(manifest["fault"]["grain"] == 0);
+  BOOST_TEST(manifest["frames"] == 1);
+  BOOST_TEST(first_line(out / "frames/index.csv") == "frame,time,file");
+  BOOST_TEST(contains(slurp(out / "frames/index.csv"), "frame_000000.csv"));
+  BOOST_TEST(first_line(out / "frames/frame_000000.csv") == "id,x,y,vx,vy,omega,radius");
+}
+
+BOOST_AUTO_TEST_SUITE_END()
