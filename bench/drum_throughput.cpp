@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "integrators/integrators.hpp"
 #include "integrators/simulation.hpp"
@@ -31,16 +32,20 @@ const Grains& settled_pile(bool cohesive) {
     const Scene scene = load_scene(DRUMDEM_SOURCE_DIR + std::string(c ? "/scenes/thesis-drum-cohesive.toml"
                                                                          : "/scenes/thesis-drum.toml"),
                                    {{"run.duration", "0.3"}, {"run.transient", "0"}, {"run.fps", "10"}});
-    Grains g = initial_grains(scene);
+    Grains g = starting_grains(scene);  // the cohesive scene settles first (fill.settle)
     NoFrames none;
     const auto report = simulate(scene, g, none);
+    if (report.fault) throw std::runtime_error("settling the benchmark pile failed: " + report.fault->what);
     std::fprintf(stderr, "settled %s pile: %llu steps at %.3g grain-steps/s\n", c ? "cohesive" : "cohesionless",
                  static_cast<unsigned long long>(report.steps), report.grain_steps_per_second);
     return g;
   };
+  if (cohesive) {
+    static const Grains sticky = settle(true);
+    return sticky;
+  }
   static const Grains plain = settle(false);
-  static const Grains sticky = settle(true);
-  return cohesive ? sticky : plain;
+  return plain;
 }
 
 template <class Scheme>
@@ -68,9 +73,9 @@ void drum_steps(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::Trapezoid>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::Euler>)->Arg(0)->Arg(1)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::Trapezoid>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::Euler>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
