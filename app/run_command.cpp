@@ -156,7 +156,7 @@ int run_command(const RunOptions& options) {
   write_file_atomically(options.out / "run.json", manifest.dump(2) + "\n");
 
   if (report.fault) {
-    std::fprintf(stderr, "drumdem run: numerical fault at %s\n  the %d frames written before it are intact in %s\n",
+    std::fprintf(stderr, "drumdem run: numerical fault at %s\n  frames written before it (%d) are intact in %s\n",
                  report.fault->what.c_str(), report.frames, (options.out / "frames").c_str());
     return 3;
   }

@@ -46,15 +46,18 @@ int first_bad_grain(const Grains& g, double limit2) {
   return -1;
 }
 
-std::string suggestion(const Scene& scene, const Grains& grains) {
+std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
   const DerivedValues d = derive(scene, grains);
   const double suggested = std::min(scene.integrator.dt / 2.0, d.grain_grain.collision_time() / 50.0);
   std::ostringstream s;
   s.precision(3);
   s << "; integrator.dt = " << scene.integrator.dt << " s resolves the shortest collision (t_c = "
     << d.grain_grain.collision_time() << " s) in " << d.steps_per_collision
-    << " steps: try integrator.dt = " << suggested
-    << " s or smaller, or a softer contact (contact.stiffness)";
+    << " steps: try integrator.dt = " << suggested << " s or smaller";
+  if (overlap)
+    s << "; if the overlap persists at a smaller dt it is physical (a soft contact under load): "
+         "raise contact.stiffness (now "
+      << scene.contact.stiffness << " N/m)";
   return s.str();
 }
 
@@ -106,7 +109,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
           << (finite ? " left the drum, at (" : " has a non-finite state, at (") << g.x[bad] << ", "
           << g.y[bad] << ") with velocity (" << g.vx[bad] << ", " << g.vy[bad] << ")";
       }
-      f.what = s.str() + suggestion(scene, g);
+      f.what = s.str() + suggestion(scene, g, kernel.fault().has_value());
       report.fault = f;
       report.steps = step;
       break;
