@@ -8,12 +8,15 @@
 
 #include "integrators/euler.hpp"
 #include "integrators/position_leapfrog.hpp"
+#include "integrators/position_leapfrog_predicted.hpp"
 #include "integrators/trapezoid.hpp"
 #include "integrators/velocity_leapfrog.hpp"
+#include "integrators/velocity_leapfrog_predicted.hpp"
 
 namespace drumdem {
 
-using AnyIntegrator = std::variant<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog>;
+using AnyIntegrator = std::variant<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog, VelocityLeapfrogPredicted,
+                                   PositionLeapfrogPredicted>;
 
 std::vector<std::string> integrator_names();
 // Throws SceneError naming integrator.scheme and the allowed names when unknown.

@@ -167,7 +167,8 @@ BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   });
 }
 
-using all_integrators = boost::mpl::list<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog>;
+using all_integrators = boost::mpl::list<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog, VelocityLeapfrogPredicted,
+                                         PositionLeapfrogPredicted>;
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all_integrators) {
   // An oblique, spinning, cohesive, frictional, damped collision of unequal grains.

@@ -159,7 +159,7 @@ BOOST_AUTO_TEST_CASE(bad_values_name_key_value_and_range) {
       {{"run.duration=nan"}, {"run.duration = nan", "finite"}},
       {{"gravity=inf"}, {"gravity = inf", "finite"}},
       {{"contact.stiffness=\"soft\""}, {"contact.stiffness", "expected a number"}},
-      {{"integrator.scheme=rk4"}, {"integrator.scheme = \"rk4\"", "euler|trapezoid|velocity-leapfrog|position-leapfrog"}},
+      {{"integrator.scheme=rk4"}, {"integrator.scheme = \"rk4\"", "euler|trapezoid|velocity-leapfrog|position-leapfrog|velocity-leapfrog-predicted|position-leapfrog-predicted"}},
       {{"contact.colour=3"}, {"unknown key 'contact.colour'"}},
       {{"speed=3"}, {"unknown key 'speed'"}},
       {{"contact.friction_model=\"cundall\""}, {"contact.friction_model", "allowed: \"coulomb\""}},

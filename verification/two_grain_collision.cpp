@@ -1,5 +1,6 @@
 #include "verification/two_grain_collision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,13 +11,32 @@
 
 namespace drumdem {
 
+namespace {
+
+// Analytic gap rate for the linear contact starting at t = 0 with approach speed v.
+double analytic_gap_rate(const LinearContact& c, double t, double v) {
+  const double w = c.damped_frequency(), b = c.beta();
+  return -(v / w) * std::exp(-b * t) * (w * std::cos(w * t) - b * std::sin(w * t));
+}
+
+}  // namespace
+
 CollisionOutcome collide(const CollisionSetup& s) {
   const LinearContact contact = linear_contact(s.stiffness, s.restitution, s.mass / 2.0);
-  const double dt = contact.collision_time() / s.steps_per_collision;
-  // Start apart so that, on the exact trajectory, contact begins a fraction onset_phase into
-  // the second step.
-  const double lead_time = (1.0 + s.onset_phase) * dt;
-  const double start_gap = s.approach_speed * lead_time;
+  CollisionOutcome out;
+  out.dt = s.dt > 0 ? s.dt : contact.collision_time() / s.steps_per_collision;
+  const double dt = out.dt;
+  out.expected_restitution = contact.restitution();
+  out.expected_duration = contact.collision_time();
+  const double peak = -contact.gap(contact.time_of_peak_overlap(), s.approach_speed);
+  out.expected_peak_overlap = peak;
+
+  // Full collision: on the exact trajectory contact begins a fraction onset_phase into the
+  // second step. In-contact: the grains start touching, overlapping by 1e-12 of a radius (a
+  // gap that survives rounding of the positions, so the contact is on from the first
+  // evaluation; it shifts the analytic answer by ~1e-12 relative), and contact began at t = 0.
+  const double onset_time = s.in_contact_only ? 0.0 : (1.0 + s.onset_phase) * dt;
+  const double start_gap = s.in_contact_only ? -1e-12 * s.radius : s.approach_speed * onset_time;
   const double half = s.radius + start_gap / 2.0;
 
   Scene scene;
@@ -29,39 +49,70 @@ CollisionOutcome collide(const CollisionSetup& s) {
   scene.grains = {{-half, 0, s.approach_speed / 2.0, 0, 0, s.radius, s.mass, 0.5},
                   {half, 0, -s.approach_speed / 2.0, 0, 0, s.radius, s.mass, 0.5}};
   Grains g = initial_grains(scene);
-
-  CollisionOutcome out{};
-  out.expected_restitution = contact.restitution();
-  out.expected_duration = contact.collision_time();
-  out.expected_peak_overlap = -contact.gap(contact.time_of_peak_overlap(), s.approach_speed);
+  auto gap_of = [&] { return (g.x[1] - g.x[0]) - 2.0 * s.radius; };
 
   AnyIntegrator integrator = make_integrator(s.scheme);
   std::visit(
       [&](auto& scheme) {
         with_force_kernel(scene, [&](auto& kernel) {
           scheme.start(g, kernel, 0.0);
-          bool touched = false;
-          int in_contact = 0;
-          const int limit = static_cast<int>(20 * s.steps_per_collision) + 100;
-          for (int step = 1; step <= limit; ++step) {
+          const int end_step = s.in_contact_only ? static_cast<int>(std::lround(0.5 * contact.collision_time() / dt))
+                                                 : static_cast<int>(20 * contact.collision_time() / dt) + 100;
+          double previous_gap = gap_of();
+          double t_on = -1, t_off = -1;
+          // Step ends around the deepest overlap, for the parabolic peak estimate.
+          double best = 0, before_best = 0, after_best = 0;
+          int best_step = -1;
+          double previous_overlap = std::max(0.0, -previous_gap);
+          if (s.in_contact_only) t_on = 0.0;
+          for (int step = 1; step <= end_step; ++step) {
             scheme.step(g, kernel, (step - 1) * dt, dt);
-            const double gap = (g.x[1] - g.x[0]) - 2.0 * s.radius;
+            const double t = step * dt;
+            const double gap = gap_of();
+            if (s.record_trace) {
+              out.trace_time.push_back(t - onset_time);
+              out.trace_gap.push_back(gap);
+            }
+            if (gap < 0 && previous_gap >= 0 && t_on < 0)
+              t_on = t - dt + dt * previous_gap / (previous_gap - gap);
             if (gap < 0) {
-              touched = true;
-              ++in_contact;
-              out.peak_overlap = std::max(out.peak_overlap, -gap);
-            } else if (touched) {
+              const double exact = contact.gap(t - onset_time, s.approach_speed);
+              out.gap_error_linf = std::max(out.gap_error_linf, std::abs(gap - exact) / peak);
+              if (-gap > best) {
+                before_best = previous_overlap;
+                best = -gap;
+                best_step = step;
+              } else if (step == best_step + 1) {
+                after_best = -gap;
+              }
+            }
+            if (gap >= 0 && previous_gap < 0 && !s.in_contact_only) {
+              t_off = t - dt + dt * (-previous_gap) / (gap - previous_gap);
               out.steps = step;
               break;
             }
+            previous_overlap = std::max(0.0, -gap);
+            previous_gap = gap;
+            out.steps = step;
           }
-          if (!touched || out.steps == 0) throw std::runtime_error("collision did not complete");
-          out.contact_duration = in_contact * dt;
+          if (s.in_contact_only) {
+            const double t = out.steps * dt;
+            out.gap_error_end = std::abs(gap_of() - contact.gap(t, s.approach_speed)) / peak;
+            const double rate = g.vx[1] - g.vx[0];
+            out.velocity_error_end = std::abs(rate - analytic_gap_rate(contact, t, s.approach_speed)) / s.approach_speed;
+          } else {
+            if (t_on < 0 || t_off < 0) throw std::runtime_error("collision did not complete");
+            out.contact_duration = t_off - t_on;
+            out.restitution = (g.vx[1] - g.vx[0]) / s.approach_speed;
+            // Vertex of the parabola through the three step ends around the deepest one.
+            const double denominator = before_best - 2.0 * best + after_best;
+            out.peak_overlap = denominator < 0 ? best - 0.125 * (after_best - before_best) * (after_best - before_best) / denominator
+                                               : best;
+          }
           return 0;
         });
       },
       integrator);
-  out.restitution = (g.vx[1] - g.vx[0]) / s.approach_speed;
   return out;
 }
 

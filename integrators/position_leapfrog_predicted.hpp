@@ -1,0 +1,49 @@
+#pragma once
+// Position leapfrog with a predicted midpoint velocity (a variant beyond the thesis):
+//   x_{n+1/2} = x_n + v_n dt/2,
+//   f = f(x_{n+1/2}, v*),  v* = v_n + a_{n-1/2} dt/2  (the previous step's acceleration),
+//   v_{n+1} = v_n + f dt,  x_{n+1} = x_{n+1/2} + v_{n+1} dt/2.
+// The thesis's position leapfrog feeds v_n, half a step behind the midpoint, which makes the
+// damped contact first order; v* is within O(dt^2) of v(t_{n+1/2}), which restores second
+// order on a smooth contact at no extra force evaluation.
+// One force evaluation per step, plus one at start (a_{-1/2} := f(x_0, v_0)).
+#include "core/grains.hpp"
+#include "integrators/predicted_velocity.hpp"
+
+namespace drumdem {
+
+struct PositionLeapfrogPredicted {
+  static constexpr const char* name = "position-leapfrog-predicted";
+  static constexpr int force_evaluations_per_step = 1;
+  static constexpr const char* velocity_feeding =
+      "force at (x_{n+1/2}, v_n + a_{n-1/2} dt/2): the midpoint velocity predicted from the previous acceleration";
+  Accelerations acc;
+  PredictedVelocity predicted;
+
+  template <class Kernel>
+  void start(Grains& g, Kernel& kernel, double t) {
+    kernel.compute(g, t, acc);
+  }
+
+  template <class Kernel>
+  void step(Grains& g, Kernel& kernel, double t, double dt) {
+    const double half = 0.5 * dt;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.x[i] += g.vx[i] * half;
+      g.y[i] += g.vy[i] * half;
+    }
+    predicted.predict(g, acc, half);
+    predicted.swap_into(g);
+    kernel.compute(g, t + half, acc);
+    predicted.swap_into(g);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.vx[i] += acc.ax[i] * dt;
+      g.vy[i] += acc.ay[i] * dt;
+      g.omega[i] += acc.alpha[i] * dt;
+      g.x[i] += g.vx[i] * half;
+      g.y[i] += g.vy[i] * half;
+    }
+  }
+};
+
+}  // namespace drumdem

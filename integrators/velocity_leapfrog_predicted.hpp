@@ -1,0 +1,49 @@
+#pragma once
+// Velocity leapfrog with a predicted end-of-step velocity (a variant beyond the thesis):
+//   v_{n+1/2} = v_n + a_n dt/2,  x_{n+1} = x_n + v_{n+1/2} dt,
+//   a_{n+1} = f(x_{n+1}, v*)/m,  v* = v_{n+1/2} + a_n dt/2,
+//   v_{n+1} = v_{n+1/2} + a_{n+1} dt/2.
+// The plain velocity leapfrog feeds v_{n+1/2}, half a step behind x_{n+1}; v* is within O(dt^2)
+// of v(t_{n+1}), which restores second order on a smooth damped contact without an extra
+// force evaluation. One force evaluation per step, plus one at start.
+#include "core/grains.hpp"
+#include "integrators/predicted_velocity.hpp"
+
+namespace drumdem {
+
+struct VelocityLeapfrogPredicted {
+  static constexpr const char* name = "velocity-leapfrog-predicted";
+  static constexpr int force_evaluations_per_step = 1;
+  static constexpr const char* velocity_feeding =
+      "force at (x_{n+1}, v_{n+1/2} + a_n dt/2): the end-of-step velocity predicted from the last acceleration";
+  Accelerations acc;
+  PredictedVelocity predicted;
+
+  template <class Kernel>
+  void start(Grains& g, Kernel& kernel, double t) {
+    kernel.compute(g, t, acc);
+  }
+
+  template <class Kernel>
+  void step(Grains& g, Kernel& kernel, double t, double dt) {
+    const double half = 0.5 * dt;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.vx[i] += acc.ax[i] * half;
+      g.vy[i] += acc.ay[i] * half;
+      g.omega[i] += acc.alpha[i] * half;
+      g.x[i] += g.vx[i] * dt;
+      g.y[i] += g.vy[i] * dt;
+    }
+    predicted.predict(g, acc, half);
+    predicted.swap_into(g);
+    kernel.compute(g, t + dt, acc);
+    predicted.swap_into(g);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.vx[i] += acc.ax[i] * half;
+      g.vy[i] += acc.ay[i] * half;
+      g.omega[i] += acc.alpha[i] * half;
+    }
+  }
+};
+
+}  // namespace drumdem
