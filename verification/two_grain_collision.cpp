@@ -11,22 +11,12 @@
 
 namespace drumdem {
 
-namespace {
-
-// Analytic gap rate for the linear contact starting at t = 0 with approach speed v.
-double analytic_gap_rate(const LinearContact& c, double t, double v) {
-  const double w = c.damped_frequency(), b = c.beta();
-  return -(v / w) * std::exp(-b * t) * (w * std::cos(w * t) - b * std::sin(w * t));
-}
-
-}  // namespace
-
 CollisionOutcome collide(const CollisionSetup& s) {
   const LinearContact contact = linear_contact(s.stiffness, s.restitution, s.mass / 2.0);
   CollisionOutcome out;
   out.dt = s.dt > 0 ? s.dt : contact.collision_time() / s.steps_per_collision;
   const double dt = out.dt;
-  out.expected_restitution = contact.restitution();
+  out.expected_restitution = s.clip_attractive ? contact.clipped_restitution() : contact.restitution();
   out.expected_duration = contact.collision_time();
   const double peak = -contact.gap(contact.time_of_peak_overlap(), s.approach_speed);
   out.expected_peak_overlap = peak;
@@ -44,6 +34,7 @@ CollisionOutcome collide(const CollisionSetup& s) {
   scene.gravity = 0.0;
   scene.contact.stiffness = s.stiffness;
   scene.contact.restitution = s.restitution;
+  scene.contact.clip_attractive = s.clip_attractive;
   scene.integrator.scheme = s.scheme;
   scene.integrator.dt = dt;
   scene.grains = {{-half, 0, s.approach_speed / 2.0, 0, 0, s.radius, s.mass, 0.5},
@@ -99,7 +90,7 @@ CollisionOutcome collide(const CollisionSetup& s) {
             const double t = out.steps * dt;
             out.gap_error_end = std::abs(gap_of() - contact.gap(t, s.approach_speed)) / peak;
             const double rate = g.vx[1] - g.vx[0];
-            out.velocity_error_end = std::abs(rate - analytic_gap_rate(contact, t, s.approach_speed)) / s.approach_speed;
+            out.velocity_error_end = std::abs(rate - contact.gap_rate(t, s.approach_speed)) / s.approach_speed;
           } else {
             if (t_on < 0 || t_off < 0) throw std::runtime_error("collision did not complete");
             out.contact_duration = t_off - t_on;

@@ -23,6 +23,7 @@ struct CollisionSetup {
   // Where contact onset falls inside a step, in [0, 1): 0 = exactly at a step boundary.
   double onset_phase = 0.0;
   bool in_contact_only = false;
+  bool clip_attractive = false;  // the expected restitution is then the clipped closed form
   bool record_trace = false;
 };
 

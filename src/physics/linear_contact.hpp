@@ -28,6 +28,19 @@ struct LinearContact {
     return -(approach_speed / w) * std::exp(-beta() * t) * std::sin(w * t);
   }
   double time_of_peak_overlap() const { return std::atan(damped_frequency() / beta()) / damped_frequency(); }
+  // Gap rate d(delta)/dt for the same contact.
+  double gap_rate(double t, double approach_speed) const {
+    const double w = damped_frequency(), b = beta();
+    return -(approach_speed / w) * std::exp(-b * t) * (w * std::cos(w * t) - b * std::sin(w * t));
+  }
+  // With the attractive force clipped (total normal force >= 0), the grains separate when
+  // k delta + eta d(delta)/dt = 0, at t* = [pi - atan2(2 beta omega, omega^2 - beta^2)] / omega
+  // (Schwager & Poeschel 2007), leaving with the speed they have then.
+  double clipped_separation_time() const {
+    const double w = damped_frequency(), b = beta();
+    return (std::numbers::pi - std::atan2(2.0 * b * w, w * w - b * b)) / w;
+  }
+  double clipped_restitution() const { return std::abs(gap_rate(clipped_separation_time(), 1.0)); }
 };
 
 inline LinearContact linear_contact(double stiffness, double restitution, double effective_mass) {

@@ -1,0 +1,524 @@
+#include "verification/catalogue.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+
+#include "physics/linear_contact.hpp"
+#include "scene/initial_state.hpp"
+#include "verification/drive.hpp"
+#include "verification/two_grain_collision.hpp"
+
+namespace drumdem {
+
+namespace {
+
+constexpr double grain_radius = 5e-4;
+constexpr double grain_mass = 4e-6;
+constexpr double stiffness = 200.0;
+
+bool is_predicted(const std::string& scheme) { return scheme.find("-predicted") != std::string::npos; }
+bool is_leapfrog(const std::string& scheme) { return scheme.find("leapfrog") != std::string::npos; }
+
+// ---------------------------------------------------------------------------------------------
+// Ladders
+
+Ladder make_ladder(const std::string& problem, const std::string& metric, const std::string& scheme, double eps,
+                   double phase) {
+  Ladder l;
+  l.problem = problem;
+  l.metric = metric;
+  l.scheme = scheme;
+  l.restitution = eps;
+  l.onset_phase = phase;
+  return l;
+}
+
+void add_ladder(Verification& v, Ladder ladder, int skip_coarse) {
+  ladder.fit = fit_order(ladder.dt, ladder.error, 1e-12, skip_coarse);
+  ladder.expected_order = expected_order(ladder.scheme, ladder.problem, ladder.metric, ladder.restitution, ladder.why);
+  // Errors already at round-off over the whole window cannot show an order: they pass.
+  ladder.pass = !ladder.fit.valid() || ladder.fit.order >= ladder.expected_order - 0.3;
+  v.ladders.push_back(std::move(ladder));
+}
+
+void collision_ladders(Verification& v, const VerificationOptions& o) {
+  const std::vector<double> restitutions = o.quick ? std::vector<double>{0.9, 0.5} : std::vector<double>{1.0, 0.9, 0.5, 0.1};
+  const std::vector<double> phases = o.quick ? std::vector<double>{1.0 / 3.0} : std::vector<double>{0.0, 1.0 / 3.0, 0.9};
+  // N = 10 .. 5120; the order is fitted over the finest 5 levels (N = 320 .. 5120):
+  // where an O(dt) onset error and an O(dt^2) error have opposite signs, the total passes
+  // through zero at some coarse N, and a window that reaches back to it reads a false order.
+  // Quick mode runs fewer restitutions and phases, not a shorter ladder: the coarse levels are
+  // pre-asymptotic for some metrics.
+  const int levels = 10;
+  const int skip = 5;
+  for (const auto& scheme : integrator_names())
+    for (double eps : restitutions) {
+      // In-contact problem.
+      Ladder gap = make_ladder("in-contact", "gap at t_c/2", scheme, eps, -1);
+      Ladder rate = make_ladder("in-contact", "velocity at t_c/2", scheme, eps, -1);
+      for (int k = 0; k < levels; ++k) {
+        CollisionSetup s;
+        s.scheme = scheme;
+        s.restitution = eps;
+        s.steps_per_collision = 10 << k;
+        s.in_contact_only = true;
+        const CollisionOutcome out = collide(s);
+        for (Ladder* l : {&gap, &rate}) {
+          l->steps_per_collision.push_back(s.steps_per_collision);
+          l->dt.push_back(out.dt);
+        }
+        gap.error.push_back(out.gap_error_end);
+        rate.error.push_back(out.velocity_error_end);
+      }
+      add_ladder(v, gap, skip);
+      add_ladder(v, rate, skip);
+      // Full collision, for each onset phase.
+      for (double phase : phases) {
+        Ladder e = make_ladder("collision", "restitution", scheme, eps, phase);
+        Ladder d = make_ladder("collision", "duration", scheme, eps, phase);
+        Ladder p = make_ladder("collision", "peak overlap", scheme, eps, phase);
+        Ladder l = make_ladder("collision", "gap Linf", scheme, eps, phase);
+        for (int k = 0; k < levels; ++k) {
+          CollisionSetup s;
+          s.scheme = scheme;
+          s.restitution = eps;
+          s.steps_per_collision = 10 << k;
+          s.onset_phase = phase;
+          const CollisionOutcome out = collide(s);
+          for (Ladder* x : {&e, &d, &p, &l}) {
+            x->steps_per_collision.push_back(s.steps_per_collision);
+            x->dt.push_back(out.dt);
+          }
+          e.error.push_back(std::abs(out.restitution - out.expected_restitution));
+          d.error.push_back(std::abs(out.contact_duration - out.expected_duration) / out.expected_duration);
+          p.error.push_back(std::abs(out.peak_overlap - out.expected_peak_overlap) / out.expected_peak_overlap);
+          l.error.push_back(out.gap_error_linf);
+        }
+        for (const Ladder& x : {e, d, p, l}) add_ladder(v, x, skip);
+      }
+    }
+}
+
+void overlay_traces(Verification& v) {
+  const double eps = 0.5, steps = 10;
+  v.trace_restitution = eps;
+  for (const auto& scheme : integrator_names()) {
+    CollisionSetup s;
+    s.scheme = scheme;
+    s.restitution = eps;
+    s.steps_per_collision = steps;
+    s.onset_phase = 1.0 / 3.0;
+    s.record_trace = true;
+    const CollisionOutcome out = collide(s);
+    v.traces.push_back({scheme, eps, steps, out.trace_time, out.trace_gap});
+  }
+  const LinearContact c = linear_contact(stiffness, eps, grain_mass / 2.0);
+  for (int k = 0; k <= 400; ++k) {
+    const double t = -0.2 * c.collision_time() + 1.4 * c.collision_time() * k / 400.0;
+    v.analytic_time.push_back(t);
+    // Approach at 0.2 m/s, the analytic contact, then separation at eps * 0.2 m/s.
+    const double gap = t < 0 ? -0.2 * t : t > c.collision_time() ? 0.2 * eps * (t - c.collision_time()) : c.gap(t, 0.2);
+    v.analytic_gap.push_back(gap);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes with one grain against the drum wall.
+
+Scene wall_scene(const std::string& scheme, double drum_radius, double gravity, double eps, double mu, double dt) {
+  Scene s;
+  s.name = "wall verification";
+  s.gravity = gravity;
+  s.drum = DrumSpec{drum_radius, 0.0};
+  s.contact.stiffness = stiffness;
+  s.contact.restitution = eps;
+  s.contact.friction = mu;
+  s.integrator.scheme = scheme;
+  s.integrator.dt = dt;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Linear stability of each scheme as implemented: the integrator's own step() is applied to the
+// damped oscillator a = -w0^2 x - 2 beta v, whose "force kernel" is this stand-in, and the
+// spectral radius of the resulting amplification matrix (x, v, and the stored acceleration)
+// decides stability.
+struct OscillatorKernel {
+  double w0, beta;
+  void compute(const Grains& g, double, Accelerations& a) const {
+    a.resize(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      a.ax[i] = -w0 * w0 * g.x[i] - 2.0 * beta * g.vx[i];
+      a.ay[i] = 0;
+      a.alpha[i] = 0;
+    }
+  }
+};
+
+double spectral_radius(const std::string& scheme, double w0_dt, double zeta) {
+  AnyIntegrator integrator = make_integrator(scheme);
+  return std::visit(
+      [&](auto& stepper) {
+        OscillatorKernel kernel{1.0, zeta};
+        Eigen::Matrix3d m;
+        for (int col = 0; col < 3; ++col) {
+          Grains g;
+          g.add(col == 0 ? 1.0 : 0.0, 0, col == 1 ? 1.0 : 0.0, 0, 0, 1, 1, 0.5);
+          stepper.acc.resize(1);
+          stepper.acc.ax[0] = col == 2 ? 1.0 : 0.0;
+          stepper.step(g, kernel, 0.0, w0_dt);
+          m(0, col) = g.x[0];
+          m(1, col) = g.vx[0];
+          m(2, col) = stepper.acc.ax[0];
+        }
+        return m.eigenvalues().cwiseAbs().maxCoeff();
+      },
+      integrator);
+}
+
+// Largest w0 dt with spectral radius <= 1, by bisection (0 if unstable at every w0 dt >= 1e-3).
+double theoretical_limit(const std::string& scheme, double zeta) {
+  double lo = 1e-3, hi = 4.0;
+  if (spectral_radius(scheme, lo, zeta) > 1.0 + 1e-12) return 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (spectral_radius(scheme, mid, zeta) <= 1.0 + 1e-12 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// A grain pressed on the drum bottom by gravity, oscillating about its equilibrium overlap
+// (0.01 R) with an amplitude of 5% of it: a persistent contact. Unstable when the excursion
+// doubles within 4000 steps. The amplitude is small on purpose: a drift-kick-drift scheme
+// evaluates the force at midpoints whose excursion is 1/sqrt(1 - (w0 dt/2)^2) times the
+// step-end one, so with a large amplitude the contact opens at the midpoints before the linear
+// limit (measured: with half the equilibrium overlap, position leapfrog fails from
+// w0 dt = sqrt(3), exactly where that ratio reaches 2).
+bool persistent_contact_stable(const std::string& scheme, double eps, double w0_dt) {
+  const double w0 = std::sqrt(stiffness / grain_mass);
+  const double equilibrium = 0.01 * grain_radius;
+  const double gravity = stiffness * equilibrium / grain_mass;
+  Scene s = wall_scene(scheme, 0.05, gravity, eps, 0.0, w0_dt / w0);
+  const double amplitude = 0.05 * equilibrium;
+  s.grains = {{0.0, -(0.05 - grain_radius + equilibrium + amplitude), 0, 0, 0, grain_radius, grain_mass, 0.5}};
+  Grains g = initial_grains(s);
+  bool stable = true;
+  drive(s, g, 4000, [&](long, const Grains& state) {
+    const double overlap = -(0.05 - std::hypot(state.x[0], state.y[0]) - grain_radius);
+    if (!(std::abs(overlap - equilibrium) < 2.0 * amplitude)) stable = false;
+    return stable;
+  });
+  return stable;
+}
+
+double measured_limit(const std::string& scheme, double eps) {
+  double lo = 0.02, hi = 4.0;
+  if (!persistent_contact_stable(scheme, eps, lo)) return 0.0;
+  for (int k = 0; k < 24; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (persistent_contact_stable(scheme, eps, mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+void stability_checks(Verification& v, const VerificationOptions& o) {
+  const std::vector<double> restitutions = o.quick ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.1, 0.01};
+  for (const auto& scheme : integrator_names())
+    for (double eps : restitutions) {
+      const LinearContact c = linear_contact(stiffness, eps, grain_mass);
+      const double zeta = c.beta() / c.natural_frequency();
+      const double theory = theoretical_limit(scheme, zeta);
+      if (theory == 0.0) continue;  // unstable at every dt: shown by the growth checks below
+      const double measured = measured_limit(scheme, eps);
+      Check k;
+      k.group = "stability";
+      k.name = "largest stable w0*dt, persistent contact, eps = " + std::to_string(eps).substr(0, 4);
+      k.scheme = scheme;
+      k.measured = measured;
+      k.reference = theory;
+      // Textbook bounds, for comparison: leapfrog undamped 2; central difference with
+      // damping ratio zeta, 2 (sqrt(1 + zeta^2) - zeta) (Belytschko).
+      const double textbook = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta);
+      k.criterion = "kernel bisection within 3% of the scheme's linear stability limit";
+      k.note = "zeta = " + std::to_string(zeta).substr(0, 6) + "; central-difference bound 2(sqrt(1+zeta^2)-zeta) = " +
+               std::to_string(textbook).substr(0, 6);
+      k.pass = std::abs(measured - theory) <= 0.03 * theory;
+      v.checks.push_back(k);
+    }
+  // Euler and the thesis's trapezoid are unstable on an undamped contact at every dt: the
+  // amplitude grows by det(M)^(1/2) per step, (1 + (w0 dt)^2) for Euler and
+  // (1 + (w0 dt)^2 / 2) for the trapezoid.
+  for (const std::string scheme : {"euler", "trapezoid"}) {
+    const double w0_dt = 0.1, w0 = std::sqrt(stiffness / grain_mass);
+    const double equilibrium = 0.01 * grain_radius;
+    Scene s = wall_scene(scheme, 0.05, stiffness * equilibrium / grain_mass, 1.0, 0.0, w0_dt / w0);
+    // Small enough that 20 periods of growth keep the grain on the wall (linear regime).
+    const double amplitude = 1e-4 * equilibrium;
+    s.grains = {{0.0, -(0.05 - grain_radius + equilibrium + amplitude), 0, 0, 0, grain_radius, grain_mass, 0.5}};
+    Grains g = initial_grains(s);
+    const long steps_per_period = std::lround(2 * std::numbers::pi / w0_dt);
+    const int periods = 20;
+    double first = 0, last = 0;
+    drive(s, g, steps_per_period * periods, [&](long step, const Grains& state) {
+      const double excursion = std::abs(-(0.05 - std::hypot(state.x[0], state.y[0]) - grain_radius) - equilibrium);
+      if (step <= steps_per_period) first = std::max(first, excursion);
+      if (step > steps_per_period * (periods - 1)) last = std::max(last, excursion);
+      return true;
+    });
+    const double measured = std::pow(last / first, 1.0 / (periods - 1));
+    const double det = scheme == "euler" ? 1 + w0_dt * w0_dt : 1 + 0.5 * w0_dt * w0_dt;
+    const double theory = std::pow(det, 0.5 * static_cast<double>(steps_per_period));
+    v.checks.push_back({"stability", "amplitude growth per period, undamped contact, w0*dt = 0.1", scheme, measured, theory,
+                        "within 1% of det(M)^(N/2), N steps per period", "unstable at every dt", std::abs(measured - theory) < 0.01 * theory});
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Long elastic run: one grain bouncing radially in a drum barely larger than itself, no
+// gravity, eps = 1: energy after ~1e5 wall collisions (fewer in quick mode).
+void energy_checks(Verification& v, const VerificationOptions& o) {
+  const long collisions = o.quick ? 10000 : 100000;
+  const double drum = 1.2 * grain_radius;
+  const LinearContact c = linear_contact(stiffness, 1.0, grain_mass);
+  for (const auto& scheme : integrator_names()) {
+    Scene s = wall_scene(scheme, drum, 0.0, 1.0, 0.0, c.collision_time() / 50.0);
+    s.grains = {{0.0, 0.0, 0.5, 0, 0, grain_radius, grain_mass, 0.5}};
+    Grains g = initial_grains(s);
+    const double e0 = 0.5 * grain_mass * 0.25;
+    long count = 0;
+    bool inside = false;
+    double early = 0, late = 0, final_ratio = 1;
+    drive(s, g, 40 * 100 * collisions, [&](long, const Grains& state) {
+      const double gap = drum - std::hypot(state.x[0], state.y[0]) - grain_radius;
+      if (gap < 0 && !inside) ++count;
+      inside = gap < 0;
+      if (!inside) {
+        const double e = 0.5 * grain_mass * (state.vx[0] * state.vx[0] + state.vy[0] * state.vy[0]);
+        const double error = std::abs(e / e0 - 1.0);
+        final_ratio = e / e0;
+        if (count <= 1000) early = std::max(early, error);
+        if (count > collisions - 1000) late = std::max(late, error);
+        if (e > 100 * e0) return false;  // diverged: stop, keep the count
+      }
+      return count < collisions;
+    });
+    Check k;
+    k.group = "energy";
+    k.scheme = scheme;
+    if (is_leapfrog(scheme)) {
+      k.name = "elastic energy error over " + std::to_string(collisions) + " collisions: last 1000 vs first 1000";
+      k.measured = late;
+      k.reference = early;
+      k.criterion = "bounded: max error in the last 1000 collisions <= 2x that of the first 1000 (no drift)";
+      k.pass = count >= collisions && late <= 2.0 * early + 1e-12;
+    } else {
+      k.name = "elastic energy after " + std::to_string(count) + " collisions / initial";
+      k.measured = final_ratio;
+      k.reference = 1.0;
+      k.criterion = "grows (the scheme gains energy at every collision)";
+      k.pass = final_ratio > 1.0;
+    }
+    k.note = std::to_string(count) + " collisions at 50 steps per collision";
+    v.checks.push_back(k);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed forms with friction and cohesion, 2D disks (I = m R^2 / 2), on a flat wall (a drum of
+// radius 1000 m: its curvature over a contact is below 1e-6).
+
+constexpr double flat = 1000.0;
+
+void friction_checks(Verification& v, const VerificationOptions&) {
+  const LinearContact wall = linear_contact(stiffness, 0.5, grain_mass);
+  const double dt = wall.collision_time() / 200.0;
+  for (const auto& scheme : integrator_names()) {
+    // Oblique impact in gross sliding, with the attraction clipped so that |F_n| = F_n: the
+    // tangential impulse is then exactly mu times the normal one at every evaluation, so
+    // v_t' = v_t - mu (1 + e) v_n and omega' = -2 mu (1 + e) v_n / R hold to round-off with the
+    // measured e, which is compared with the clipped closed form.
+    {
+      const double mu = 0.1, vn = 0.1, vt = 1.0;
+      Scene s = wall_scene(scheme, flat, 0.0, 0.5, mu, dt);
+      s.contact.clip_attractive = true;
+      s.grains = {{0.0, -(flat - grain_radius - 1e-6), vt, -vn, 0, grain_radius, grain_mass, 0.5}};
+      Grains g = initial_grains(s);
+      bool touched = false;
+      drive(s, g, 100000, [&](long, const Grains& state) {
+        const double gap = flat - std::hypot(state.x[0], state.y[0]) - grain_radius;
+        if (gap < 0) touched = true;
+        return !(touched && gap > 0);
+      });
+      // Outgoing normal and tangential velocity in the wall's frame at the grain's position.
+      const double nx = -g.x[0] / std::hypot(g.x[0], g.y[0]), ny = -g.y[0] / std::hypot(g.x[0], g.y[0]);
+      const double out_n = g.vx[0] * nx + g.vy[0] * ny;
+      const double out_t = g.vx[0] * ny - g.vy[0] * nx;  // along (ny, -nx) = +x at the bottom
+      const double e = out_n / vn;
+      const double expected_vt = vt - mu * (1 + e) * vn;
+      // The tangential impulse gives the spin exactly: delta omega = R F_t dt / I = 2 delta v_t / R.
+      const double expected_spin = -2 * (vt - out_t) / grain_radius;
+      v.checks.push_back({"friction", "oblique sliding impact: v_t' vs v_t - mu(1+e)v_n", scheme, out_t, expected_vt,
+                          "relative difference < 1e-5 (the 1000 m wall turns the normal by ~5e-7 rad)",
+                          "clipped dashpot, eps 0.5, mu 0.1, v_t 1, v_n 0.1 m/s, 200 steps per collision",
+                          std::abs(out_t - expected_vt) < 1e-5 * std::abs(expected_vt)});
+      v.checks.push_back({"friction", "oblique sliding impact: omega' vs -2 (v_t - v_t') / R (= -2 mu (1+e) v_n / R)", scheme,
+                          g.omega[0], expected_spin, "relative difference < 1e-5", "",
+                          std::abs(g.omega[0] - expected_spin) < 1e-5 * std::abs(expected_spin)});
+      if (is_leapfrog(scheme)) {
+        const double clipped = wall.clipped_restitution();
+        v.checks.push_back({"clipping", "normal restitution with the attraction clipped vs closed form e*", scheme, e, clipped,
+                            "within 0.5% at 200 steps per collision",
+                            "unclipped eps = 0.5; e* = |d delta/dt (t*)| / v, t* = [pi - atan2(2 beta w, w^2 - beta^2)]/w",
+                            std::abs(e - clipped) < 0.005 * clipped});
+      }
+    }
+    // A disk launched sliding on the wall: sliding stops at u0 / (3 mu g), then it rolls at 2 u0 / 3.
+    {
+      const double mu = 0.3, u0 = 0.5, gravity = 9.81;
+      Scene s = wall_scene(scheme, flat, gravity, 0.5, mu, 5e-6);
+      const double rest = grain_mass * gravity / stiffness;
+      s.grains = {{0.0, -(flat - grain_radius + rest), u0, 0, 0, grain_radius, grain_mass, 0.5}};
+      Grains g = initial_grains(s);
+      const double stop_time = u0 / (3 * mu * gravity);
+      double measured_stop = -1;
+      drive(s, g, std::lround(1.5 * stop_time / 5e-6), [&](long step, const Grains& state) {
+        const double slip = state.vx[0] + grain_radius * state.omega[0];
+        if (measured_stop < 0 && slip < 3 * mu * gravity * 5e-6) measured_stop = step * 5e-6;
+        return true;
+      });
+      v.checks.push_back({"friction", "sliding disk: time when sliding stops vs u0/(3 mu g)", scheme, measured_stop, stop_time,
+                          "within 1%", "u0 = 0.5 m/s, mu = 0.3", std::abs(measured_stop - stop_time) < 0.01 * stop_time});
+      v.checks.push_back({"friction", "sliding disk: rolling speed vs 2 u0 / 3", scheme, g.vx[0], 2 * u0 / 3, "within 0.1%",
+                          "slip-only Coulomb chatters around zero slip by ~mu g dt", std::abs(g.vx[0] - 2 * u0 / 3) < 1e-3 * 2 * u0 / 3});
+    }
+    // Energy never increases in an oblique impact, over a sweep of impact angles.
+    {
+      double worst = -1e300;
+      for (int angle = 0; angle <= 85; angle += 5) {
+        const double a = angle * std::numbers::pi / 180.0, speed = 0.2;
+        Scene s = wall_scene(scheme, flat, 0.0, 0.9, 0.3, linear_contact(stiffness, 0.9, grain_mass).collision_time() / 100.0);
+        s.grains = {{0.0, -(flat - grain_radius - 1e-6), speed * std::sin(a), -speed * std::cos(a), 0, grain_radius, grain_mass, 0.5}};
+        Grains g = initial_grains(s);
+        bool touched = false;
+        drive(s, g, 100000, [&](long, const Grains& state) {
+          const double gap = flat - std::hypot(state.x[0], state.y[0]) - grain_radius;
+          if (gap < 0) touched = true;
+          return !(touched && gap > 0);
+        });
+        const double before = 0.5 * grain_mass * speed * speed;
+        const double after = 0.5 * grain_mass * (g.vx[0] * g.vx[0] + g.vy[0] * g.vy[0]) + 0.5 * g.inertia[0] * g.omega[0] * g.omega[0];
+        worst = std::max(worst, after / before - 1.0);
+      }
+      v.checks.push_back({"energy", "oblique impacts 0..85 deg: largest relative energy change", scheme, worst, 0.0,
+                          "never increases (<= 1e-12)", "eps 0.9, mu 0.3, 100 steps per collision", worst <= 1e-12});
+    }
+    // Where static friction would hold: a disk on the wall at 15 degrees (tan 15 = 0.27 < mu = 0.6).
+    // A disk rolls down any slope (rolling needs friction (1/3) m g sin(theta) < mu N); the
+    // slip-only model has no force at zero slip, so it can only keep slip near zero by
+    // chattering: the creep is the mean slip speed, and the acceleration should be rolling's
+    // (2/3) g sin(theta).
+    {
+      const double mu = 0.6, gravity = 9.81, theta = 15 * std::numbers::pi / 180.0, step_dt = 5e-6;
+      Scene s = wall_scene(scheme, flat, gravity, 0.5, mu, step_dt);
+      const double rest = grain_mass * gravity * std::cos(theta) / stiffness;
+      const double d = flat - grain_radius + rest;
+      s.grains = {{d * std::sin(theta), -d * std::cos(theta), 0, 0, 0, grain_radius, grain_mass, 0.5}};
+      Grains g = initial_grains(s);
+      const long steps = 20000;
+      double slip_sum = 0;
+      drive(s, g, steps, [&](long, const Grains& state) {
+        const double r = std::hypot(state.x[0], state.y[0]);
+        const double nx = -state.x[0] / r, ny = -state.y[0] / r;
+        const double vt = state.vx[0] * ny - state.vy[0] * nx;
+        slip_sum += std::abs(vt + grain_radius * state.omega[0]);
+        return true;
+      });
+      const double speed = std::hypot(g.vx[0], g.vy[0]);
+      const double acceleration = speed / (steps * step_dt);
+      const double rolling = 2.0 / 3.0 * gravity * std::sin(theta);
+      v.checks.push_back({"friction", "disk on a 15 deg slope (static friction would hold sliding): acceleration vs rolling (2/3) g sin", scheme,
+                          acceleration, rolling, "within 1%",
+                          "mean |slip| (the creep) = " + std::to_string(slip_sum / steps) + " m/s; mu g dt = " + std::to_string(mu * gravity * step_dt),
+                          std::abs(acceleration - rolling) < 0.01 * rolling});
+    }
+  }
+}
+
+void cohesion_checks(Verification& v) {
+  // Pull-off force: the kernel's force between two grains at gap p/2 is -F_c = -Bo m g.
+  for (double bond : {1.0, 10.0, 100.0}) {
+    Scene s;
+    s.gravity = 9.81;
+    s.contact.stiffness = stiffness;
+    s.contact.restitution = 0.9;
+    s.cohesion = {bond, 5e-4};
+    s.integrator.dt = 5e-6;
+    s.grains = {{-(grain_radius + 1.25e-4), 0, 0, 0, 0, grain_radius, grain_mass, 0.5},
+                {grain_radius + 1.25e-4, 0, 0, 0, 0, grain_radius, grain_mass, 0.5}};
+    Grains g = initial_grains(s);
+    double force = 0;
+    with_force_kernel(s, [&](auto& kernel) {
+      Accelerations a;
+      kernel.compute(g, 0.0, a);
+      force = grain_mass * a.ax[0];  // gravity acts along y only
+      return 0;
+    });
+    const double fc = bond * grain_mass * 9.81;
+    v.checks.push_back({"cohesion", "pull-off force at gap p/2, Bo = " + std::to_string(static_cast<int>(bond)), "kernel", force, fc,
+                        "equals F_c = Bo m g to 1e-12", "pulls grain 0 towards +x", std::abs(force - fc) < 1e-12 * fc});
+  }
+}
+
+}  // namespace
+
+double expected_order(const std::string& scheme, const std::string& problem, const std::string& metric, double eps,
+                      std::string& why) {
+  if (scheme == "euler") {
+    why = "forward Euler: first order";
+    return 1.0;
+  }
+  if (scheme == "trapezoid") {
+    why = "the thesis's trapezoid evaluates the force at x_n only: v advances by Euler, first order";
+    return 1.0;
+  }
+  const bool damped = eps < 1.0;
+  if (!damped) {
+    why = "leapfrog, no velocity-dependent force: second order; the elastic force is continuous at onset and end";
+    return 2.0;
+  }
+  if (problem == "in-contact") {
+    if (is_predicted(scheme)) {
+      why = "the dashpot sees a velocity predicted to O(dt^2): second order on the smooth contact";
+      return 2.0;
+    }
+    why = "the dashpot sees a velocity half a step old: first order";
+    return 1.0;
+  }
+  why = "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the scheme";
+  (void)metric;
+  return 1.0;
+}
+
+bool Verification::passed() const {
+  for (const auto& l : ladders)
+    if (!l.pass) return false;
+  for (const auto& c : checks)
+    if (!c.pass) return false;
+  return true;
+}
+
+Verification run_verification(const VerificationOptions& options) {
+  Verification v;
+  collision_ladders(v, options);
+  overlay_traces(v);
+  stability_checks(v, options);
+  energy_checks(v, options);
+  friction_checks(v, options);
+  cohesion_checks(v);
+  return v;
+}
+
+}  // namespace drumdem
