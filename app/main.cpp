@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "app/run_command.hpp"
+#include "app/verify_command.hpp"
 #include "drumdem/version.hpp"
 #include "scene/scene.hpp"
 
@@ -21,9 +22,18 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-snapshot", [&](std::int64_t) { run.snapshot = false; }, "Do not draw snapshot.png");
   run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
 
+  drumdem::VerifyOptions verify;
+  auto* verify_cmd = app.add_subcommand(
+      "verify", "Run the verification catalogue; writes verify.json and report.md with figures; exits 1 on any failure");
+  verify_cmd->add_option("--out", verify.out, "Report directory (default: verification)");
+  verify_cmd->add_flag("--quick", verify.quick, "Fewer restitutions, phases and collisions (a few seconds)");
+  verify_cmd->add_option("--write-golden", verify.write_golden,
+                         "Also write the accuracy regression golden file (tests/golden/verification.json)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return drumdem::run_command(run);
+    if (*verify_cmd) return drumdem::verify_command(verify);
   } catch (const drumdem::SceneError& e) {
     std::fprintf(stderr, "drumdem: error: %s\n", e.what());
     return 2;

@@ -17,6 +17,7 @@
 #include "scene/initial_state.hpp"
 #include "scene/scene_json.hpp"
 #include "studies/gnuplot.hpp"
+#include "verification/two_grain_collision.hpp"
 
 namespace drumdem {
 
@@ -75,6 +76,40 @@ nlohmann::ordered_json contact_json(const LinearContact& c) {
           {"restitution_closed_form", c.restitution()}};
 }
 
+// The restitution the scene's integrator and dt actually give on an isolated head-on
+// collision of two grains of the scene's reference mass and radius with the scene's contact
+// parameters (no friction, no cohesion), over four contact-onset phases within a step.
+nlohmann::ordered_json achieved_restitution(const Scene& scene) {
+  CollisionSetup setup;
+  setup.scheme = scene.integrator.scheme;
+  setup.restitution = scene.contact.restitution;
+  setup.stiffness = scene.contact.stiffness;
+  setup.mass = scene.reference_mass();
+  setup.radius = scene.fill ? scene.fill->radius : scene.max_radius();
+  setup.dt = scene.integrator.dt;
+  setup.clip_attractive = scene.contact.clip_attractive;
+  double low = 1e300, high = -1e300, sum = 0, expected = 0;
+  try {
+    for (double phase : {0.0, 0.25, 0.5, 0.75}) {
+      setup.onset_phase = phase;
+      const CollisionOutcome out = collide(setup);
+      low = std::min(low, out.restitution);
+      high = std::max(high, out.restitution);
+      sum += out.restitution;
+      expected = out.expected_restitution;
+    }
+  } catch (const std::exception& e) {
+    return {{"requested", scene.contact.restitution}, {"error", e.what()}};
+  }
+  return {{"requested", scene.contact.restitution},
+          {"closed_form", expected},
+          {"achieved_mean", sum / 4.0},
+          {"achieved_min", low},
+          {"achieved_max", high},
+          {"relative_error_of_mean", (sum / 4.0 - expected) / expected},
+          {"how", "isolated head-on pair of reference-mass grains, this scheme and dt, onset phases 0, 1/4, 1/2, 3/4"}};
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -122,6 +157,7 @@ int run_command(const RunOptions& options) {
                          {"bond", derived.bond},
                          {"cohesion_force", derived.cohesion_force}};
   manifest["active_effects"] = active_effects(scene);
+  manifest["achieved_restitution"] = achieved_restitution(scene);
   std::visit(
       [&](const auto& scheme) {
         using S = std::decay_t<decltype(scheme)>;

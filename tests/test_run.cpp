@@ -107,6 +107,13 @@ BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot) {
   BOOST_TEST(manifest["derived"]["froude"].get<double>() > 0.0);
   BOOST_TEST(manifest["grain_steps_per_second"].get<double>() > 0.0);
   BOOST_TEST(manifest["active_effects"].size() == 5u);  // spring, dashpot, friction, gravity, wall
+  // The restitution achieved on an isolated collision at this dt, next to the requested one.
+  const auto& achieved = manifest["achieved_restitution"];
+  BOOST_TEST(achieved["requested"].get<double>() == 0.9);
+  BOOST_TEST(achieved["closed_form"].get<double>() == 0.9, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(std::abs(achieved["achieved_mean"].get<double>() - 0.9) < 0.005);
+  BOOST_TEST(achieved["achieved_mean"].get<double>() != 0.9);  // measured, not copied
+  BOOST_TEST(achieved["achieved_min"].get<double>() <= achieved["achieved_max"].get<double>());
   BOOST_TEST(fs::file_size(out / "frames/index.csv") > 0u);
   // 6 frames listed, times 0 .. 0.05 s
   std::ifstream index(out / "frames/index.csv");

@@ -386,7 +386,7 @@ void friction_checks(Verification& v, const VerificationOptions&) {
       double measured_stop = -1;
       drive(s, g, std::lround(1.5 * stop_time / 5e-6), [&](long step, const Grains& state) {
         const double slip = state.vx[0] + grain_radius * state.omega[0];
-        if (measured_stop < 0 && slip < 3 * mu * gravity * 5e-6) measured_stop = step * 5e-6;
+        if (measured_stop < 0 && slip < 3 * mu * gravity * 5e-6) measured_stop = static_cast<double>(step) * 5e-6;
         return true;
       });
       v.checks.push_back({"friction", "sliding disk: time when sliding stops vs u0/(3 mu g)", scheme, measured_stop, stop_time,
