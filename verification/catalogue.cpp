@@ -8,6 +8,8 @@
 
 #include "physics/linear_contact.hpp"
 #include "scene/initial_state.hpp"
+#include "verification/arkode_comparison.hpp"
+#include "verification/cvode_reference.hpp"
 #include "verification/drive.hpp"
 #include "verification/two_grain_collision.hpp"
 
@@ -472,6 +474,143 @@ void cohesion_checks(Verification& v) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// SUNDIALS references.
+
+Scene pair_scene(double eps) {
+  Scene s;
+  s.name = "pair";
+  s.gravity = 0.0;
+  s.contact.stiffness = stiffness;
+  s.contact.restitution = eps;
+  s.integrator.dt = 1e-6;
+  return s;
+}
+
+void reference_checks(Verification& v) {
+  // First prove the reference on the analytic collision.
+  for (double eps : {0.9, 0.5, 0.1}) {
+    Scene s = pair_scene(eps);
+    s.grains = {{-(grain_radius + 1e-6), 0, 0.1, 0, 0, grain_radius, grain_mass, 0.5},
+                {grain_radius + 1e-6, 0, -0.1, 0, 0, grain_radius, grain_mass, 0.5}};
+    const Grains g = initial_grains(s);
+    const LinearContact c = linear_contact(stiffness, eps, grain_mass / 2);
+    std::string sweep;
+    double loose = 0, tight = 0;
+    for (double tol : {1e-6, 1e-8, 1e-10, 1e-12}) {
+      const ReferenceResult r = cvode_reference(s, g, 2 * c.collision_time(), tol);
+      const double error = std::abs((r.grains.vx[1] - r.grains.vx[0]) / 0.2 - c.restitution());
+      char line[96];
+      std::snprintf(line, sizeof line, "tol %.0e: %.2e (%ld steps); ", tol, error, r.steps);
+      sweep += line;
+      if (tol == 1e-8) loose = error;
+      if (tol == 1e-12) tight = error;
+    }
+    v.checks.push_back({"reference", "CVODE two-grain restitution error at rtol 1e-12, eps = " + std::to_string(eps).substr(0, 3), "cvode-adams",
+                        tight, 1e-8, "below 1e-8, and 100x below its error at rtol 1e-8", sweep, tight < 1e-8 && tight < loose / 100});
+  }
+
+  const std::vector<std::string> names = integrator_names();
+  // (a) Oblique grain-wall impact with Coulomb friction and spin (eps 0.9, mu 0.3, dashpot not
+  // clipped, so |F_n| has a kink where the force turns attractive: no closed form).
+  {
+    const LinearContact c = linear_contact(stiffness, 0.9, grain_mass);
+    const double t_end = 2 * c.collision_time();
+    Scene s = wall_scene("euler", flat, 0.0, 0.9, 0.3, 1e-6);
+    s.grains = {{0.0, -(flat - grain_radius - 1e-6), 0.3, -0.1, 100.0, grain_radius, grain_mass, 0.5}};
+    const Grains start = initial_grains(s);
+    const ReferenceResult ref = cvode_reference(s, start, t_end, 1e-12);
+    const ReferenceResult looser = cvode_reference(s, start, t_end, 1e-10);
+    const double reference_spread = std::max({std::abs(looser.grains.vx[0] - ref.grains.vx[0]), std::abs(looser.grains.vy[0] - ref.grains.vy[0]),
+                                              grain_radius * std::abs(looser.grains.omega[0] - ref.grains.omega[0])}) / 0.1;
+    double finest = 1e300;
+    for (const auto& scheme : names) {
+      Ladder l = make_ladder("wall impact vs CVODE", "velocity and spin", scheme, 0.9, -1);
+      for (int k = 0; k < 10; ++k) {
+        const double steps = 10 << k;
+        s.integrator.scheme = scheme;
+        s.integrator.dt = c.collision_time() / steps;
+        Grains g = start;
+        drive(s, g, std::lround(2 * steps), [](long, const Grains&) { return true; });
+        const double error = std::max({std::abs(g.vx[0] - ref.grains.vx[0]), std::abs(g.vy[0] - ref.grains.vy[0]),
+                                       grain_radius * std::abs(g.omega[0] - ref.grains.omega[0])}) / 0.1;
+        l.steps_per_collision.push_back(steps);
+        l.dt.push_back(s.integrator.dt);
+        l.error.push_back(error);
+      }
+      finest = std::min(finest, l.error.back());
+      add_ladder(v, l, 5);
+    }
+    v.checks.push_back({"reference", "oblique wall impact: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)", "cvode-adams",
+                        reference_spread, finest, "below 1/10 of the smallest integrator error it judges (the reference column)",
+                        std::to_string(ref.steps) + " CVODE steps, " + std::to_string(ref.events) + " events",
+                        reference_spread < 0.1 * finest});
+  }
+  // (d) A cohesive pair (Bo = 10) released at rest in the middle of the well: it falls in,
+  // bounces, and stays captured, crossing gap = 0 at every bounce; state after 32 t_c.
+  {
+    const double eps = 0.5, bond = 10.0, range = 5e-4;
+    const LinearContact c = linear_contact(stiffness, eps, grain_mass / 2);
+    Scene s = pair_scene(eps);
+    s.cohesion = {bond, range};
+    const double half = grain_radius + range / 4;
+    s.grains = {{-half, 0, 0, 0, 0, grain_radius, grain_mass, 0.5}, {half, 0, 0, 0, 0, grain_radius, grain_mass, 0.5}};
+    const Grains start = initial_grains(s);
+    const double t_end = 32 * c.collision_time();
+    const ReferenceResult ref = cvode_reference(s, start, t_end, 1e-12);
+    const ReferenceResult looser = cvode_reference(s, start, t_end, 1e-10);
+    const double ref_gap = ref.grains.x[1] - ref.grains.x[0] - 2 * grain_radius;
+    const double ref_rate = ref.grains.vx[1] - ref.grains.vx[0];
+    const double speed_scale = std::sqrt(bond * grain_mass * 9.81 * range / (grain_mass / 2));
+    const double reference_spread =
+        std::max(std::abs(looser.grains.x[1] - looser.grains.x[0] - 2 * grain_radius - ref_gap) / range,
+                 std::abs(looser.grains.vx[1] - looser.grains.vx[0] - ref_rate) / speed_scale);
+    double finest = 1e300;
+    for (const auto& scheme : names) {
+      Ladder l = make_ladder("cohesive well vs CVODE", "gap and rate", scheme, eps, -1);
+      for (int k = 0; k < 10; ++k) {
+        const double steps = 10 << k;
+        s.integrator.scheme = scheme;
+        s.integrator.dt = c.collision_time() / steps;
+        Grains g = start;
+        drive(s, g, std::lround(32 * steps), [](long, const Grains&) { return true; });
+        const double gap = g.x[1] - g.x[0] - 2 * grain_radius, rate = g.vx[1] - g.vx[0];
+        l.steps_per_collision.push_back(steps);
+        l.dt.push_back(s.integrator.dt);
+        l.error.push_back(std::max(std::abs(gap - ref_gap) / range, std::abs(rate - ref_rate) / speed_scale));
+      }
+      finest = std::min(finest, l.error.back());
+      add_ladder(v, l, 5);
+    }
+    v.checks.push_back({"reference", "cohesive pair: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)", "cvode-adams",
+                        reference_spread, finest, "below 1/10 of the smallest integrator error it judges (the reference column)",
+                        std::to_string(ref.steps) + " CVODE steps", reference_spread < 0.1 * finest});
+    v.checks.push_back({"reference", "cohesive pair: contact-state changes located by CVODE over 32 t_c", "cvode-adams",
+                        static_cast<double>(ref.events), 2.0, "at least 2 (captured: it bounces and stays in the well)",
+                        "final gap " + std::to_string(ref_gap) + " m", ref.events >= 2 && ref_gap < range});
+  }
+  // ARKODE ERKStep, fixed step, one-stage table: the same forward Euler as drumdem's.
+  {
+    Scene s = pair_scene(0.9);
+    const LinearContact c = linear_contact(stiffness, 0.9, grain_mass / 2);
+    s.integrator.scheme = "euler";
+    s.integrator.dt = c.collision_time() / 50;
+    s.grains = {{-(grain_radius + 1e-6), 1e-5, 0.1, 0.01, 0, grain_radius, grain_mass, 0.5},
+                {grain_radius + 1e-6, 0, -0.1, 0, 0, grain_radius, grain_mass, 0.5}};
+    const Grains start = initial_grains(s);
+    const long steps = 100;
+    const Grains reference = arkode_forward_euler(s, start, steps);
+    Grains g = start;
+    drive(s, g, steps, [](long, const Grains&) { return true; });
+    double worst = 0;
+    for (std::size_t i = 0; i < 2; ++i)
+      worst = std::max({worst, std::abs(g.x[i] - reference.x[i]) / grain_radius, std::abs(g.vx[i] - reference.vx[i]) / 0.1,
+                        std::abs(g.vy[i] - reference.vy[i]) / 0.1});
+    v.checks.push_back({"reference", "drumdem euler vs ARKODE ERKStep forward Euler (fixed step), oblique collision", "euler", worst,
+                        0.0, "identical to round-off (<= 1e-13 of the scale)", "100 steps, 50 per collision", worst <= 1e-13});
+  }
+}
+
 }  // namespace
 
 double expected_order(const std::string& scheme, const std::string& problem, const std::string& metric, double eps,
@@ -518,6 +657,7 @@ Verification run_verification(const VerificationOptions& options) {
   energy_checks(v, options);
   friction_checks(v, options);
   cohesion_checks(v);
+  reference_checks(v);
   return v;
 }
 

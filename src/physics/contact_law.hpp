@@ -22,15 +22,20 @@ struct ContactLaw {
   // Largest gap (m) at which the law still exerts a force.
   double reach() const { return cohesion.reach(); }
 
-  ContactForce evaluate(const ContactGeometry& c) const {
+  ContactForce evaluate(const ContactGeometry& c) const { return c.gap < 0.0 ? touching(c) : apart(c); }
+
+  // The two branches, also usable on their own (a reference solver extends each smoothly
+  // across gap = 0 and switches between them at located events).
+  ContactForce touching(const ContactGeometry& c) const {
     ContactForce f;
-    if (c.gap < 0.0) {
-      const double spring_force = spring.normal_force(c);
-      f.normal = spring_force + damping.normal_force(c, spring_force);
-      friction.add_tangential(c, f);
-    } else {
-      f.normal = cohesion.normal_force(c);
-    }
+    const double spring_force = spring.normal_force(c);
+    f.normal = spring_force + damping.normal_force(c, spring_force);
+    friction.add_tangential(c, f);
+    return f;
+  }
+  ContactForce apart(const ContactGeometry& c) const {
+    ContactForce f;
+    f.normal = cohesion.normal_force(c);
     return f;
   }
 };

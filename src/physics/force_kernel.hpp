@@ -106,8 +106,9 @@ class ForceKernel {
 
     if (settings_.wall) {
       const DrumWall& wall = *settings_.wall;
+      const double wall_reach = wall_law_.reach();  // 0 for every production wall law
       for (std::size_t i = 0; i < n; ++i) {
-        if (!wall.touches(x[i] * x[i] + y[i] * y[i], radius[i])) continue;
+        if (!wall.touches(x[i] * x[i] + y[i] * y[i], radius[i] + wall_reach)) continue;
         const ContactGeometry c = wall.geometry(x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i]);
         if (c.gap < -fault_fraction * radius[i]) [[unlikely]]
           record_fault(static_cast<int>(i), -1, c.gap, radius[i]);

@@ -29,8 +29,15 @@ KernelSettings kernel_settings(const Scene& scene);
 // Human-readable list of the effects a scene simulates, for the run manifest.
 std::vector<std::string> active_effects(const Scene& scene);
 
-template <class Visitor>
-decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit) {
+// The production kernel uses the laws as composed. A reference solver may wrap each law (for
+// example to switch its branches at located events); the kernel is the same.
+struct UnwrappedLaw {
+  template <class Law>
+  Law operator()(const Law& law) const { return law; }
+};
+
+template <class Visitor, class Wrap = UnwrappedLaw>
+decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit, Wrap wrap = {}) {
   const EffectChoice choice = choose_effects(scene);
   const KernelSettings settings = kernel_settings(scene);
   const NormalSpring spring{scene.contact.stiffness};
@@ -38,8 +45,9 @@ decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit) {
       [&](auto damping, auto friction, auto cohesion) -> decltype(auto) {
         using Grain = ContactLaw<decltype(damping), decltype(friction), decltype(cohesion)>;
         using Wall = ContactLaw<decltype(damping), decltype(friction), NoCohesion>;
-        ForceKernel<Grain, Wall> kernel(Grain{spring, damping, friction, cohesion},
-                                        Wall{spring, damping, friction, NoCohesion{}}, settings);
+        auto grain_law = wrap(Grain{spring, damping, friction, cohesion});
+        auto wall_law = wrap(Wall{spring, damping, friction, NoCohesion{}});
+        ForceKernel<decltype(grain_law), decltype(wall_law)> kernel(grain_law, wall_law, settings);
         return visit(kernel);
       },
       choice.damping, choice.friction, choice.cohesion);

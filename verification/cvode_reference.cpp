@@ -1,0 +1,178 @@
+#include "verification/cvode_reference.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "physics/kernel_factory.hpp"
+
+namespace drumdem {
+
+namespace {
+
+enum class Branch { touching, well, beyond };
+
+// A contact law whose branch is chosen by the driver, not by the sign of the gap.
+template <class Law>
+struct SwitchedLaw {
+  static constexpr bool has_torque = Law::has_torque;
+  Law law;
+  const Branch* branch;
+  // Every pair is evaluated, so the kernel never drops one near a boundary.
+  double reach() const { return 1e3; }
+  ContactForce evaluate(const ContactGeometry& c) const {
+    switch (*branch) {
+      case Branch::touching: return law.touching(c);
+      case Branch::well: return law.apart(c);
+      default: return {};
+    }
+  }
+};
+
+struct Wrap {
+  const Branch* branch;
+  template <class Law>
+  SwitchedLaw<Law> operator()(const Law& law) const { return {law, branch}; }
+};
+
+constexpr int per_grain = 5;  // x, y, vx, vy, omega
+
+template <class Kernel>
+struct Problem {
+  Kernel* kernel;
+  Grains grains;
+  Accelerations acc;
+  const Scene* scene;
+  long rhs = 0;
+
+  void load(N_Vector y) {
+    const double* v = N_VGetArrayPointer(y);
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      grains.x[i] = v[per_grain * i];
+      grains.y[i] = v[per_grain * i + 1];
+      grains.vx[i] = v[per_grain * i + 2];
+      grains.vy[i] = v[per_grain * i + 3];
+      grains.omega[i] = v[per_grain * i + 4];
+    }
+  }
+  void store(N_Vector y) const {
+    double* v = N_VGetArrayPointer(y);
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      v[per_grain * i] = grains.x[i];
+      v[per_grain * i + 1] = grains.y[i];
+      v[per_grain * i + 2] = grains.vx[i];
+      v[per_grain * i + 3] = grains.vy[i];
+      v[per_grain * i + 4] = grains.omega[i];
+    }
+  }
+  double gap() const {
+    if (scene->drum) return scene->drum->radius - std::hypot(grains.x[0], grains.y[0]) - grains.radius[0];
+    return std::hypot(grains.x[0] - grains.x[1], grains.y[0] - grains.y[1]) - grains.radius[0] - grains.radius[1];
+  }
+
+  static int right_hand_side(realtype t, N_Vector y, N_Vector ydot, void* data) {
+    auto* p = static_cast<Problem*>(data);
+    p->load(y);
+    p->kernel->compute(p->grains, t, p->acc);
+    ++p->rhs;
+    double* d = N_VGetArrayPointer(ydot);
+    for (std::size_t i = 0; i < p->grains.size(); ++i) {
+      d[per_grain * i] = p->grains.vx[i];
+      d[per_grain * i + 1] = p->grains.vy[i];
+      d[per_grain * i + 2] = p->acc.ax[i];
+      d[per_grain * i + 3] = p->acc.ay[i];
+      d[per_grain * i + 4] = p->acc.alpha[i];
+    }
+    return 0;
+  }
+
+  static int boundaries(realtype, N_Vector y, realtype* out, void* data) {
+    auto* p = static_cast<Problem*>(data);
+    p->load(y);
+    const double gap = p->gap();
+    out[0] = gap;
+    out[1] = gap - (p->scene->cohesion.enabled() ? p->scene->cohesion.range : 1e300);
+    return 0;
+  }
+};
+
+void check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed with flag " + std::to_string(flag));
+}
+
+}  // namespace
+
+ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double t_end, double tolerance) {
+  const bool pair = !scene.drum && start.size() == 2;
+  const bool wall = scene.drum && start.size() == 1;
+  if (!pair && !wall) throw std::runtime_error("cvode_reference: needs two grains without a drum, or one grain in a drum");
+  Branch branch = Branch::beyond;
+  ReferenceResult result;
+  with_force_kernel(
+      scene,
+      [&](auto& kernel) {
+        using P = Problem<std::decay_t<decltype(kernel)>>;
+        P problem{&kernel, start, {}, &scene};
+        const double gap = problem.gap();
+        const bool cohesive = scene.cohesion.enabled() && pair;
+        branch = gap < 0 ? Branch::touching : (cohesive && gap < scene.cohesion.range) ? Branch::well : Branch::beyond;
+
+        SUNContext context;
+        check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+        const sunindextype size = static_cast<sunindextype>(per_grain * start.size());
+        N_Vector y = N_VNew_Serial(size, context);
+        N_Vector absolute = N_VNew_Serial(size, context);
+        problem.store(y);
+        double* a = N_VGetArrayPointer(absolute);
+        for (sunindextype k = 0; k < size; ++k) {
+          const int c = static_cast<int>(k % per_grain);
+          a[k] = tolerance * (c < 2 ? 1e-6 : c < 4 ? 1e-3 : 1.0);  // m, m/s, rad/s
+        }
+        void* cvode = CVodeCreate(CV_ADAMS, context);
+        check(CVodeInit(cvode, P::right_hand_side, 0.0, y), "CVodeInit");
+        check(CVodeSVtolerances(cvode, tolerance, absolute), "CVodeSVtolerances");
+        check(CVodeSetUserData(cvode, &problem), "CVodeSetUserData");
+        SUNNonlinearSolver solver = SUNNonlinSol_FixedPoint(y, 0, context);
+        check(CVodeSetNonlinearSolver(cvode, solver), "CVodeSetNonlinearSolver");
+        check(CVodeSetMaxNumSteps(cvode, 10'000'000), "CVodeSetMaxNumSteps");
+        check(CVodeRootInit(cvode, 2, P::boundaries), "CVodeRootInit");
+
+        double t = 0;
+        while (t < t_end) {
+          const int flag = CVode(cvode, t_end, y, &t, CV_NORMAL);
+          check(flag, "CVode");
+          if (flag != CV_ROOT_RETURN) break;
+          int found[2] = {0, 0};
+          check(CVodeGetRootInfo(cvode, found), "CVodeGetRootInfo");
+          if (found[0] < 0) branch = Branch::touching;
+          if (found[0] > 0) branch = cohesive ? Branch::well : Branch::beyond;
+          if (found[1] > 0) branch = Branch::beyond;
+          if (found[1] < 0) branch = Branch::well;
+          ++result.events;
+          long steps = 0;
+          CVodeGetNumSteps(cvode, &steps);  // ReInit resets the counter
+          result.steps += steps;
+          check(CVodeReInit(cvode, t, y), "CVodeReInit");
+        }
+        long steps = 0;
+        CVodeGetNumSteps(cvode, &steps);
+        result.steps += steps;
+        problem.load(y);
+        result.grains = problem.grains;
+        result.rhs_evaluations = problem.rhs;
+        N_VDestroy(y);
+        N_VDestroy(absolute);
+        SUNNonlinSolFree(solver);
+        CVodeFree(&cvode);
+        SUNContext_Free(&context);
+        return 0;
+      },
+      Wrap{&branch});
+  return result;
+}
+
+}  // namespace drumdem
