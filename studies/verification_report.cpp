@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
-#include <map>
 #include <set>
 #include <sstream>
 
@@ -259,11 +258,13 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
       << " | " << pairwise << " | " << l.expected_order << " | " << (l.pass ? "pass" : "**FAIL**") << " |\n";
   }
 
-  std::map<std::string, std::string> titles{{"stability", "Stability limits and growth"},
-                                            {"energy", "Energy"},
-                                            {"friction", "Friction closed forms"},
-                                            {"clipping", "Clipped dashpot"},
-                                            {"cohesion", "Cohesion"}};
+  const std::vector<std::pair<std::string, std::string>> titles{{"reference", "SUNDIALS references"},
+                                                                {"stability", "Stability limits and growth"},
+                                                                {"hard cases", "Hard cases stay stable"},
+                                                                {"energy", "Energy"},
+                                                                {"friction", "Friction closed forms"},
+                                                                {"clipping", "Clipped dashpot"},
+                                                                {"cohesion", "Cohesion"}};
   for (const auto& [group, title] : titles) {
     r << "\n## " << title << "\n\n| integrator | check | measured | reference | criterion | note | result |\n|---|---|---|---|---|---|---|\n";
     for (const auto& c : v.checks)
