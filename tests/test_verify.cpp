@@ -23,7 +23,7 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
     BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured << ", reference "
                                         << c.reference << " (" << c.criterion << ")");
   // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
-  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 2u);
+  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u);  // and five CVODE-referenced ladders per scheme
 }
 
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {

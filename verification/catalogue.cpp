@@ -590,6 +590,105 @@ void reference_checks(Verification& v) {
                         static_cast<double>(ref.events), 2.0, "at least 2 (captured: it bounces and stays in the well)",
                         "final gap " + std::to_string(ref_gap) + " m", ref.events >= 2 && ref_gap < range});
   }
+  // Many contacts, no events: CVODE with its step capped below the collision time.
+  struct ManyContactCase {
+    std::string name, problem;
+    Scene scene;
+    double t_end, time_unit;  // window, and the collision time that sets N
+    double length_scale, speed_scale;
+  };
+  std::vector<ManyContactCase> cases;
+  {
+    // (b) A grain at rest at the bottom of a drum turning at 100 rpm, mu = 0.1: dragged up the
+    // wall, then sliding back down while the wall keeps slipping past it (persistent contact).
+    Scene s = wall_scene("euler", 0.05, 9.81, 0.5, 0.1, 1e-6);
+    s.drum->rpm = 100;
+    const double rest = grain_mass * 9.81 / stiffness;
+    s.grains = {{0.0, -(0.05 - grain_radius + rest), 0, 0, 0, grain_radius, grain_mass, 0.5}};
+    const double tc = linear_contact(stiffness, 0.5, grain_mass).collision_time();
+    cases.push_back({"grain on the rotating wall", "in-contact", s, 200 * tc, tc, grain_radius, 0.5});
+  }
+  {
+    // (c) A three-grain chain: the first grain hits the second, which then hits the third.
+    Scene s = pair_scene(0.9);
+    const double d = 2 * grain_radius + 1e-4;
+    s.grains = {{-d, 0, 0.2, 0, 0, grain_radius, grain_mass, 0.5}, {0, 0, 0, 0, 0, grain_radius, grain_mass, 0.5},
+                {d, 0, 0, 0, 0, grain_radius, grain_mass, 0.5}};
+    const double tc = linear_contact(stiffness, 0.9, grain_mass / 2).collision_time();
+    cases.push_back({"three-grain chain", "collision", s, 12 * tc, tc, grain_radius, 0.2});
+  }
+  {
+    // (e) Twenty grains falling into a small turning drum (radius 3.5 mm), eps = 0.9. Without
+    // friction: with the slip-only Coulomb law, grains that come to rest on each other make the
+    // slip chatter around zero, where the law has no classical solution (the force flips sign
+    // with the slip), and CVODE stalls there (measured: mxstep reached at t = 2.2 ms with
+    // mu = 0.3). A reference with friction in lasting contacts needs a regularised law.
+    Scene s = wall_scene("euler", 3.5e-3, 9.81, 0.9, 0.0, 1e-6);
+    s.drum->rpm = 30;
+    s.fill = FillSpec{20, grain_radius, 0.1, grain_mass, 0, 0.5, 0};
+    s.run.seed = 5;
+    const double tc = linear_contact(stiffness, 0.9, grain_mass / 2).collision_time();
+    cases.push_back({"20-grain cluster in a 3.5 mm drum", "collision", s, 16 * tc, tc, grain_radius, 0.1});
+  }
+  // Where contacts begin within a step changes with dt and is not controlled here, and the
+  // O(dt) error made at each onset depends on it: a plain ladder scatters (measured: pairwise
+  // orders from -1.8 to 4.5 for the velocity leapfrog on the chain). Each level is therefore
+  // run with the step grid shifted by 0, 1/4, 1/2, 3/4 of a step (a first step of that
+  // fraction) against its own reference at the shifted end time, and the largest error of the
+  // four is the level's error: the envelope over onset phases.
+  const std::vector<double> shifts{0.0, 0.25, 0.5, 0.75};
+  for (auto& mc : cases) {
+    const Grains start = initial_grains(mc.scene);
+    const double max_step = mc.time_unit / 50;
+    double finest = 1e300, spread = 0;
+    std::vector<Ladder> ladders;
+    for (const auto& scheme : names) ladders.push_back(make_ladder(mc.name + " vs CVODE", "positions and velocities", scheme, mc.scene.contact.restitution, -1));
+    for (int k = 0; k < 8; ++k) {
+      const double steps = 10 << k;
+      const double dt = mc.time_unit / steps;
+      const long full_steps = std::lround(mc.t_end / dt);
+      std::vector<double> worst(names.size(), 0.0);
+      for (double shift : shifts) {
+        const double t_end = (shift + static_cast<double>(full_steps)) * dt;
+        const ReferenceResult ref = cvode_reference_without_events(mc.scene, start, t_end, 1e-12, max_step);
+        auto error_of = [&](const Grains& g) {
+          double e = 0;
+          for (std::size_t i = 0; i < g.size(); ++i)
+            e = std::max({e, std::hypot(g.x[i] - ref.grains.x[i], g.y[i] - ref.grains.y[i]) / mc.length_scale,
+                          std::hypot(g.vx[i] - ref.grains.vx[i], g.vy[i] - ref.grains.vy[i]) / mc.speed_scale});
+          return e;
+        };
+        if (k == 7 && shift == 0.0)
+          spread = error_of(cvode_reference_without_events(mc.scene, start, t_end, 1e-11, max_step).grains);
+        for (std::size_t s_index = 0; s_index < names.size(); ++s_index) {
+          mc.scene.integrator.scheme = names[s_index];
+          mc.scene.integrator.dt = dt;
+          Grains g = start;
+          drive(mc.scene, g, full_steps, [](long, const Grains&) { return true; }, shift);
+          worst[s_index] = std::max(worst[s_index], error_of(g));
+        }
+      }
+      for (std::size_t s_index = 0; s_index < names.size(); ++s_index) {
+        ladders[s_index].steps_per_collision.push_back(steps);
+        ladders[s_index].dt.push_back(dt);
+        ladders[s_index].error.push_back(worst[s_index]);
+      }
+    }
+    for (auto& l : ladders) {
+      finest = std::min(finest, l.error.back());
+      // Expected orders as for the matching two-grain problem.
+      const std::string label = l.problem;
+      l.problem = mc.problem;
+      add_ladder(v, l, 4);
+      v.ladders.back().problem = label;
+    }
+    v.checks.push_back({"reference", mc.name + ": CVODE rtol 1e-11 vs 1e-12 without events (bounds the reference's own error)", "cvode-adams",
+                        spread, finest, "below 1/10 of the smallest integrator error it judges",
+                        "max step t_c/50, no contact events located; with tolerance proportionality the rtol-1e-12 "
+                        "reference errs ~10x less than this difference",
+                        spread < 0.1 * finest});
+  }
+
   // ARKODE ERKStep, fixed step, one-stage table: the same forward Euler as drumdem's.
   {
     Scene s = pair_scene(0.9);

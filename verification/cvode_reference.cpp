@@ -104,6 +104,67 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed with flag " + std::to_string(flag));
 }
 
+
+// Integrates the problem with CVODE; with_events: roots on the single contact's gap, and the
+// branch switched at each.
+template <class P>
+ReferenceResult integrate(P& problem, const Scene& scene, double t_end, double tolerance, Branch* branch, bool with_events,
+                          double max_step) {
+  ReferenceResult result;
+  const std::size_t grains = problem.grains.size();
+  const bool cohesive = scene.cohesion.enabled() && !scene.drum;
+  SUNContext context;
+  check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+  const sunindextype size = static_cast<sunindextype>(per_grain * grains);
+  N_Vector y = N_VNew_Serial(size, context);
+  N_Vector absolute = N_VNew_Serial(size, context);
+  problem.store(y);
+  double* a = N_VGetArrayPointer(absolute);
+  for (sunindextype k = 0; k < size; ++k) {
+    const int c = static_cast<int>(k % per_grain);
+    a[k] = tolerance * (c < 2 ? 1e-6 : c < 4 ? 1e-3 : 1.0);  // m, m/s, rad/s
+  }
+  void* cvode = CVodeCreate(CV_ADAMS, context);
+  check(CVodeInit(cvode, P::right_hand_side, 0.0, y), "CVodeInit");
+  check(CVodeSVtolerances(cvode, tolerance, absolute), "CVodeSVtolerances");
+  check(CVodeSetUserData(cvode, &problem), "CVodeSetUserData");
+  SUNNonlinearSolver solver = SUNNonlinSol_FixedPoint(y, 0, context);
+  check(CVodeSetNonlinearSolver(cvode, solver), "CVodeSetNonlinearSolver");
+  check(CVodeSetMaxNumSteps(cvode, 10'000'000), "CVodeSetMaxNumSteps");
+  if (max_step > 0) check(CVodeSetMaxStep(cvode, max_step), "CVodeSetMaxStep");
+  if (with_events) check(CVodeRootInit(cvode, 2, P::boundaries), "CVodeRootInit");
+
+  double t = 0;
+  while (t < t_end) {
+    const int flag = CVode(cvode, t_end, y, &t, CV_NORMAL);
+    check(flag, "CVode");
+    if (flag != CV_ROOT_RETURN) break;
+    int found[2] = {0, 0};
+    check(CVodeGetRootInfo(cvode, found), "CVodeGetRootInfo");
+    if (found[0] < 0) *branch = Branch::touching;
+    if (found[0] > 0) *branch = cohesive ? Branch::well : Branch::beyond;
+    if (found[1] > 0) *branch = Branch::beyond;
+    if (found[1] < 0) *branch = Branch::well;
+    ++result.events;
+    long steps = 0;
+    CVodeGetNumSteps(cvode, &steps);  // ReInit resets the counter
+    result.steps += steps;
+    check(CVodeReInit(cvode, t, y), "CVodeReInit");
+  }
+  long steps = 0;
+  CVodeGetNumSteps(cvode, &steps);
+  result.steps += steps;
+  problem.load(y);
+  result.grains = problem.grains;
+  result.rhs_evaluations = problem.rhs;
+  N_VDestroy(y);
+  N_VDestroy(absolute);
+  SUNNonlinSolFree(solver);
+  CVodeFree(&cvode);
+  SUNContext_Free(&context);
+  return result;
+}
+
 }  // namespace
 
 ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double t_end, double tolerance) {
@@ -120,58 +181,22 @@ ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double 
         const double gap = problem.gap();
         const bool cohesive = scene.cohesion.enabled() && pair;
         branch = gap < 0 ? Branch::touching : (cohesive && gap < scene.cohesion.range) ? Branch::well : Branch::beyond;
-
-        SUNContext context;
-        check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
-        const sunindextype size = static_cast<sunindextype>(per_grain * start.size());
-        N_Vector y = N_VNew_Serial(size, context);
-        N_Vector absolute = N_VNew_Serial(size, context);
-        problem.store(y);
-        double* a = N_VGetArrayPointer(absolute);
-        for (sunindextype k = 0; k < size; ++k) {
-          const int c = static_cast<int>(k % per_grain);
-          a[k] = tolerance * (c < 2 ? 1e-6 : c < 4 ? 1e-3 : 1.0);  // m, m/s, rad/s
-        }
-        void* cvode = CVodeCreate(CV_ADAMS, context);
-        check(CVodeInit(cvode, P::right_hand_side, 0.0, y), "CVodeInit");
-        check(CVodeSVtolerances(cvode, tolerance, absolute), "CVodeSVtolerances");
-        check(CVodeSetUserData(cvode, &problem), "CVodeSetUserData");
-        SUNNonlinearSolver solver = SUNNonlinSol_FixedPoint(y, 0, context);
-        check(CVodeSetNonlinearSolver(cvode, solver), "CVodeSetNonlinearSolver");
-        check(CVodeSetMaxNumSteps(cvode, 10'000'000), "CVodeSetMaxNumSteps");
-        check(CVodeRootInit(cvode, 2, P::boundaries), "CVodeRootInit");
-
-        double t = 0;
-        while (t < t_end) {
-          const int flag = CVode(cvode, t_end, y, &t, CV_NORMAL);
-          check(flag, "CVode");
-          if (flag != CV_ROOT_RETURN) break;
-          int found[2] = {0, 0};
-          check(CVodeGetRootInfo(cvode, found), "CVodeGetRootInfo");
-          if (found[0] < 0) branch = Branch::touching;
-          if (found[0] > 0) branch = cohesive ? Branch::well : Branch::beyond;
-          if (found[1] > 0) branch = Branch::beyond;
-          if (found[1] < 0) branch = Branch::well;
-          ++result.events;
-          long steps = 0;
-          CVodeGetNumSteps(cvode, &steps);  // ReInit resets the counter
-          result.steps += steps;
-          check(CVodeReInit(cvode, t, y), "CVodeReInit");
-        }
-        long steps = 0;
-        CVodeGetNumSteps(cvode, &steps);
-        result.steps += steps;
-        problem.load(y);
-        result.grains = problem.grains;
-        result.rhs_evaluations = problem.rhs;
-        N_VDestroy(y);
-        N_VDestroy(absolute);
-        SUNNonlinSolFree(solver);
-        CVodeFree(&cvode);
-        SUNContext_Free(&context);
+        result = integrate(problem, scene, t_end, tolerance, &branch, true, 0.0);
         return 0;
       },
       Wrap{&branch});
+  return result;
+}
+
+ReferenceResult cvode_reference_without_events(const Scene& scene, const Grains& start, double t_end, double tolerance,
+                                               double max_step) {
+  ReferenceResult result;
+  with_force_kernel(scene, [&](auto& kernel) {
+    using P = Problem<std::decay_t<decltype(kernel)>>;
+    P problem{&kernel, start, {}, &scene};
+    result = integrate(problem, scene, t_end, tolerance, nullptr, false, max_step);
+    return 0;
+  });
   return result;
 }
 

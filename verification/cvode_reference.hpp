@@ -22,4 +22,11 @@ struct ReferenceResult {
 // Throws std::runtime_error if CVODE fails or the scene has more than one possible contact.
 ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double t_end, double tolerance);
 
+// For scenes with many contacts (a chain, a cluster, a grain held on the wall), where events
+// per pair are impractical: CVODE on the production kernel as it is, without events, with its
+// step capped at max_step (well below the collision time) so that no contact change is
+// stepped over. Its accuracy is not assumed: compare two tolerances.
+ReferenceResult cvode_reference_without_events(const Scene& scene, const Grains& start, double t_end, double tolerance,
+                                               double max_step);
+
 }  // namespace drumdem
