@@ -4,6 +4,7 @@
 // Velocity fed to velocity-dependent forces: v_n, omega_n (the state at the start of the step).
 // One force evaluation per step. First order; not symplectic: an elastic contact gains energy.
 #include "core/grains.hpp"
+#include "integrators/kick_drift.hpp"
 
 namespace drumdem {
 
@@ -20,13 +21,8 @@ struct Euler {
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     kernel.compute(g, t, acc);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.x[i] += g.vx[i] * dt;
-      g.y[i] += g.vy[i] * dt;
-      g.vx[i] += acc.ax[i] * dt;
-      g.vy[i] += acc.ay[i] * dt;
-      g.omega[i] += acc.alpha[i] * dt;
-    }
+    drift(g, dt);
+    kick(g, acc, dt);
   }
 };
 

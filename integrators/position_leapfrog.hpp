@@ -5,6 +5,7 @@
 // step behind the midpoint where the force is evaluated.
 // One force evaluation per step.
 #include "core/grains.hpp"
+#include "integrators/kick_drift.hpp"
 
 namespace drumdem {
 
@@ -20,19 +21,10 @@ struct PositionLeapfrog {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    const double half = 0.5 * dt;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.x[i] += g.vx[i] * half;
-      g.y[i] += g.vy[i] * half;
-    }
-    kernel.compute(g, t + half, acc);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.vx[i] += acc.ax[i] * dt;
-      g.vy[i] += acc.ay[i] * dt;
-      g.omega[i] += acc.alpha[i] * dt;
-      g.x[i] += g.vx[i] * half;
-      g.y[i] += g.vy[i] * half;
-    }
+    drift(g, 0.5 * dt);
+    kernel.compute(g, t + 0.5 * dt, acc);
+    kick(g, acc, dt);
+    drift(g, 0.5 * dt);
   }
 };
 

@@ -8,6 +8,7 @@
 // order on a smooth contact at no extra force evaluation.
 // One force evaluation per step, plus one at start (a_{-1/2} := f(x_0, v_0)).
 #include "core/grains.hpp"
+#include "integrators/kick_drift.hpp"
 #include "integrators/predicted_velocity.hpp"
 
 namespace drumdem {
@@ -27,22 +28,13 @@ struct PositionLeapfrogPredicted {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    const double half = 0.5 * dt;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.x[i] += g.vx[i] * half;
-      g.y[i] += g.vy[i] * half;
-    }
-    predicted.predict(g, acc, half);
+    drift(g, 0.5 * dt);
+    predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, t + half, acc);
+    kernel.compute(g, t + 0.5 * dt, acc);
     predicted.swap_into(g);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.vx[i] += acc.ax[i] * dt;
-      g.vy[i] += acc.ay[i] * dt;
-      g.omega[i] += acc.alpha[i] * dt;
-      g.x[i] += g.vx[i] * half;
-      g.y[i] += g.vy[i] * half;
-    }
+    kick(g, acc, dt);
+    drift(g, 0.5 * dt);
   }
 };
 

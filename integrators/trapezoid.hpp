@@ -5,6 +5,7 @@
 // One force evaluation per step. The force is still evaluated only at x_n, so this is
 // x_{n+1} = x_n + v_n dt + f dt^2/2: second order in x for one step, first order overall.
 #include "core/grains.hpp"
+#include "integrators/kick_drift.hpp"
 
 namespace drumdem {
 
@@ -25,10 +26,8 @@ struct Trapezoid {
     for (std::size_t i = 0; i < g.size(); ++i) {
       g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;
       g.y[i] += g.vy[i] * dt + acc.ay[i] * half_dt2;
-      g.vx[i] += acc.ax[i] * dt;
-      g.vy[i] += acc.ay[i] * dt;
-      g.omega[i] += acc.alpha[i] * dt;
     }
+    kick(g, acc, dt);
   }
 };
 

@@ -5,6 +5,7 @@
 // velocity, because v_{n+1} is not known yet; the dashpot and friction lag half a step.
 // One force evaluation per step (f_{n+1} serves the next step's first kick), plus one at start.
 #include "core/grains.hpp"
+#include "integrators/kick_drift.hpp"
 
 namespace drumdem {
 
@@ -22,20 +23,10 @@ struct VelocityLeapfrog {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    const double half = 0.5 * dt;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.vx[i] += acc.ax[i] * half;
-      g.vy[i] += acc.ay[i] * half;
-      g.omega[i] += acc.alpha[i] * half;
-      g.x[i] += g.vx[i] * dt;
-      g.y[i] += g.vy[i] * dt;
-    }
+    kick(g, acc, 0.5 * dt);
+    drift(g, dt);
     kernel.compute(g, t + dt, acc);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.vx[i] += acc.ax[i] * half;
-      g.vy[i] += acc.ay[i] * half;
-      g.omega[i] += acc.alpha[i] * half;
-    }
+    kick(g, acc, 0.5 * dt);
   }
 };
 

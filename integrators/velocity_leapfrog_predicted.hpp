@@ -7,6 +7,7 @@
 // of v(t_{n+1}), which restores second order on a smooth damped contact without an extra
 // force evaluation. One force evaluation per step, plus one at start.
 #include "core/grains.hpp"
+#include "integrators/kick_drift.hpp"
 #include "integrators/predicted_velocity.hpp"
 
 namespace drumdem {
@@ -26,23 +27,13 @@ struct VelocityLeapfrogPredicted {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    const double half = 0.5 * dt;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.vx[i] += acc.ax[i] * half;
-      g.vy[i] += acc.ay[i] * half;
-      g.omega[i] += acc.alpha[i] * half;
-      g.x[i] += g.vx[i] * dt;
-      g.y[i] += g.vy[i] * dt;
-    }
-    predicted.predict(g, acc, half);
+    kick(g, acc, 0.5 * dt);
+    drift(g, dt);
+    predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
     kernel.compute(g, t + dt, acc);
     predicted.swap_into(g);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.vx[i] += acc.ax[i] * half;
-      g.vy[i] += acc.ay[i] * half;
-      g.omega[i] += acc.alpha[i] * half;
-    }
+    kick(g, acc, 0.5 * dt);
   }
 };
 

@@ -1,0 +1,23 @@
+#pragma once
+// The two updates every scheme here is made of: a kick (velocities advance by the kernel's
+// accelerations over h) and a drift (positions advance by the velocities over h).
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+inline void kick(Grains& g, const Accelerations& a, double h) {
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] += a.ax[i] * h;
+    g.vy[i] += a.ay[i] * h;
+    g.omega[i] += a.alpha[i] * h;
+  }
+}
+
+inline void drift(Grains& g, double h) {
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.x[i] += g.vx[i] * h;
+    g.y[i] += g.vy[i] * h;
+  }
+}
+
+}  // namespace drumdem
