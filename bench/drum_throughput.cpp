@@ -76,6 +76,8 @@ void drum_steps(benchmark::State& state) {
 BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::Trapezoid>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::VelocityLeapfrogPredicted>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::PositionLeapfrogPredicted>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::Euler>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -2,6 +2,7 @@
 
 #include <sys/utsname.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -114,6 +115,24 @@ void overlay_figure(const Verification& v, const std::filesystem::path& dir) {
   run_gnuplot(dir / "overlay_gap.gp", s.str());
 }
 
+// Why a measured order differs from the expected one by more than 0.5: each reason was found
+// by inspecting the ladders (see the README's findings); a difference without one is flagged.
+std::string explain_difference(const Ladder& l) {
+  const bool predicted = l.scheme.find("-predicted") != std::string::npos;
+  const bool leapfrog = l.scheme.find("leapfrog") != std::string::npos;
+  if (l.fit.order < l.expected_order) return "**lower than expected: not explained**";
+  if (l.metric == "velocity at t_c/2" && l.restitution == 1.0)
+    return "the velocity passes through zero at t_c/2 for the elastic contact, where the first-order error term vanishes";
+  if (l.metric == "restitution" && leapfrog && l.restitution == 1.0)
+    return "a symplectic scheme's energy error is bounded and returns to about zero after a symmetric contact";
+  if (l.metric == "restitution" || l.metric == "duration" || (predicted && l.problem.find("CVODE") != std::string::npos))
+    return "the O(dt) errors made where a contact begins and where it ends are equal and opposite here and cancel in the "
+           "outgoing velocity and the duration; inside the contact the trajectory keeps its first-order error";
+  if (predicted && l.onset_phase == 0.0)
+    return "the onset falls on a step boundary: no step straddles it, and the peak comes before the end-of-contact jump";
+  return "**higher than expected: not explained**";
+}
+
 }  // namespace
 
 nlohmann::ordered_json verification_json(const Verification& v, bool quick) {
@@ -176,6 +195,18 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
   convergence_figure(v, dir, "convergence_peak_overlap", "collision", "peak overlap", 1.0 / 3.0,
                      "Two-grain collision: peak overlap error (onset 1/3 into a step)");
   overlay_figure(v, dir);
+  std::vector<std::string> reference_problems;
+  for (const auto& l : v.ladders)
+    if (l.problem.find("CVODE") != std::string::npos &&
+        std::find(reference_problems.begin(), reference_problems.end(), l.problem) == reference_problems.end())
+      reference_problems.push_back(l.problem);
+  for (std::size_t k = 0; k < reference_problems.size(); ++k) {
+    const Ladder* any = nullptr;
+    for (const auto& l : v.ladders)
+      if (l.problem == reference_problems[k]) any = &l;
+    convergence_figure(v, dir, "convergence_reference_" + std::to_string(k), reference_problems[k], any->metric, -1,
+                       reference_problems[k] + ": " + any->metric + " error");
+  }
 
   int ladder_pass = 0, check_pass = 0;
   for (const auto& l : v.ladders) ladder_pass += l.pass;
@@ -239,8 +270,22 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
     << "trajectory (peak overlap, gap L-inf) is first order: the O(dt) errors made at the dashpot jumps at onset and end "
     << "cancel in the outgoing velocity.\n\n";
 
-  r << "## Convergence\n\n![restitution](convergence_restitution.png)\n\n![in-contact](convergence_in_contact.png)\n\n"
-    << "![peak overlap](convergence_peak_overlap.png)\n\n## delta(t) against the analytic curve\n\n![overlay](overlay_gap.png)\n\n";
+  r << "## Orders that differ from the expectation by more than 0.5\n\n| problem | metric | integrator | eps | phase | order | expected | why |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& l : v.ladders)
+    if (l.fit.valid() && std::abs(l.fit.order - l.expected_order) > 0.5)
+      r << "| " << l.problem << " | " << l.metric << " | " << l.scheme << " | " << l.restitution << " | " << phase_text(l.onset_phase)
+        << " | " << fmt(l.fit.order, "%.2f") << " | " << l.expected_order << " | " << explain_difference(l) << " |\n";
+
+  r << "\n## Convergence\n\n![restitution](convergence_restitution.png)\n\n![in-contact](convergence_in_contact.png)\n\n"
+    << "![peak overlap](convergence_peak_overlap.png)\n\n";
+  int figure = 0;
+  for (const auto& problem : reference_problems) {
+    const std::string stem = "convergence_reference_" + std::to_string(figure++);
+    r << "![" << problem << "](" << stem << ".png)\n\n";
+  }
+  r << "## delta(t) against the analytic curve\n\n![overlay](overlay_gap.png)\n\n"
+    << "ARKODE's Heun table is not compared bit for bit: no drumdem scheme is Heun's method (the thesis's trapezoid "
+       "evaluates the force once, at x_n).\n\n";
 
   r << "## Every ladder\n\nErrors: restitution absolute; duration, peak overlap relative; gap L-inf and gap at t_c/2 relative "
        "to the analytic peak overlap; velocity relative to the approach speed. Onset phase: where contact begins within a "
