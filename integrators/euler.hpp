@@ -11,6 +11,11 @@ namespace drumdem {
 struct Euler {
   static constexpr const char* name = "euler";
   static constexpr int force_evaluations_per_step = 1;
+  static constexpr int force_evaluations_at_start = 0;
+  // Global order on a smooth problem, without and with velocity-dependent forces (pinned by
+  // fitted slopes in tests/test_verify.cpp).
+  static constexpr int order_conservative = 1;
+  static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding =
       "force at (x_n, v_n): the velocity at the start of the step";
   Accelerations acc;

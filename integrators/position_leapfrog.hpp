@@ -12,6 +12,11 @@ namespace drumdem {
 struct PositionLeapfrog {
   static constexpr const char* name = "position-leapfrog";
   static constexpr int force_evaluations_per_step = 1;
+  static constexpr int force_evaluations_at_start = 0;
+  // Global order on a smooth problem, without and with velocity-dependent forces (pinned by
+  // fitted slopes in tests/test_verify.cpp).
+  static constexpr int order_conservative = 2;
+  static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1/2}, v_n): the start-of-step velocity, half a step behind the midpoint";
   Accelerations acc;

@@ -16,6 +16,11 @@ namespace drumdem {
 struct PositionLeapfrogPredicted {
   static constexpr const char* name = "position-leapfrog-predicted";
   static constexpr int force_evaluations_per_step = 1;
+  static constexpr int force_evaluations_at_start = 1;
+  // Global order on a smooth problem, without and with velocity-dependent forces (pinned by
+  // fitted slopes in tests/test_verify.cpp).
+  static constexpr int order_conservative = 2;
+  static constexpr int order_velocity_dependent = 2;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1/2}, v_n + a_{n-1/2} dt/2): the midpoint velocity predicted from the previous acceleration";
   Accelerations acc;

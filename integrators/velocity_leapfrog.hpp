@@ -12,6 +12,11 @@ namespace drumdem {
 struct VelocityLeapfrog {
   static constexpr const char* name = "velocity-leapfrog";
   static constexpr int force_evaluations_per_step = 1;
+  static constexpr int force_evaluations_at_start = 1;
+  // Global order on a smooth problem, without and with velocity-dependent forces (pinned by
+  // fitted slopes in tests/test_verify.cpp).
+  static constexpr int order_conservative = 2;
+  static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1}, v_{n+1/2}): the half-step velocity, half a step behind";
   Accelerations acc;

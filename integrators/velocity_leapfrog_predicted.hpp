@@ -15,6 +15,11 @@ namespace drumdem {
 struct VelocityLeapfrogPredicted {
   static constexpr const char* name = "velocity-leapfrog-predicted";
   static constexpr int force_evaluations_per_step = 1;
+  static constexpr int force_evaluations_at_start = 1;
+  // Global order on a smooth problem, without and with velocity-dependent forces (pinned by
+  // fitted slopes in tests/test_verify.cpp).
+  static constexpr int order_conservative = 2;
+  static constexpr int order_velocity_dependent = 2;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1}, v_{n+1/2} + a_n dt/2): the end-of-step velocity predicted from the last acceleration";
   Accelerations acc;

@@ -192,6 +192,21 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all
   BOOST_TEST(std::abs(py - py0) < 1e-18);
 }
 
+BOOST_AUTO_TEST_CASE_TEMPLATE(declared_force_evaluations_are_what_the_kernel_counts, Scheme, all_integrators) {
+  Scene s = pair_scene(0.7, 0.4, 0.0);
+  s.grains = {{-6e-4, 0, 0.1, 0, 0, 5e-4, 4e-6, 0.5}, {6e-4, 0, -0.1, 0, 0, 5e-4, 4e-6, 0.5}};
+  Grains g = initial_grains(s);
+  with_force_kernel(s, [&](auto& kernel) {
+    Scheme scheme;
+    scheme.start(g, kernel, 0.0);
+    BOOST_TEST(kernel.evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start));
+    for (int step = 0; step < 250; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
+    BOOST_TEST(kernel.evaluations() ==
+               static_cast<std::uint64_t>(Scheme::force_evaluations_at_start + 250 * Scheme::force_evaluations_per_step));
+    return 0;
+  });
+}
+
 BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
   Scene s = pair_scene(0.5, 0.6, 0.0);
   s.gravity = 9.81;

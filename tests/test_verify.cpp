@@ -27,19 +27,23 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
 }
 
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {
-  // What each header declares (second order for the leapfrogs on a smooth problem, first for
-  // Euler and the thesis's trapezoid) is what the fit measures, within 0.15.
-  const Verification v = run_verification({true});
+  // What each header declares (order_conservative, order_velocity_dependent) is what the fit
+  // measures on the smooth in-contact problem, within 0.15: elastic for the first, damped for
+  // the second.
+  const Verification v = run_verification({false});
   int pinned = 0;
   for (const auto& l : v.ladders) {
     if (l.problem != "in-contact") continue;
+    // For the elastic contact the velocity passes through zero at t_c/2, where Euler's
+    // first-order error term vanishes (it measures 2.0 there): the gap pins it instead.
+    if (l.restitution == 1.0 && l.metric == "velocity at t_c/2") continue;
     BOOST_TEST_CONTEXT(l.scheme << " " << l.metric << " eps " << l.restitution) {
       BOOST_TEST(l.fit.valid());
       BOOST_TEST(std::abs(l.fit.order - l.expected_order) < 0.15);
     }
     ++pinned;
   }
-  BOOST_TEST(pinned == 6 * 2 * 2);
+  BOOST_TEST(pinned == 6 * (2 * 3 + 1));
 }
 
 BOOST_AUTO_TEST_CASE(command_writes_report_json_and_figures) {

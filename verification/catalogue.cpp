@@ -880,30 +880,28 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
 
 double expected_order(const std::string& scheme, const std::string& problem, const std::string& metric, double eps,
                       std::string& why) {
-  if (scheme == "euler") {
-    why = "forward Euler: first order";
-    return 1.0;
-  }
-  if (scheme == "trapezoid") {
-    why = "the thesis's trapezoid evaluates the force at x_n only: v advances by Euler, first order";
-    return 1.0;
-  }
-  const bool damped = eps < 1.0;
-  if (!damped) {
-    why = "leapfrog, no velocity-dependent force: second order; the elastic force is continuous at onset and end";
-    return 2.0;
-  }
-  if (problem == "in-contact") {
-    if (is_predicted(scheme)) {
-      why = "the dashpot sees a velocity predicted to O(dt^2): second order on the smooth contact";
-      return 2.0;
-    }
-    why = "the dashpot sees a velocity half a step old: first order";
-    return 1.0;
-  }
-  why = "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the scheme";
   (void)metric;
-  return 1.0;
+  const bool damped = eps < 1.0;
+  AnyIntegrator integrator = make_integrator(scheme);
+  return std::visit(
+      [&](const auto& s) -> double {
+        using S = std::decay_t<decltype(s)>;
+        const double smooth = damped ? S::order_velocity_dependent : S::order_conservative;
+        if (scheme == "euler") {
+          why = "forward Euler: first order";
+        } else if (scheme == "trapezoid") {
+          why = "the thesis's trapezoid evaluates the force at x_n only: v advances by Euler, first order";
+        } else if (!damped) {
+          why = "leapfrog, no velocity-dependent force: second order; the elastic force is continuous at onset and end";
+        } else if (problem == "in-contact") {
+          why = is_predicted(scheme) ? "the dashpot sees a velocity predicted to O(dt^2): second order on the smooth contact"
+                                     : "the dashpot sees a velocity half a step old: first order";
+        }
+        if (!damped || problem == "in-contact") return smooth;
+        why = "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the scheme";
+        return std::min(smooth, 1.0);
+      },
+      integrator);
 }
 
 bool Verification::passed() const {
