@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "app/analyse_command.hpp"
 #include "app/run_command.hpp"
 #include "app/verify_command.hpp"
 #include "drumdem/version.hpp"
@@ -30,10 +31,18 @@ int main(int argc, char** argv) {
   verify_cmd->add_option("--write-golden", verify.write_golden,
                          "Also write the accuracy regression golden file (tests/golden/verification.json)");
 
+  drumdem::AnalyseOptions analyse;
+  auto* analyse_cmd = app.add_subcommand(
+      "analyse", "Measure a run's free surface (work in progress: angles and surface fluctuations); writes measurements.json");
+  analyse_cmd->add_option("run", analyse.run, "Run directory written by drumdem run")->required()->check(CLI::ExistingDirectory);
+  analyse_cmd->add_option("--skip", analyse.skip, "Seconds skipped at the start (default: the scene's run.transient)");
+  analyse_cmd->add_option("--out", analyse.out, "Output directory (default: RUN/analysis)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return drumdem::run_command(run);
     if (*verify_cmd) return drumdem::verify_command(verify);
+    if (*analyse_cmd) return drumdem::analyse_command(analyse);
   } catch (const drumdem::SceneError& e) {
     std::fprintf(stderr, "drumdem: error: %s\n", e.what());
     return 2;

@@ -9,6 +9,9 @@ add_library(drumdem_core
   physics/neighbour_list.cpp
   physics/kernel_factory.cpp
   io/atomic_file.cpp
-  io/frame_writer.cpp)
+  io/frame_writer.cpp
+  measure/run_frames.cpp
+  measure/statistics.cpp
+  measure/surface.cpp)
 target_include_directories(drumdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(drumdem_core PUBLIC toml11::toml11 nlohmann_json::nlohmann_json)
+target_link_libraries(drumdem_core PUBLIC toml11::toml11 nlohmann_json::nlohmann_json GSL::gsl)

@@ -1,0 +1,68 @@
+#include "app/analyse_command.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "drumdem/version.hpp"
+#include "io/atomic_file.hpp"
+#include "measure/run_frames.hpp"
+#include "measure/statistics.hpp"
+#include "measure/surface.hpp"
+
+namespace drumdem {
+
+namespace {
+double transient_of(const std::filesystem::path& run) {
+  std::ifstream in(run / "run.json");
+  if (!in) return 0;
+  try {
+    return nlohmann::json::parse(in)["scene"]["run"].value("transient", 0.0);
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+nlohmann::ordered_json or_null(const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr); }
+}  // namespace
+
+int analyse_command(const AnalyseOptions& options) {
+  const double skip = options.skip >= 0 ? options.skip : transient_of(options.run);
+  const RunFrames run = read_run(options.run, skip);
+  const SurfaceAnalysis surface = analyse_surface(run);
+  if (run.status != "completed")
+    std::fprintf(stderr, "drumdem analyse: warning: the run's status is '%s': analysing the %zu frames written so far\n",
+                 run.status.c_str(), run.frames.size());
+
+  nlohmann::ordered_json m;
+  m["drumdem_version"] = version;
+  m["run"] = options.run.string();
+  m["run_status"] = run.status;
+  m["skip_seconds"] = skip;
+  m["frames_used"] = run.frames.size();
+  m["froude"] = run.froude;
+  m["bond"] = run.bond;
+  m["mean_grain_diameter"] = surface.column_width;
+  m["angle_global_deg"] = surface.global.angle_degrees();
+  m["angle_global_deg_uncertainty"] = or_null(block_standard_error(surface.global_angle_per_frame));
+  m["angle_bottom_deg"] = surface.bottom.angle_degrees();
+  m["angle_mid_deg"] = surface.mid.angle_degrees();
+  m["angle_mid_deg_uncertainty"] = or_null(block_standard_error(surface.mid_angle_per_frame));
+  m["angle_top_deg"] = surface.top.angle_degrees();
+  m["fluct_spatiotemporal_over_d"] = surface.fluctuation_over_d;
+  m["fluct_theta_mid_deg"] = surface.mid_angle_per_frame.size() >= 2 ? nlohmann::ordered_json(standard_deviation(surface.mid_angle_per_frame))
+                                                                     : nlohmann::ordered_json(nullptr);
+  m["surface_points"] = surface.points.size();
+  m["surface_columns"] = {surface.first_column, surface.last_column};
+
+  const auto out = options.out.empty() ? options.run / "analysis" : options.out;
+  std::filesystem::create_directories(out);
+  write_file_atomically(out / "measurements.json", m.dump(2) + "\n");
+  std::printf("drumdem analyse: %zu frames from t = %g s: dynamic angle %.2f deg (bottom %.2f, mid %.2f, top %.2f); %s\n",
+              run.frames.size(), skip, surface.global.angle_degrees(), surface.bottom.angle_degrees(), surface.mid.angle_degrees(),
+              surface.top.angle_degrees(), (out / "measurements.json").c_str());
+  return 0;
+}
+
+}  // namespace drumdem

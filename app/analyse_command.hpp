@@ -1,0 +1,15 @@
+#pragma once
+#include <filesystem>
+
+namespace drumdem {
+
+struct AnalyseOptions {
+  std::filesystem::path run;
+  std::filesystem::path out;  // default: RUN/analysis
+  double skip = -1;           // s; < 0: the scene's run.transient
+};
+
+// `drumdem analyse`: returns the exit status.
+int analyse_command(const AnalyseOptions& options);
+
+}  // namespace drumdem
