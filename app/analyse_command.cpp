@@ -7,9 +7,11 @@
 
 #include "drumdem/version.hpp"
 #include "io/atomic_file.hpp"
+#include "measure/profile.hpp"
 #include "measure/run_frames.hpp"
 #include "measure/statistics.hpp"
 #include "measure/surface.hpp"
+#include "studies/analysis_figures.hpp"
 
 namespace drumdem {
 
@@ -53,11 +55,20 @@ int analyse_command(const AnalyseOptions& options) {
   m["fluct_spatiotemporal_over_d"] = surface.fluctuation_over_d;
   m["fluct_theta_mid_deg"] = surface.mid_angle_per_frame.size() >= 2 ? nlohmann::ordered_json(standard_deviation(surface.mid_angle_per_frame))
                                                                      : nlohmann::ordered_json(nullptr);
+  const VelocityProfile profile = velocity_profile(run, surface);
+  const double R = *run.drum_radius;
+  auto over_R = [&](const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v / R) : nlohmann::ordered_json(nullptr); };
+  m["surface_velocity"] = profile.surface_velocity;
+  m["surface_velocity_uncertainty"] = or_null(profile.surface_velocity_uncertainty);
+  m["flowing_layer_depth_over_R"] = over_R(profile.flowing_layer_depth);
+  m["plug_flow_depth_over_R"] = over_R(profile.plug_flow_depth);
+  m["isoperimetric_ratio"] = isoperimetric_ratio(surface, R);
   m["surface_points"] = surface.points.size();
   m["surface_columns"] = {surface.first_column, surface.last_column};
 
   const auto out = options.out.empty() ? options.run / "analysis" : options.out;
   std::filesystem::create_directories(out);
+  write_analysis_figures(run, surface, profile, out);
   write_file_atomically(out / "measurements.json", m.dump(2) + "\n");
   std::printf("drumdem analyse: %zu frames from t = %g s: dynamic angle %.2f deg (bottom %.2f, mid %.2f, top %.2f); %s\n",
               run.frames.size(), skip, surface.global.angle_degrees(), surface.bottom.angle_degrees(), surface.mid.angle_degrees(),

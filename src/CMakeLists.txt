@@ -12,6 +12,7 @@ add_library(drumdem_core
   io/frame_writer.cpp
   measure/run_frames.cpp
   measure/statistics.cpp
-  measure/surface.cpp)
+  measure/surface.cpp
+  measure/profile.cpp)
 target_include_directories(drumdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(drumdem_core PUBLIC toml11::toml11 nlohmann_json::nlohmann_json GSL::gsl)

@@ -2,12 +2,16 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <numbers>
 
+#include <nlohmann/json.hpp>
+
 #include "io/frame_writer.hpp"
+#include "measure/profile.hpp"
 #include "measure/run_frames.hpp"
 #include "measure/statistics.hpp"
 #include "measure/surface.hpp"
@@ -99,6 +103,62 @@ BOOST_AUTO_TEST_CASE(an_oscillating_surface_gives_its_fluctuations) {
   BOOST_TEST(s.fluctuation_over_d > 0.5);
 }
 
+// A pile below a line at `angle` whose grains turn with the drum (omega) plus a down-slope
+// flow v_down(depth) in the drum's frame.
+Grains flowing_pile(double angle, double omega, const std::function<double(double)>& down) {
+  const double a = std::tan(radians(angle)), n = std::sqrt(1 + a * a);
+  Grains g = pile([&](double x) { return a * x; });
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double depth = (g.x[i] * a - g.y[i]) / n;  // the line passes through the axis
+    const double v = down(depth);
+    g.vx[i] = -omega * g.y[i] - v / n;
+    g.vy[i] = omega * g.x[i] - v * a / n;
+  }
+  return g;
+}
+
+BOOST_AUTO_TEST_CASE(linear_shear_plus_rotation_profile_is_recovered) {
+  const double omega = 3.14159, V = 0.3, h = 0.012;
+  auto shear = [&](double s) { return s < h ? V * (1 - s / h) : 0.0; };
+  const auto dir = write_run("shear", {flowing_pile(25.0, omega, shear), flowing_pile(25.0, omega, shear)});
+  RunFrames run = read_run(dir, 0);
+  run.drum_angular_velocity = omega;
+  const SurfaceAnalysis s = analyse_surface(run);
+  const VelocityProfile p = velocity_profile(run, s);
+  const double d = 2 * r;
+  for (std::size_t k = 0; k < p.depth.size(); ++k)
+    BOOST_TEST_CONTEXT("bin at depth " << p.depth[k]) { BOOST_TEST(std::abs(p.velocity[k] - shear(p.depth[k])) < V * d / h); }
+  BOOST_TEST(std::abs(p.surface_velocity - V) < V * d / h);
+  // The lab-frame down-slope velocity V (1 - s/h) - omega s vanishes at s = h V / (V + omega h).
+  BOOST_REQUIRE(p.flowing_layer_depth.has_value());
+  BOOST_TEST(std::abs(*p.flowing_layer_depth - h * V / (V + omega * h)) < d / 2);
+  BOOST_TEST(!p.plug_flow_depth.has_value());  // linear: no inflection
+  BOOST_TEST(std::abs(p.wall_depth - R) < d);  // the line passes (nearly) through the axis
+}
+
+BOOST_AUTO_TEST_CASE(plug_flow_inflection_depth_is_recovered) {
+  // A plug moving at V down to about 6 mm, then a smooth decay: the steepest slope is at 6 mm.
+  const double V = 0.3, plug = 0.006, width = 0.0015, h = 0.015;
+  auto logistic = [&](double s) { return 1.0 / (1.0 + std::exp((s - plug) / width)); };
+  auto profile = [&](double s) { return s < h ? V * (logistic(s) - logistic(h)) / (logistic(0) - logistic(h)) : 0.0; };
+  const auto dir = write_run("plug", {flowing_pile(30.0, 2.0, profile)});
+  RunFrames run = read_run(dir, 0);
+  run.drum_angular_velocity = 2.0;
+  const VelocityProfile p = velocity_profile(run, analyse_surface(run));
+  BOOST_REQUIRE(p.plug_flow_depth.has_value());
+  BOOST_TEST(std::abs(*p.plug_flow_depth - plug) < 2 * r * 1.5);
+}
+
+BOOST_AUTO_TEST_CASE(isoperimetric_ratio_of_known_shapes) {
+  // Half disk: 4 pi (pi R^2 / 2) / (pi R + 2 R)^2 = 2 pi^2 / (pi + 2)^2.
+  const SurfaceAnalysis half = analyse_surface(read_run(write_run("half", {pile([](double) { return 0.0; })}), 0));
+  BOOST_TEST(std::abs(isoperimetric_ratio(half, R) - 2 * std::pow(std::numbers::pi, 2) / std::pow(std::numbers::pi + 2, 2)) < 0.01);
+  // The segment below y = -R/2: area R^2 (pi/3 - sqrt(3)/4), perimeter R (2 pi / 3 + sqrt(3)).
+  const SurfaceAnalysis low = analyse_surface(read_run(write_run("low", {pile([](double) { return -R / 2; })}), 0));
+  const double area = R * R * (std::numbers::pi / 3 - std::sqrt(3.0) / 4), length = R * (2 * std::numbers::pi / 3 + std::sqrt(3.0));
+  BOOST_TEST(std::abs(isoperimetric_ratio(low, R) - 4 * std::numbers::pi * area / (length * length)) < 0.01);
+}
+
 BOOST_AUTO_TEST_CASE(bad_inputs_are_clear_errors) {
   const auto no_drum = write_run("no-drum", {pile([](double x) { return 0.2 * x; })}, false);
   BOOST_CHECK_EXCEPTION(analyse_surface(read_run(no_drum, 0)), std::runtime_error,
@@ -123,6 +183,28 @@ BOOST_AUTO_TEST_CASE(block_standard_error_of_correlated_frames) {
   const std::vector<double> v{1, 1, 3, 3, 1, 1, 3, 3, 1, 1};
   BOOST_TEST(*block_standard_error(v) == standard_deviation({1, 3, 1, 3, 1}) / std::sqrt(5.0), boost::test_tools::tolerance(1e-12));
   BOOST_TEST(!block_standard_error({1.0}).has_value());
+}
+
+BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures) {
+  std::vector<Grains> frames;
+  for (int k = 0; k < 6; ++k) frames.push_back(flowing_pile(28.0 + 0.5 * (k % 2), 3.14159, [](double s) { return s < 0.01 ? 0.3 * (1 - s / 0.01) : 0.0; }));
+  const auto dir = write_run("command", frames);
+  const std::string command = std::string(DRUMDEM_BINARY) + " analyse " + dir.string() + " > /dev/null";
+  BOOST_TEST(std::system(command.c_str()) == 0);
+  std::ifstream in(dir / "analysis" / "measurements.json");
+  const auto m = nlohmann::json::parse(in);
+  for (const char* key : {"angle_global_deg", "angle_bottom_deg", "angle_mid_deg", "angle_top_deg", "surface_velocity",
+                          "flowing_layer_depth_over_R", "plug_flow_depth_over_R", "isoperimetric_ratio",
+                          "fluct_spatiotemporal_over_d", "fluct_theta_mid_deg", "frames_used", "froude", "bond"})
+    BOOST_TEST(m.contains(key), key);
+  BOOST_TEST(m["frames_used"] == 6);
+  BOOST_TEST(std::abs(m["angle_global_deg"].get<double>() - 28.25) < 0.5);
+  BOOST_TEST(m["angle_global_deg_uncertainty"].get<double>() > 0.0);
+  for (const char* figure : {"snapshot.png", "surface.png", "profile.png", "theta_mid.png", "profile.csv", "surface.csv"})
+    BOOST_TEST(fs::exists(dir / "analysis" / figure), figure);
+  // A drum-less run is a clear error, not a crash.
+  const auto no_drum = write_run("command-no-drum", {pile([](double x) { return 0.2 * x; })}, false);
+  BOOST_TEST(WEXITSTATUS(std::system((std::string(DRUMDEM_BINARY) + " analyse " + no_drum.string() + " 2> /dev/null").c_str())) == 1);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

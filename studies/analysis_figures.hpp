@@ -1,0 +1,18 @@
+#pragma once
+// The figures of `drumdem analyse`, each a PNG with its data as CSV and its gnuplot script:
+//  snapshot.png      a frame, grains coloured by speed, the fitted surface and its normal (thesis Fig. 22, 25)
+//  surface.png       the surface points of all frames and the three local fits (Fig. 33)
+//  profile.png       rotating-frame velocity and its derivative against depth d/R (Fig. 23, 28)
+//  theta_mid.png     theta_mid over time (Fig. 50)
+#include <filesystem>
+
+#include "measure/profile.hpp"
+#include "measure/run_frames.hpp"
+#include "measure/surface.hpp"
+
+namespace drumdem {
+
+void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& surface, const VelocityProfile& profile,
+                            const std::filesystem::path& directory);
+
+}  // namespace drumdem
