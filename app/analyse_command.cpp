@@ -12,6 +12,7 @@
 #include "measure/statistics.hpp"
 #include "measure/surface.hpp"
 #include "studies/analysis_figures.hpp"
+#include "studies/series.hpp"
 
 namespace drumdem {
 
@@ -30,8 +31,15 @@ nlohmann::ordered_json or_null(const std::optional<double>& v) { return v ? nloh
 }  // namespace
 
 int analyse_command(const AnalyseOptions& options) {
-  const double skip = options.skip >= 0 ? options.skip : transient_of(options.run);
-  const RunFrames run = read_run(options.run, skip);
+  if (options.series) {
+    if (options.out.empty()) throw std::runtime_error("--series needs --out DIR");
+    write_series(options.runs, options.out);
+    return 0;
+  }
+  if (options.runs.size() != 1) throw std::runtime_error("analyse takes one run directory (several only with --series)");
+  const std::filesystem::path& run_dir = options.runs.front();
+  const double skip = options.skip >= 0 ? options.skip : transient_of(run_dir);
+  const RunFrames run = read_run(run_dir, skip);
   const SurfaceAnalysis surface = analyse_surface(run);
   if (run.status != "completed")
     std::fprintf(stderr, "drumdem analyse: warning: the run's status is '%s': analysing the %zu frames written so far\n",
@@ -39,7 +47,7 @@ int analyse_command(const AnalyseOptions& options) {
 
   nlohmann::ordered_json m;
   m["drumdem_version"] = version;
-  m["run"] = options.run.string();
+  m["run"] = run_dir.string();
   m["run_status"] = run.status;
   m["skip_seconds"] = skip;
   m["frames_used"] = run.frames.size();
@@ -66,7 +74,7 @@ int analyse_command(const AnalyseOptions& options) {
   m["surface_points"] = surface.points.size();
   m["surface_columns"] = {surface.first_column, surface.last_column};
 
-  const auto out = options.out.empty() ? options.run / "analysis" : options.out;
+  const auto out = options.out.empty() ? run_dir / "analysis" : options.out;
   std::filesystem::create_directories(out);
   write_analysis_figures(run, surface, profile, out);
   write_file_atomically(out / "measurements.json", m.dump(2) + "\n");

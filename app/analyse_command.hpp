@@ -1,10 +1,12 @@
 #pragma once
 #include <filesystem>
+#include <vector>
 
 namespace drumdem {
 
 struct AnalyseOptions {
-  std::filesystem::path run;
+  std::vector<std::filesystem::path> runs;
+  bool series = false;
   std::filesystem::path out;  // default: RUN/analysis
   double skip = -1;           // s; < 0: the scene's run.transient
 };

@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
 
   drumdem::AnalyseOptions analyse;
   auto* analyse_cmd = app.add_subcommand(
-      "analyse", "Measure a run's free surface (work in progress: angles and surface fluctuations); writes measurements.json");
-  analyse_cmd->add_option("run", analyse.run, "Run directory written by drumdem run")->required()->check(CLI::ExistingDirectory);
+      "analyse", "Measure a run (angles, velocity profile, flowing layer, plug flow, isoperimetric ratio, fluctuations) "
+                 "into measurements.json and figures; with --series, gather analysed runs and fit the Dury model");
+  analyse_cmd->add_option("run", analyse.runs, "Run directory (several with --series)")->required()->check(CLI::ExistingDirectory);
+  analyse_cmd->add_flag("--series", analyse.series, "Gather already analysed runs into series.csv, series.json and figures");
   analyse_cmd->add_option("--skip", analyse.skip, "Seconds skipped at the start (default: the scene's run.transient)");
   analyse_cmd->add_option("--out", analyse.out, "Output directory (default: RUN/analysis)");
 

@@ -13,6 +13,7 @@ add_library(drumdem_core
   measure/run_frames.cpp
   measure/statistics.cpp
   measure/surface.cpp
-  measure/profile.cpp)
+  measure/profile.cpp
+  measure/dury.cpp)
 target_include_directories(drumdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(drumdem_core PUBLIC toml11::toml11 nlohmann_json::nlohmann_json GSL::gsl)

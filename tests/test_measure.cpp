@@ -7,10 +7,12 @@
 #include <fstream>
 #include <functional>
 #include <numbers>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "io/frame_writer.hpp"
+#include "measure/dury.hpp"
 #include "measure/profile.hpp"
 #include "measure/run_frames.hpp"
 #include "measure/statistics.hpp"
@@ -37,15 +39,20 @@ Grains pile(const std::function<double(double)>& height) {
 }
 
 // Writes a run directory with these frames, as drumdem run would.
-fs::path write_run(const std::string& name, const std::vector<Grains>& frames, bool drum = true) {
+fs::path write_run(const std::string& name, const std::vector<Grains>& frames, bool drum = true, double rpm = 30.0) {
   const fs::path dir = fs::temp_directory_path() / ("drumdem-measure-" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   FrameWriter writer(dir);
   for (std::size_t k = 0; k < frames.size(); ++k) writer.write(frames[k], static_cast<int>(k), 0.25 * static_cast<double>(k));
   writer.write_indexes();
-  std::ofstream(dir / "run.json") << (drum ? R"({"scene": {"drum": {"radius": 0.05, "rpm": 30.0}, "run": {"transient": 0}},
-                                            "derived": {"froude": 0.05, "bond": 0}})"
-                                           : R"({"scene": {"run": {"transient": 0}}, "derived": {"froude": 0, "bond": 0}})");
+  const double omega = rpm * 2 * std::numbers::pi / 60;
+  std::ofstream manifest(dir / "run.json");
+  if (drum)
+    manifest << "{\"status\": \"completed\", \"scene\": {\"drum\": {\"radius\": 0.05, \"rpm\": " << rpm
+             << "}, \"contact\": {\"friction\": 0.6}, \"run\": {\"transient\": 0}}, \"derived\": {\"froude\": "
+             << omega * omega * R / 9.81 << ", \"bond\": 0}}";
+  else
+    manifest << "{\"scene\": {\"run\": {\"transient\": 0}}, \"derived\": {\"froude\": 0, \"bond\": 0}}";
   return dir;
 }
 
@@ -205,6 +212,63 @@ BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures) {
   // A drum-less run is a clear error, not a crash.
   const auto no_drum = write_run("command-no-drum", {pile([](double x) { return 0.2 * x; })}, false);
   BOOST_TEST(WEXITSTATUS(std::system((std::string(DRUMDEM_BINARY) + " analyse " + no_drum.string() + " 2> /dev/null").c_str())) == 1);
+}
+
+BOOST_AUTO_TEST_CASE(dury_fit_recovers_a_known_c) {
+  const double c_true = 40.0;
+  std::vector<DuryPoint> points;
+  int k = 0;
+  for (double bond : {0.0, 2.0, 10.0})
+    for (double rpm : {10.0, 30.0, 50.0, 70.0, 90.0}) {
+      DuryPoint p{rpm * 2 * std::numbers::pi / 60, 0.05, bond, 0.6, 0};
+      // A deterministic +-0.05 deg scatter, so the fit is not trivially exact.
+      p.angle_deg = dury_angle_deg(c_true, p) + 0.05 * ((k++ % 3) - 1);
+      points.push_back(p);
+    }
+  const DuryFit fit = fit_dury(points, 1.0);
+  BOOST_TEST(std::abs(fit.c - c_true) < 3 * fit.c_uncertainty + 0.02 * c_true);
+  BOOST_TEST(fit.c_uncertainty > 0.0);
+  BOOST_TEST(fit.residual_rms_deg < 0.06);
+  BOOST_TEST(fit.points == 15);
+  // Without rotation the model gives the static angle; cohesion raises it (f(Bo) > 0).
+  BOOST_TEST(dury_angle_deg(c_true, {0, 0.05, 0, 0.6, 0}) == std::atan(0.6) * 180 / std::numbers::pi, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(dury_static_tangent(10, 0.6) > dury_static_tangent(0, 0.6));
+  // At high rotation tan(theta) grows like omega^(1/3): 8x omega, 2x slope.
+  const DuryPoint slow{1e4, 0.05, 0, 0.6, 0}, fast{8e4, 0.05, 0, 0.6, 0};
+  const double ratio = std::tan(dury_angle_deg(c_true, fast) * std::numbers::pi / 180) / std::tan(dury_angle_deg(c_true, slow) * std::numbers::pi / 180);
+  BOOST_TEST(std::abs(ratio - 2.0) < 0.05);
+}
+
+BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model) {
+  std::vector<fs::path> runs;
+  for (double rpm : {20.0, 40.0, 60.0}) {
+    const double angle = 32.0 + rpm / 10;  // above the static atan(0.6) = 31 deg, as the model has it
+    const auto dir = write_run("series-" + std::to_string(static_cast<int>(rpm)),
+                               {flowing_pile(angle, rpm * 0.1047, [](double s) { return s < 0.01 ? 0.3 * (1 - s / 0.01) : 0.0; })}, true, rpm);
+    BOOST_TEST(std::system((std::string(DRUMDEM_BINARY) + " analyse " + dir.string() + " > /dev/null").c_str()) == 0);
+    runs.push_back(dir);
+  }
+  const fs::path out = runs.front().parent_path() / "series-out";
+  std::ostringstream command;
+  command << DRUMDEM_BINARY << " analyse --series --out " << out.string();
+  for (const auto& r : runs) command << ' ' << r.string();
+  command << " > /dev/null";
+  BOOST_TEST(std::system(command.str().c_str()) == 0);
+  std::ifstream csv(out / "series.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  BOOST_TEST(lines == 4);
+  std::ifstream in(out / "series.json");
+  const auto j = nlohmann::json::parse(in);
+  BOOST_TEST(j["dury_fit"]["points"] == 3);
+  BOOST_TEST(j["dury_fit"]["c"].get<double>() > 0.0);
+  for (const char* f : {"angles_vs_froude.png", "angles_vs_bond.png", "angles_vs_friction.png", "profiles.png", "plug_flow.png",
+                        "isoperimetric.png", "fluctuations.png", "dury_fit.png"})
+    BOOST_TEST(fs::exists(out / f), f);
+  // A run that was not analysed is named in the error.
+  const auto raw = write_run("series-raw", {pile([](double x) { return 0.3 * x; })});
+  BOOST_TEST(WEXITSTATUS(std::system((std::string(DRUMDEM_BINARY) + " analyse --series --out " + out.string() + " " + raw.string() +
+                                      " 2> /dev/null").c_str())) == 1);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
