@@ -57,9 +57,11 @@ int analyse_command(const AnalyseOptions& options) {
   m["angle_global_deg"] = surface.global.angle_degrees();
   m["angle_global_deg_uncertainty"] = or_null(block_standard_error(surface.global_angle_per_frame));
   m["angle_bottom_deg"] = surface.bottom.angle_degrees();
+  m["angle_bottom_deg_uncertainty"] = or_null(block_standard_error(surface.bottom_angle_per_frame));
   m["angle_mid_deg"] = surface.mid.angle_degrees();
   m["angle_mid_deg_uncertainty"] = or_null(block_standard_error(surface.mid_angle_per_frame));
   m["angle_top_deg"] = surface.top.angle_degrees();
+  m["angle_top_deg_uncertainty"] = or_null(block_standard_error(surface.top_angle_per_frame));
   m["fluct_spatiotemporal_over_d"] = surface.fluctuation_over_d;
   m["fluct_theta_mid_deg"] = surface.mid_angle_per_frame.size() >= 2 ? nlohmann::ordered_json(standard_deviation(surface.mid_angle_per_frame))
                                                                      : nlohmann::ordered_json(nullptr);

@@ -141,6 +141,8 @@ BOOST_AUTO_TEST_CASE(linear_shear_plus_rotation_profile_is_recovered) {
   BOOST_TEST(std::abs(*p.flowing_layer_depth - h * V / (V + omega * h)) < d / 2);
   BOOST_TEST(!p.plug_flow_depth.has_value());  // linear: no inflection
   BOOST_TEST(std::abs(p.wall_depth - R) < d);  // the line passes (nearly) through the axis
+  BOOST_TEST(p.samples.size() == p.depth.size());
+  for (int count : p.samples) BOOST_TEST(count > 0);
 }
 
 BOOST_AUTO_TEST_CASE(plug_flow_inflection_depth_is_recovered) {

@@ -25,7 +25,7 @@ VelocityProfile velocity_profile(const RunFrames& run, const SurfaceAnalysis& su
   std::vector<std::vector<double>> per_frame(static_cast<std::size_t>(bins));  // per bin: one mean per frame
   std::vector<double> sum(static_cast<std::size_t>(bins), 0.0), depth_sum(static_cast<std::size_t>(bins), 0.0),
       lab_sum(static_cast<std::size_t>(bins), 0.0);
-  p.samples.assign(static_cast<std::size_t>(bins), 0);
+  std::vector<int> samples(static_cast<std::size_t>(bins), 0);
   for (const Frame& f : run.frames) {
     std::vector<double> frame_sum(static_cast<std::size_t>(bins), 0.0);
     std::vector<int> frame_count(static_cast<std::size_t>(bins), 0);
@@ -41,7 +41,7 @@ VelocityProfile velocity_profile(const RunFrames& run, const SurfaceAnalysis& su
       sum[static_cast<std::size_t>(bin)] += down;
       lab_sum[static_cast<std::size_t>(bin)] -= f.vx[i] * ux + f.vy[i] * uy;
       depth_sum[static_cast<std::size_t>(bin)] += depth;
-      ++p.samples[static_cast<std::size_t>(bin)];
+      ++samples[static_cast<std::size_t>(bin)];
       frame_sum[static_cast<std::size_t>(bin)] += down;
       ++frame_count[static_cast<std::size_t>(bin)];
     }
@@ -50,14 +50,15 @@ VelocityProfile velocity_profile(const RunFrames& run, const SurfaceAnalysis& su
         per_frame[static_cast<std::size_t>(k)].push_back(frame_sum[static_cast<std::size_t>(k)] / frame_count[static_cast<std::size_t>(k)]);
   }
   for (int k = 0; k < bins; ++k) {
-    if (p.samples[static_cast<std::size_t>(k)] == 0) continue;
-    p.depth.push_back(depth_sum[static_cast<std::size_t>(k)] / p.samples[static_cast<std::size_t>(k)]);
-    p.velocity.push_back(sum[static_cast<std::size_t>(k)] / p.samples[static_cast<std::size_t>(k)]);
-    p.lab_velocity.push_back(lab_sum[static_cast<std::size_t>(k)] / p.samples[static_cast<std::size_t>(k)]);
+    const auto count = samples[static_cast<std::size_t>(k)];
+    if (count == 0) continue;
+    p.samples.push_back(count);
+    p.depth.push_back(depth_sum[static_cast<std::size_t>(k)] / count);
+    p.velocity.push_back(sum[static_cast<std::size_t>(k)] / count);
+    p.lab_velocity.push_back(lab_sum[static_cast<std::size_t>(k)] / count);
     p.velocity_uncertainty.push_back(block_standard_error(per_frame[static_cast<std::size_t>(k)]));
   }
-  if (p.velocity.empty() || p.samples.front() == 0)
-    throw std::runtime_error("no grains in the surface band of the velocity profile");
+  if (p.velocity.empty()) throw std::runtime_error("no grains in the band of the velocity profile");
   p.surface_velocity = p.velocity.front();
   p.surface_velocity_uncertainty = p.velocity_uncertainty.front();
 

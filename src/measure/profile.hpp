@@ -10,7 +10,8 @@
 //    surface, so its centre would misplace it by about d/4 and bend a linear profile).
 //  - Velocity: the rotating-frame velocity v - omega_d x r projected on -u, so that the
 //    down-slope flow is positive; averaged per bin over all grains of all frames.
-//  - surface_velocity: the first bin (depth 0), rotating frame. Flowing-layer depth (the
+//  - surface_velocity: the shallowest bin holding grains (depth 0, or deeper where a curved
+//    surface lies below the fitted line at its middle, as at 70 rpm), rotating frame. Flowing-layer depth (the
 //    thesis's "extent of the linear region"): the first depth where the down-slope velocity in
 //    the *lab* frame reaches zero, interpolated between bins: the flowing layer moves down, the
 //    pile below it up with the drum (the usual definition in the rotating-drum literature). The

@@ -95,7 +95,9 @@ SurfaceAnalysis analyse_surface(const RunFrames& run) {
     if (pts.size() < 8) continue;
     const std::size_t m = pts.size();
     out.global_angle_per_frame.push_back(fit_line(pts, 0, m).angle_degrees());
+    out.bottom_angle_per_frame.push_back(fit_line(pts, 0, m / 4).angle_degrees());
     out.mid_angle_per_frame.push_back(fit_line(pts, m / 4, m - m / 4).angle_degrees());
+    out.top_angle_per_frame.push_back(fit_line(pts, m - m / 4, m).angle_degrees());
   }
 
   // Spatio-temporal fluctuation over the central half of the kept columns.

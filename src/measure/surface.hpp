@@ -41,7 +41,7 @@ struct SurfaceAnalysis {
   int first_column = 0, last_column = -1;  // kept span, inclusive
   std::vector<SurfacePoint> points;  // kept points of all frames, sorted by x
   LineFit global, bottom, mid, top;
-  std::vector<double> global_angle_per_frame, mid_angle_per_frame;  // degrees
+  std::vector<double> global_angle_per_frame, bottom_angle_per_frame, mid_angle_per_frame, top_angle_per_frame;  // degrees
   double fluctuation_over_d = 0;     // spatio-temporal <sigma> / d
 };
 
