@@ -134,6 +134,11 @@ void write_series(const std::vector<std::filesystem::path>& dirs, const std::fil
   group_figure(runs, out, "angles_vs_friction", "friction", "friction coefficient {/Symbol m}", angles, "dynamic angle (deg)", "bond", "Bo");
   group_figure(runs, out, "plug_flow", "froude", "Froude number Fr", {{"plug_flow_depth_over_R", "plug-flow depth"}}, "depth / R", "bond", "Bo");
   group_figure(runs, out, "isoperimetric", "froude", "Froude number Fr", {{"isoperimetric_ratio", "4{/Symbol p}A/L^2"}}, "isoperimetric ratio", "bond", "Bo");
+  group_figure(runs, out, "plug_flow_vs_bond", "bond", "Bond number Bo", {{"plug_flow_depth_over_R", "plug-flow depth"}}, "depth / R", "froude", "Fr");
+  group_figure(runs, out, "isoperimetric_vs_bond", "bond", "Bond number Bo", {{"isoperimetric_ratio", "4{/Symbol p}A/L^2"}}, "isoperimetric ratio", "froude", "Fr");
+  group_figure(runs, out, "fluctuations_vs_bond", "bond", "Bond number Bo",
+               {{"fluct_spatiotemporal_over_d", "<{/Symbol s}>/d"}, {"fluct_theta_mid_deg", "{/Symbol s}_{/Symbol q}mid (deg)"}},
+               "fluctuation", "froude", "Fr");
   group_figure(runs, out, "fluctuations", "froude", "Froude number Fr",
                {{"fluct_spatiotemporal_over_d", "<{/Symbol s}>/d"}, {"fluct_theta_mid_deg", "{/Symbol s}_{/Symbol q}mid (deg)"}},
                "fluctuation", "bond", "Bo");

@@ -177,6 +177,11 @@ BOOST_AUTO_TEST_CASE(bad_inputs_are_clear_errors) {
                         [](const std::runtime_error& e) { return std::string(e.what()).find("no frames") != std::string::npos; });
   BOOST_CHECK_EXCEPTION(read_run(fs::temp_directory_path() / "drumdem-no-such-run", 0), std::runtime_error,
                         [](const std::runtime_error& e) { return std::string(e.what()).find("run.json") != std::string::npos; });
+  // A frame listed in the index but missing on disk.
+  const auto missing = write_run("missing", {pile([](double x) { return 0.2 * x; }), pile([](double x) { return 0.2 * x; })});
+  fs::remove(missing / "frames" / "frame_000001.csv");
+  BOOST_CHECK_EXCEPTION(read_run(missing, 0), std::runtime_error,
+                        [](const std::runtime_error& e) { return std::string(e.what()).find("frame_000001.csv") != std::string::npos; });
   // Grains only deep in the drum, none near a surface band: a handful of grains.
   Grains few;
   few.add(0, -0.049, 0, 0, 0, r, 4e-6, 0.5);
@@ -265,7 +270,8 @@ BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model) {
   BOOST_TEST(j["dury_fit"]["points"] == 3);
   BOOST_TEST(j["dury_fit"]["c"].get<double>() > 0.0);
   for (const char* f : {"angles_vs_froude.png", "angles_vs_bond.png", "angles_vs_friction.png", "profiles.png", "plug_flow.png",
-                        "isoperimetric.png", "fluctuations.png", "dury_fit.png"})
+                        "plug_flow_vs_bond.png", "isoperimetric.png", "isoperimetric_vs_bond.png", "fluctuations.png",
+                        "fluctuations_vs_bond.png", "dury_fit.png"})
     BOOST_TEST(fs::exists(out / f), f);
   // A run that was not analysed is named in the error.
   const auto raw = write_run("series-raw", {pile([](double x) { return 0.3 * x; })});
