@@ -22,7 +22,11 @@ struct ContactLaw {
   // Largest gap (m) at which the law still exerts a force.
   double reach() const { return cohesion.reach(); }
 
-  ContactForce evaluate(const ContactGeometry& c) const { return c.gap < 0.0 ? touching(c) : apart(c); }
+  ContactForce evaluate(const ContactGeometry& c) const {
+    // Without cohesion the kernel only hands over overlapping pairs (reach 0): no test at all.
+    if constexpr (!Cohesion::acts_apart) return touching(c);
+    else return c.gap < 0.0 ? touching(c) : apart(c);
+  }
 
   // The two branches, also usable on their own (a reference solver extends each smoothly
   // across gap = 0 and switches between them at located events).

@@ -9,6 +9,7 @@ namespace drumdem {
 
 struct NoCohesion {
   static constexpr const char* name = "none";
+  static constexpr bool acts_apart = false;
   // Pairs farther apart than this (gap, m) are never evaluated: with no cohesion only overlaps.
   double reach() const { return 0.0; }
   double normal_force(const ContactGeometry&) const { return 0.0; }
@@ -16,6 +17,7 @@ struct NoCohesion {
 
 struct QuadraticWellCohesion {
   static constexpr const char* name = "quadratic well (thesis)";
+  static constexpr bool acts_apart = true;
   double force_scale;  // F_c = Bo m g, N
   double range;        // p, m
 
