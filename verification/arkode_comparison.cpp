@@ -7,6 +7,7 @@
 #include <nvector/nvector_serial.h>
 
 #include "physics/kernel_factory.hpp"
+#include "verification/ode_state.hpp"
 
 namespace drumdem {
 
@@ -20,24 +21,9 @@ struct System {
 
   static int right_hand_side(realtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* s = static_cast<System*>(data);
-    const double* v = N_VGetArrayPointer(y);
-    Grains& g = s->grains;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.x[i] = v[5 * i];
-      g.y[i] = v[5 * i + 1];
-      g.vx[i] = v[5 * i + 2];
-      g.vy[i] = v[5 * i + 3];
-      g.omega[i] = v[5 * i + 4];
-    }
-    s->kernel->compute(g, t, s->acc);
-    double* d = N_VGetArrayPointer(ydot);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      d[5 * i] = g.vx[i];
-      d[5 * i + 1] = g.vy[i];
-      d[5 * i + 2] = s->acc.ax[i];
-      d[5 * i + 3] = s->acc.ay[i];
-      d[5 * i + 4] = s->acc.alpha[i];
-    }
+    state_to_grains(N_VGetArrayPointer(y), s->grains);
+    s->kernel->compute(s->grains, t, s->acc);
+    state_derivative(s->grains, s->acc, N_VGetArrayPointer(ydot));
     return 0;
   }
 };
@@ -55,16 +41,9 @@ Grains arkode_forward_euler(const Scene& scene, const Grains& start, long steps)
     S system{&kernel, start, {}};
     SUNContext context;
     check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
-    const sunindextype size = static_cast<sunindextype>(5 * start.size());
+    const sunindextype size = static_cast<sunindextype>(ode_values_per_grain * start.size());
     N_Vector y = N_VNew_Serial(size, context);
-    double* v = N_VGetArrayPointer(y);
-    for (std::size_t i = 0; i < start.size(); ++i) {
-      v[5 * i] = start.x[i];
-      v[5 * i + 1] = start.y[i];
-      v[5 * i + 2] = start.vx[i];
-      v[5 * i + 3] = start.vy[i];
-      v[5 * i + 4] = start.omega[i];
-    }
+    grains_to_state(start, N_VGetArrayPointer(y));
     void* erk = ERKStepCreate(S::right_hand_side, 0.0, y, context);
     check(ERKStepSetUserData(erk, &system), "ERKStepSetUserData");
     realtype c[1] = {0.0}, A[1] = {0.0}, b[1] = {1.0};
@@ -75,13 +54,7 @@ Grains arkode_forward_euler(const Scene& scene, const Grains& start, long steps)
     double t = 0;
     for (long k = 0; k < steps; ++k)
       check(ERKStepEvolve(erk, 1e300, y, &t, ARK_ONE_STEP), "ERKStepEvolve");
-    for (std::size_t i = 0; i < start.size(); ++i) {
-      out.x[i] = v[5 * i];
-      out.y[i] = v[5 * i + 1];
-      out.vx[i] = v[5 * i + 2];
-      out.vy[i] = v[5 * i + 3];
-      out.omega[i] = v[5 * i + 4];
-    }
+    state_to_grains(N_VGetArrayPointer(y), out);
     ARKodeButcherTable_Free(euler);
     N_VDestroy(y);
     ERKStepFree(&erk);

@@ -9,6 +9,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "physics/kernel_factory.hpp"
+#include "verification/ode_state.hpp"
 
 namespace drumdem {
 
@@ -39,7 +40,7 @@ struct Wrap {
   SwitchedLaw<Law> operator()(const Law& law) const { return {law, branch}; }
 };
 
-constexpr int per_grain = 5;  // x, y, vx, vy, omega
+constexpr int per_grain = ode_values_per_grain;
 
 template <class Kernel>
 struct Problem {
@@ -49,26 +50,8 @@ struct Problem {
   const Scene* scene;
   long rhs = 0;
 
-  void load(N_Vector y) {
-    const double* v = N_VGetArrayPointer(y);
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      grains.x[i] = v[per_grain * i];
-      grains.y[i] = v[per_grain * i + 1];
-      grains.vx[i] = v[per_grain * i + 2];
-      grains.vy[i] = v[per_grain * i + 3];
-      grains.omega[i] = v[per_grain * i + 4];
-    }
-  }
-  void store(N_Vector y) const {
-    double* v = N_VGetArrayPointer(y);
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      v[per_grain * i] = grains.x[i];
-      v[per_grain * i + 1] = grains.y[i];
-      v[per_grain * i + 2] = grains.vx[i];
-      v[per_grain * i + 3] = grains.vy[i];
-      v[per_grain * i + 4] = grains.omega[i];
-    }
-  }
+  void load(N_Vector y) { state_to_grains(N_VGetArrayPointer(y), grains); }
+  void store(N_Vector y) const { grains_to_state(grains, N_VGetArrayPointer(y)); }
   double gap() const {
     if (scene->drum) return scene->drum->radius - std::hypot(grains.x[0], grains.y[0]) - grains.radius[0];
     return std::hypot(grains.x[0] - grains.x[1], grains.y[0] - grains.y[1]) - grains.radius[0] - grains.radius[1];
@@ -79,14 +62,7 @@ struct Problem {
     p->load(y);
     p->kernel->compute(p->grains, t, p->acc);
     ++p->rhs;
-    double* d = N_VGetArrayPointer(ydot);
-    for (std::size_t i = 0; i < p->grains.size(); ++i) {
-      d[per_grain * i] = p->grains.vx[i];
-      d[per_grain * i + 1] = p->grains.vy[i];
-      d[per_grain * i + 2] = p->acc.ax[i];
-      d[per_grain * i + 3] = p->acc.ay[i];
-      d[per_grain * i + 4] = p->acc.alpha[i];
-    }
+    state_derivative(p->grains, p->acc, N_VGetArrayPointer(ydot));
     return 0;
   }
 
