@@ -1,6 +1,8 @@
 // `drumdem run` end to end: what it writes, reproducibility, refusals and numerical faults.
 #include <boost/test/unit_test.hpp>
 
+#include "test_support.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -76,9 +78,6 @@ std::string first_line(const fs::path& p) {
   return line;
 }
 
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
 
 }  // namespace
 

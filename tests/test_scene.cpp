@@ -1,6 +1,8 @@
 // Scene files: every key read, every bad value refused with the key, the value and the range.
 #include <boost/test/unit_test.hpp>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -72,9 +74,6 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
   return "";
 }
 
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
 
 }  // namespace
 

@@ -69,12 +69,8 @@ void collision_ladders(Verification& v, const VerificationOptions& o) {
         s.steps_per_collision = 10 << k;
         s.in_contact_only = true;
         const CollisionOutcome out = collide(s);
-        for (Ladder* l : {&gap, &rate}) {
-          l->steps_per_collision.push_back(s.steps_per_collision);
-          l->dt.push_back(out.dt);
-        }
-        gap.error.push_back(out.gap_error_end);
-        rate.error.push_back(out.velocity_error_end);
+        gap.record(s.steps_per_collision, out.dt, out.gap_error_end);
+        rate.record(s.steps_per_collision, out.dt, out.velocity_error_end);
       }
       add_ladder(v, gap, skip);
       add_ladder(v, rate, skip);
@@ -91,14 +87,11 @@ void collision_ladders(Verification& v, const VerificationOptions& o) {
           s.steps_per_collision = 10 << k;
           s.onset_phase = phase;
           const CollisionOutcome out = collide(s);
-          for (Ladder* x : {&e, &d, &p, &l}) {
-            x->steps_per_collision.push_back(s.steps_per_collision);
-            x->dt.push_back(out.dt);
-          }
-          e.error.push_back(std::abs(out.restitution - out.expected_restitution));
-          d.error.push_back(std::abs(out.contact_duration - out.expected_duration) / out.expected_duration);
-          p.error.push_back(std::abs(out.peak_overlap - out.expected_peak_overlap) / out.expected_peak_overlap);
-          l.error.push_back(out.gap_error_linf);
+          const double n = s.steps_per_collision;
+          e.record(n, out.dt, std::abs(out.restitution - out.expected_restitution));
+          d.record(n, out.dt, std::abs(out.contact_duration - out.expected_duration) / out.expected_duration);
+          p.record(n, out.dt, std::abs(out.peak_overlap - out.expected_peak_overlap) / out.expected_peak_overlap);
+          l.record(n, out.dt, out.gap_error_linf);
         }
         for (const Ladder& x : {e, d, p, l}) add_ladder(v, x, skip);
       }
@@ -535,9 +528,7 @@ void reference_checks(Verification& v) {
         drive(s, g, std::lround(2 * steps), [](long, const Grains&) { return true; });
         const double error = std::max({std::abs(g.vx[0] - ref.grains.vx[0]), std::abs(g.vy[0] - ref.grains.vy[0]),
                                        grain_radius * std::abs(g.omega[0] - ref.grains.omega[0])}) / 0.1;
-        l.steps_per_collision.push_back(steps);
-        l.dt.push_back(s.integrator.dt);
-        l.error.push_back(error);
+        l.record(steps, s.integrator.dt, error);
       }
       finest = std::min(finest, l.error.back());
       add_ladder(v, l, 5);
@@ -576,9 +567,7 @@ void reference_checks(Verification& v) {
         Grains g = start;
         drive(s, g, std::lround(32 * steps), [](long, const Grains&) { return true; });
         const double gap = g.x[1] - g.x[0] - 2 * grain_radius, rate = g.vx[1] - g.vx[0];
-        l.steps_per_collision.push_back(steps);
-        l.dt.push_back(s.integrator.dt);
-        l.error.push_back(std::max(std::abs(gap - ref_gap) / range, std::abs(rate - ref_rate) / speed_scale));
+        l.record(steps, s.integrator.dt, std::max(std::abs(gap - ref_gap) / range, std::abs(rate - ref_rate) / speed_scale));
       }
       finest = std::min(finest, l.error.back());
       add_ladder(v, l, 5);
@@ -668,11 +657,7 @@ void reference_checks(Verification& v) {
           worst[s_index] = std::max(worst[s_index], error_of(g));
         }
       }
-      for (std::size_t s_index = 0; s_index < names.size(); ++s_index) {
-        ladders[s_index].steps_per_collision.push_back(steps);
-        ladders[s_index].dt.push_back(dt);
-        ladders[s_index].error.push_back(worst[s_index]);
-      }
+      for (std::size_t s_index = 0; s_index < names.size(); ++s_index) ladders[s_index].record(steps, dt, worst[s_index]);
     }
     for (auto& l : ladders) {
       finest = std::min(finest, l.error.back());

@@ -20,6 +20,12 @@ struct Ladder {
   double expected_order = 0;
   std::string why;  // the reason for the expected order
   bool pass = false;
+
+  void record(double steps, double step_size, double err) {
+    steps_per_collision.push_back(steps);
+    dt.push_back(step_size);
+    error.push_back(err);
+  }
 };
 
 // One scalar check against a reference, with its criterion.
