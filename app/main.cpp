@@ -15,8 +15,11 @@ int main(int argc, char** argv) {
 
   drumdem::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Simulate a scene; writes frames, ParaView files, run.json, snapshot.png");
-  run_cmd->add_option("scene", run.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--out", run.out, "Output directory")->required();
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML); with --resume, checked against the checkpoint's")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--out", run.out, "Output directory (required unless --resume)");
+  run_cmd->add_option("--resume", run.resume, "Continue the run in DIR from its last checkpoint, bit for bit")
+      ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--set", run.overrides, "Override a scene key: section.key=value (repeatable)");
   run_cmd->add_flag("--force", run.force, "Replace a run already in the output directory");
   run_cmd->add_flag("--allow-coarse-dt", run.allow_coarse_dt, "Run even if dt resolves a collision in < 10 steps");
@@ -42,7 +45,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run_cmd) return drumdem::run_command(run);
+    if (*run_cmd) {
+      drumdem::install_stop_handlers();
+      return drumdem::run_command(run);
+    }
     if (*verify_cmd) return drumdem::verify_command(verify);
     if (*analyse_cmd) return drumdem::analyse_command(analyse);
   } catch (const drumdem::SceneError& e) {

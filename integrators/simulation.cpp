@@ -1,10 +1,12 @@
 #include "integrators/simulation.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "integrators/integrators.hpp"
+#include "integrators/stability.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/derived.hpp"
 #include "scene/initial_state.hpp"
@@ -28,32 +30,56 @@ int frame_count(const Scene& scene) {
 
 namespace {
 
-// Index of the first grain whose state is not finite or that left the drum, or -1.
-int first_bad_grain(const Grains& g, double limit2) {
+std::atomic<bool> stop_flag{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be async-signal-safe");
+
+double specific_kinetic_energy(const Grains& g, std::size_t i) {
+  return 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.inertia[i] * g.inverse_mass[i] * g.omega[i] * g.omega[i]);
+}
+
+// Index of the first grain whose state is not finite, that left the drum, or whose kinetic
+// energy passed the runaway bound, or -1.
+int first_bad_grain(const Grains& g, double limit2, double energy_bound) {
   // Cheap vectorisable pass first; the scan for the culprit runs only on failure.
   int bad = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.omega[i] * g.omega[i];
-    bad += !(r2 < limit2) | !(v2 < 1e300);
+    bad += !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
   }
   if (!bad) return -1;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.omega[i] * g.omega[i];
-    if (!(r2 < limit2) || !(v2 < 1e300)) return static_cast<int>(i);
+    if (!(r2 < limit2) || !(specific_kinetic_energy(g, i) < energy_bound)) return static_cast<int>(i);
   }
   return -1;
 }
 
+// The largest stable dt for a contact, from the scheme's linear stability limit at its damping.
+double stable_dt(const std::string& scheme, const LinearContact& c, double& limit) {
+  const double w0 = c.natural_frequency();
+  limit = linear_stability_limit(scheme, c.beta() / w0);
+  return limit / w0;
+}
+
 std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
   const DerivedValues d = derive(scene, grains);
-  const double suggested = std::min(scene.integrator.dt / 2.0, d.grain_grain.collision_time() / 50.0);
+  double limit_gg = 0, limit_gw = 0;
+  const double stable = std::min(stable_dt(scene.integrator.scheme, d.grain_grain, limit_gg),
+                                 scene.drum ? stable_dt(scene.integrator.scheme, d.grain_wall, limit_gw) : 1e300);
+  const double dt = scene.integrator.dt;
   std::ostringstream s;
   s.precision(3);
-  s << "; integrator.dt = " << scene.integrator.dt << " s resolves the shortest collision (t_c = "
-    << d.grain_grain.collision_time() << " s) in " << d.steps_per_collision
-    << " steps: try integrator.dt = " << suggested << " s or smaller";
+  s << "; integrator.dt = " << dt << " s resolves the shortest collision (t_c = " << d.grain_grain.collision_time()
+    << " s) in " << d.steps_per_collision << " steps, w0*dt = " << d.grain_grain.natural_frequency() * dt;
+  if (stable <= 0) {
+    s << "; " << scene.integrator.scheme
+      << " is unstable at every dt on a contact with this damping (see `drumdem verify`, group stability): "
+         "use integrator.scheme = \"position-leapfrog-predicted\" or \"velocity-leapfrog\"";
+  } else {
+    s << "; the linear stability limit of " << scene.integrator.scheme << " at this damping is w0*dt <= "
+      << std::min(limit_gg, scene.drum ? limit_gw : 1e300) << " (checked by `drumdem verify`), dt <= " << stable
+      << " s for the stiffest contact: try integrator.dt = " << std::min(dt / 2.0, stable / 2.0) << " s or smaller";
+  }
   if (overlap)
     s << "; if the overlap persists at a smaller dt it is physical (a soft contact under load): "
          "raise contact.stiffness (now "
@@ -63,7 +89,7 @@ std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
 
 template <class Integrator, class Kernel>
 SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator, Kernel& kernel,
-                           SimulationObserver& observer) {
+                           SimulationObserver& observer, const ResumeState* resume) {
   using clock = std::chrono::steady_clock;
   SimulationReport report;
   report.integrator = Integrator::name;
@@ -74,19 +100,39 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   const std::uint64_t steps = total_steps(scene);
   const int frames = frame_count(scene);
   const double limit2 = scene.drum ? scene.drum->radius * scene.drum->radius : 1e300;
+  const double energy_bound = runaway_energy_bound(scene, g);
+  const std::uint64_t checkpoint_steps =
+      scene.run.checkpoint_every ? std::max<std::uint64_t>(1, std::llround(*scene.run.checkpoint_every / dt)) : 0;
+  constexpr auto checkpoint_wall_interval = std::chrono::minutes(5);
   const auto started = clock::now();
+  auto last_checkpoint = started;
 
+  const std::uint64_t first_step = resume ? resume->step + 1 : 1;
+  const double earlier_wall = resume ? resume->wall_seconds : 0.0;
+  const std::uint64_t earlier_evaluations = resume ? resume->force_evaluations : 0;
   int next_frame = 0;
-  observer.frame(g, next_frame++, 0.0);
-  integrator.start(g, kernel, 0.0);
+  if (resume) {
+    next_frame = resume->frames_written;
+    integrator.acc = resume->carried;
+  } else {
+    observer.frame(g, next_frame++, 0.0);
+    integrator.start(g, kernel, 0.0);
+  }
   std::uint64_t next_frame_step = next_frame < frames ? step_of_frame(scene, next_frame) : steps + 1;
+  auto checkpoint = [&](std::uint64_t step) {
+    const double wall = earlier_wall + std::chrono::duration<double>(clock::now() - started).count();
+    observer.checkpoint({g, integrator.acc, step, static_cast<double>(step) * dt, next_frame,
+                         earlier_evaluations + kernel.evaluations(), wall});
+    last_checkpoint = clock::now();
+  };
+  report.steps = first_step - 1;
 
-  for (std::uint64_t step = 1; step <= steps; ++step) {
+  for (std::uint64_t step = first_step; step <= steps; ++step) {
     const double t = static_cast<double>(step - 1) * dt;
     integrator.step(g, kernel, t, dt);
     const double now = static_cast<double>(step) * dt;
 
-    const int bad = first_bad_grain(g, limit2);
+    const int bad = first_bad_grain(g, limit2, energy_bound);
     if (bad >= 0 || kernel.fault()) [[unlikely]] {
       StepFault f;
       f.step = step;
@@ -105,39 +151,106 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
         f.grain = bad;
         const bool finite = std::isfinite(g.x[bad]) && std::isfinite(g.y[bad]) && std::isfinite(g.vx[bad]) &&
                             std::isfinite(g.vy[bad]) && std::isfinite(g.omega[bad]);
-        s << "step " << step << " (t = " << now << " s): grain " << bad
-          << (finite ? " left the drum, at (" : " has a non-finite state, at (") << g.x[bad] << ", "
-          << g.y[bad] << ") with velocity (" << g.vx[bad] << ", " << g.vy[bad] << ")";
+        const bool inside = g.x[bad] * g.x[bad] + g.y[bad] * g.y[bad] < limit2;
+        s << "step " << step << " (t = " << now << " s): grain " << bad;
+        if (!finite)
+          s << " has a non-finite state";
+        else if (!inside)
+          s << " left the drum";
+        else
+          s << " has a specific kinetic energy of " << specific_kinetic_energy(g, static_cast<std::size_t>(bad))
+            << " J/kg, beyond the runaway bound " << energy_bound
+            << " J/kg (" << runaway_energy_factor << " times the most this scene can give a grain): energy is growing, the integration is unstable";
+        s << ", at (" << g.x[bad] << ", " << g.y[bad] << ") with velocity (" << g.vx[bad] << ", " << g.vy[bad]
+          << ") and spin " << g.omega[bad];
       }
       f.what = s.str() + suggestion(scene, g, kernel.fault().has_value());
       report.fault = f;
       report.steps = step;
       break;
     }
+    report.steps = step;
 
+    bool checkpoint_now = false;
     if (step == next_frame_step) {
       observer.frame(g, next_frame++, now);
       next_frame_step = next_frame < frames ? step_of_frame(scene, next_frame) : steps + 1;
+      checkpoint_now = checkpoint_steps == 0;
     }
-    if ((step & 4095) == 0) observer.progress(now, step, steps);
-    report.steps = step;
+    if (checkpoint_steps && step % checkpoint_steps == 0) checkpoint_now = true;
+    if (stop_flag.load(std::memory_order_relaxed)) [[unlikely]] {
+      checkpoint(step);
+      report.interrupted = true;
+      break;
+    }
+    if ((step & 4095) == 0) {
+      observer.progress(now, step, steps);
+      if (clock::now() - last_checkpoint > checkpoint_wall_interval) checkpoint_now = true;
+    }
+    if (checkpoint_now || step == steps) checkpoint(step);
   }
 
   report.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
-  report.force_evaluations = kernel.evaluations();
-  report.frames = next_frame;
+  const std::uint64_t steps_now = report.steps - (first_step - 1);
   report.grain_steps_per_second =
-      report.wall_seconds > 0 ? static_cast<double>(report.steps) * static_cast<double>(g.size()) / report.wall_seconds : 0.0;
+      report.wall_seconds > 0 ? static_cast<double>(steps_now) * static_cast<double>(g.size()) / report.wall_seconds : 0.0;
+  report.wall_seconds += earlier_wall;
+  report.force_evaluations = earlier_evaluations + kernel.evaluations();
+  report.frames = next_frame;
   return report;
 }
 
 }  // namespace
 
-SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver& observer) {
+void request_stop() { stop_flag.store(true, std::memory_order_relaxed); }
+bool stop_requested() { return stop_flag.load(std::memory_order_relaxed); }
+void clear_stop_request() { stop_flag.store(false, std::memory_order_relaxed); }
+
+double runaway_energy_bound(const Scene& scene, const Grains& g) {
+  const std::size_t n = g.size();
+  if (n == 0) return 1e300;
+  double start = 0, min_mass = 1e300, max_radius = 0, low = 1e300, high = -1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    start = std::max(start, specific_kinetic_energy(g, i));
+    min_mass = std::min(min_mass, g.mass[i]);
+    max_radius = std::max(max_radius, g.radius[i]);
+    low = std::min(low, g.y[i]);
+    high = std::max(high, g.y[i]);
+  }
+  const double height = scene.drum ? 2.0 * scene.drum->radius : high - low + 2.0 * max_radius;
+  const double fall = std::abs(scene.gravity) * height;
+  const double wall = scene.drum ? 0.5 * std::pow(scene.drum->angular_velocity() * scene.drum->radius, 2) : 0.0;
+  const double well = 6.0 * scene.cohesion_force() * scene.cohesion.range / min_mass;
+  // Elastic energy stored in the starting overlaps (explicit grains may start pressed together).
+  // A generated fill has none; a large explicit set is bounded by its worst allowed overlap.
+  double elastic = 0;
+  if (n <= 4096) {
+    std::vector<double> stored(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double overlap = g.radius[i] + g.radius[j] - std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]);
+        if (overlap > 0) {
+          stored[i] += 0.5 * scene.contact.stiffness * overlap * overlap;
+          stored[j] += 0.5 * scene.contact.stiffness * overlap * overlap;
+        }
+      }
+      if (scene.drum) {
+        const double overlap = std::hypot(g.x[i], g.y[i]) + g.radius[i] - scene.drum->radius;
+        if (overlap > 0) stored[i] += 0.5 * scene.contact.stiffness * overlap * overlap;
+      }
+      elastic = std::max(elastic, stored[i] * g.inverse_mass[i]);
+    }
+  } else {
+    elastic = 6.0 * 0.5 * scene.contact.stiffness * std::pow(0.2 * max_radius, 2) / min_mass;
+  }
+  return runaway_energy_factor * (start + fall + wall + well + elastic) + 1e-300;
+}
+
+SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver& observer, const ResumeState* resume) {
   AnyIntegrator integrator = make_integrator(scene.integrator.scheme);
   return std::visit(
       [&](auto& scheme) {
-        return with_force_kernel(scene, [&](auto& kernel) { return time_loop(scene, grains, scheme, kernel, observer); });
+        return with_force_kernel(scene, [&](auto& kernel) { return time_loop(scene, grains, scheme, kernel, observer, resume); });
       },
       integrator);
 }

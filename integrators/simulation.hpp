@@ -1,7 +1,10 @@
 #pragma once
 // The time loop of a run: steps the scene's integrator over the scene's force kernel, hands
-// frames to an observer at the scene's fps, and stops at the first numerically wrong step
-// (NaN, a grain leaving the drum, an overlap beyond the fault fraction) with a diagnostic.
+// frames and checkpoints to an observer, and stops at the first numerically wrong step (NaN, a
+// grain leaving the drum, an overlap beyond the fault fraction, a grain whose kinetic energy
+// outgrows what the scene can give it) with a diagnostic. A run can continue from a checkpoint
+// bit for bit, and stops cleanly, with a last checkpoint, when request_stop() is called (from a
+// signal handler: it only sets a lock-free atomic flag).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -19,10 +22,33 @@ struct StepFault {
   std::string what;        // the diagnostic, with a suggested dt
 };
 
+// The loop's whole state after a step: what a checkpoint holds besides the scene.
+struct LoopState {
+  const Grains& grains;
+  const Accelerations& carried;  // the integrator's acceleration from the last step
+  std::uint64_t step;            // steps completed
+  double time;
+  int frames_written;
+  std::uint64_t force_evaluations;
+  double wall_seconds;           // all sessions of this run together
+};
+
+// Where a resumed run picks up (read from a checkpoint; the grains are passed separately).
+struct ResumeState {
+  std::uint64_t step = 0;
+  int frames_written = 0;
+  std::uint64_t force_evaluations = 0;
+  double wall_seconds = 0;
+  Accelerations carried;
+};
+
 class SimulationObserver {
  public:
   virtual ~SimulationObserver() = default;
   virtual void frame(const Grains& grains, int frame, double time) = 0;
+  // Called after the frame of each frame step (or every run.checkpoint_every s), every five
+  // minutes of wall time, at the last step, and when a stop was requested.
+  virtual void checkpoint(const LoopState& /*state*/) {}
   // Called every few thousand steps; time and steps done so far.
   virtual void progress(double /*time*/, std::uint64_t /*step*/, std::uint64_t /*total*/) {}
 };
@@ -36,15 +62,32 @@ struct SimulationReport {
   int frames = 0;
   double wall_seconds = 0;
   double grain_steps_per_second = 0;
+  bool interrupted = false;  // stopped by request_stop(), after a checkpoint
   std::optional<StepFault> fault;
 };
+
+// Asks every running time loop to stop after its current step. Async-signal-safe.
+void request_stop();
+bool stop_requested();
+void clear_stop_request();
 
 // Frame k falls on step round(k / (fps dt)); a run has round(duration / dt) steps.
 std::uint64_t total_steps(const Scene& scene);
 std::uint64_t step_of_frame(const Scene& scene, int frame);
 int frame_count(const Scene& scene);
 
-SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver& observer);
+// From t = 0, or, with resume, from the checkpointed step (grains then hold its state).
+SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver& observer,
+                          const ResumeState* resume = nullptr);
+
+// Specific kinetic energy (J/kg, translational + rotational) past which a grain is taken to be
+// gaining energy from a numerical instability: runaway_energy_factor times the most the scene
+// can legitimately give one grain (its starting kinetic and elastic energy, a fall across the
+// drum, the wall's speed, six cohesive wells). A grain's energy can reach about twice that sum
+// (fall and wall speed add up); the factor leaves a tenfold margin above it. In soft contacts
+// the 20% overlap fault usually fires first; in stiff ones energy grows long before overlaps do.
+inline constexpr double runaway_energy_factor = 20.0;
+double runaway_energy_bound(const Scene& scene, const Grains& grains);
 
 // The grains a run starts from: initial_grains(scene), then, for a fill with settle > 0, that
 // many seconds in the stopped drum without cohesion (same contact law and integrator),

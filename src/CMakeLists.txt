@@ -10,6 +10,7 @@ add_library(drumdem_core
   physics/kernel_factory.cpp
   io/atomic_file.cpp
   io/frame_writer.cpp
+  io/checkpoint.cpp
   measure/run_frames.cpp
   measure/statistics.cpp
   measure/surface.cpp

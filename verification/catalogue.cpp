@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
 
 #include "physics/linear_contact.hpp"
 #include "scene/initial_state.hpp"
 #include "verification/arkode_comparison.hpp"
 #include "verification/cvode_reference.hpp"
 #include "integrators/simulation.hpp"
+#include "integrators/stability.hpp"
 #include "verification/drive.hpp"
 #include "verification/two_grain_collision.hpp"
 
@@ -138,53 +138,7 @@ Scene wall_scene(const std::string& scheme, double drum_radius, double gravity, 
 }
 
 // ---------------------------------------------------------------------------------------------
-// Linear stability of each scheme as implemented: the integrator's own step() is applied to the
-// damped oscillator a = -w0^2 x - 2 beta v, whose "force kernel" is this stand-in, and the
-// spectral radius of the resulting amplification matrix (x, v, and the stored acceleration)
-// decides stability.
-struct OscillatorKernel {
-  double w0, beta;
-  void compute(const Grains& g, double, Accelerations& a) const {
-    a.resize(g.size());
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      a.ax[i] = -w0 * w0 * g.x[i] - 2.0 * beta * g.vx[i];
-      a.ay[i] = 0;
-      a.alpha[i] = 0;
-    }
-  }
-};
-
-double spectral_radius(const std::string& scheme, double w0_dt, double zeta) {
-  AnyIntegrator integrator = make_integrator(scheme);
-  return std::visit(
-      [&](auto& stepper) {
-        OscillatorKernel kernel{1.0, zeta};
-        Eigen::Matrix3d m;
-        for (int col = 0; col < 3; ++col) {
-          Grains g;
-          g.add(col == 0 ? 1.0 : 0.0, 0, col == 1 ? 1.0 : 0.0, 0, 0, 1, 1, 0.5);
-          stepper.acc.resize(1);
-          stepper.acc.ax[0] = col == 2 ? 1.0 : 0.0;
-          stepper.step(g, kernel, 0.0, w0_dt);
-          m(0, col) = g.x[0];
-          m(1, col) = g.vx[0];
-          m(2, col) = stepper.acc.ax[0];
-        }
-        return m.eigenvalues().cwiseAbs().maxCoeff();
-      },
-      integrator);
-}
-
-// Largest w0 dt with spectral radius <= 1, by bisection (0 if unstable at every w0 dt >= 1e-3).
-double theoretical_limit(const std::string& scheme, double zeta) {
-  double lo = 1e-3, hi = 4.0;
-  if (spectral_radius(scheme, lo, zeta) > 1.0 + 1e-12) return 0.0;
-  for (int k = 0; k < 60; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (spectral_radius(scheme, mid, zeta) <= 1.0 + 1e-12 ? lo : hi) = mid;
-  }
-  return lo;
-}
+// Linear stability limits of each scheme: integrators/stability.hpp.
 
 // A grain pressed on the drum bottom by gravity, oscillating about its equilibrium overlap
 // (0.01 R) with an amplitude of 5% of it: a persistent contact. Unstable when the excursion
@@ -226,7 +180,7 @@ void stability_checks(Verification& v, const VerificationOptions& o) {
     for (double eps : restitutions) {
       const LinearContact c = linear_contact(stiffness, eps, grain_mass);
       const double zeta = c.beta() / c.natural_frequency();
-      const double theory = theoretical_limit(scheme, zeta);
+      const double theory = linear_stability_limit(scheme, zeta);
       if (theory == 0.0) continue;  // unstable at every dt: shown by the growth checks below
       const double measured = measured_limit(scheme, eps);
       Check k;

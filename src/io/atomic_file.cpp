@@ -31,6 +31,13 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
   if (::fsync(fd) != 0 || ::close(fd) != 0)
     throw std::runtime_error("cannot flush " + temporary.string() + ": " + std::strerror(errno));
   std::filesystem::rename(temporary, target);
+  // The rename itself reaches the disk only when the directory is flushed too.
+  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  const int dir = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
 }
 
 }  // namespace drumdem

@@ -78,6 +78,11 @@ void FrameWriter::write(const Grains& grains, int frame, double time) {
   entries_.push_back({frame, time, name});
 }
 
+void FrameWriter::adopt(const std::vector<double>& times) {
+  entries_.clear();
+  for (std::size_t k = 0; k < times.size(); ++k) entries_.push_back({static_cast<int>(k), times[k], frame_name(static_cast<int>(k))});
+}
+
 void FrameWriter::write_indexes() const {
   std::string index = "frame,time,file\n";
   std::string pvd =

@@ -16,6 +16,8 @@ class FrameWriter {
   explicit FrameWriter(std::filesystem::path run_directory);
 
   void write(const Grains& grains, int frame, double time);
+  // A resumed run: frames 0..times.size()-1 are already on disk, at these times.
+  void adopt(const std::vector<double>& times);
   // Rewrites index.csv and frames.pvd with every frame written so far.
   void write_indexes() const;
 

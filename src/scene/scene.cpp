@@ -302,6 +302,7 @@ Scene build(const toml::value& root, const std::string& origin) {
     const auto seed = r.integer("seed", 1);
     if (seed < 0) r.fail("seed", "= " + std::to_string(seed) + " is out of range; allowed: >= 0");
     scene.run.seed = static_cast<std::uint64_t>(seed);
+    if (r.has("checkpoint_every")) scene.run.checkpoint_every = r.positive("checkpoint_every");
     if (scene.run.duration * scene.run.fps > max_frames)
       r.fail("fps", "= " + format_number(scene.run.fps) + " with duration " +
                         format_number(scene.run.duration) + " s asks for " +

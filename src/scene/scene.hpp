@@ -70,6 +70,9 @@ struct RunSpec {
   double fps = 0;        // frames per simulated second
   double transient = 0;  // seconds the analysis skips
   std::uint64_t seed = 1;
+  // Simulated seconds between checkpoints; unset: after every frame (and, always, every five
+  // minutes of wall time, at the end, and on SIGINT/SIGTERM).
+  std::optional<double> checkpoint_every;
 };
 
 struct Scene {

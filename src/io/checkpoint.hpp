@@ -1,0 +1,48 @@
+#pragma once
+// A run's checkpoint: everything needed to continue it bit for bit. The state of the time loop
+// is the grains (positions, velocities, spins and their constant properties), the acceleration
+// the integrator carries from one step to the next, the step counter and the number of frames
+// written; the scene is kept as the TOML text and overrides it was read from, so a resume
+// rebuilds exactly the same Scene. Nothing else carries over a step: the slip-only Coulomb
+// friction has no contact history, the neighbour list is rebuilt in canonical pair order
+// (forces do not depend on when it was built), and the seeded RNG is used only for the fill,
+// before t = 0.
+//
+// File format (DIR/checkpoint.bin): the line "drumdem-checkpoint 1", one line of JSON (the
+// header below, with "grains" and "bytes"), then the 13 arrays of doubles in the machine's
+// byte order (x y vx vy omega radius mass inertia inverse_mass inverse_inertia ax ay alpha),
+// then an FNV-1a 64-bit checksum of everything before it. Written atomically: a crash at any
+// instant leaves the previous checkpoint valid.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/grains.hpp"
+
+namespace drumdem {
+
+struct Checkpoint {
+  std::string scene_toml;              // the scene file's text
+  std::vector<std::string> overrides;  // "section.key=value", applied to it
+  std::string scene_origin;            // the scene file's name, for messages
+  std::string scheme;
+  std::uint64_t step = 0;              // steps completed
+  double time = 0;                     // s, step * dt
+  int frames_written = 0;
+  std::uint64_t force_evaluations = 0;
+  double wall_seconds = 0;             // spent on the run so far, all sessions together
+  Grains grains;
+  Accelerations carried;               // the integrator's acceleration from the last step
+};
+
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::filesystem::path checkpoint_path(const std::filesystem::path& run_directory);
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint);
+// Throws CheckpointError naming the file and what is wrong (missing, foreign, truncated, damaged).
+Checkpoint read_checkpoint(const std::filesystem::path& file);
+
+}  // namespace drumdem
