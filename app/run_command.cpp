@@ -81,6 +81,7 @@ class RunOutput : public SimulationObserver {
     pending_.frames_written = state.frames_written;
     pending_.force_evaluations = state.force_evaluations;
     pending_.wall_seconds = state.wall_seconds;
+    pending_.energy_bound = state.energy_bound;
     pending_.grains = state.grains;
     pending_.carried = state.carried;
     write_checkpoint(checkpoint_path(directory_), pending_);
@@ -346,7 +347,7 @@ int run_command(const RunOptions& options) {
       times.push_back(k == 0 ? 0.0 : static_cast<double>(step_of_frame(scene, k)) * scene.integrator.dt);
     output.adopt_frames(times);
     resume_state = ResumeState{checkpoint->step, checkpoint->frames_written, checkpoint->force_evaluations,
-                               checkpoint->wall_seconds, checkpoint->carried};
+                               checkpoint->wall_seconds, checkpoint->energy_bound, checkpoint->carried};
   }
   const SimulationReport report = simulate(scene, grains, output, resume_state ? &*resume_state : nullptr);
   output.finish();

@@ -100,7 +100,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   const std::uint64_t steps = total_steps(scene);
   const int frames = frame_count(scene);
   const double limit2 = scene.drum ? scene.drum->radius * scene.drum->radius : 1e300;
-  const double energy_bound = runaway_energy_bound(scene, g);
+  const double energy_bound = resume ? resume->energy_bound : runaway_energy_bound(scene, g);
   const std::uint64_t checkpoint_steps =
       scene.run.checkpoint_every ? std::max<std::uint64_t>(1, std::llround(*scene.run.checkpoint_every / dt)) : 0;
   constexpr auto checkpoint_wall_interval = std::chrono::minutes(5);
@@ -122,7 +122,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   auto checkpoint = [&](std::uint64_t step) {
     const double wall = earlier_wall + std::chrono::duration<double>(clock::now() - started).count();
     observer.checkpoint({g, integrator.acc, step, static_cast<double>(step) * dt, next_frame,
-                         earlier_evaluations + kernel.evaluations(), wall});
+                         earlier_evaluations + kernel.evaluations(), wall, energy_bound});
     last_checkpoint = clock::now();
   };
   report.steps = first_step - 1;

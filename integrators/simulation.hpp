@@ -31,6 +31,7 @@ struct LoopState {
   int frames_written;
   std::uint64_t force_evaluations;
   double wall_seconds;           // all sessions of this run together
+  double energy_bound;           // the runaway bound, fixed by the state at t = 0
 };
 
 // Where a resumed run picks up (read from a checkpoint; the grains are passed separately).
@@ -39,6 +40,7 @@ struct ResumeState {
   int frames_written = 0;
   std::uint64_t force_evaluations = 0;
   double wall_seconds = 0;
+  double energy_bound = 0;
   Accelerations carried;
 };
 

@@ -36,49 +36,6 @@ fps = 100
 seed = 7
 )";
 
-struct Result {
-  int status;
-  std::string output;
-};
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("drumdem-test-" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
-}
-
-fs::path write_scene(const std::string& name, const std::string& text) {
-  const fs::path p = scratch(name + ".toml");
-  std::ofstream(p) << text;
-  return p;
-}
-
-Result drumdem(const std::string& args) {
-  const fs::path log = scratch("log.txt");
-  const std::string command = std::string(DRUMDEM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int raw = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WEXITSTATUS(raw), text.str()};
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string first_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-
-
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(run_command)
@@ -86,7 +43,7 @@ BOOST_AUTO_TEST_SUITE(run_command)
 BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot) {
   const fs::path scene = write_scene("small", small_drum);
   const fs::path out = scratch("out");
-  const Result r = drumdem("run " + scene.string() + " --out " + out.string());
+  const Result r = run_drumdem("run " + scene.string() + " --out " + out.string());
   BOOST_TEST_INFO(r.output);
   BOOST_TEST(r.status == 0);
   BOOST_TEST(first_line(out / "frames/frame_000000.csv") == "id,x,y,vx,vy,omega,radius");
@@ -124,9 +81,9 @@ BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot) {
 BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
   const fs::path scene = write_scene("repro", small_drum);
   const fs::path a = scratch("a"), b = scratch("b"), c = scratch("c");
-  BOOST_TEST(drumdem("run " + scene.string() + " --out " + a.string() + " --no-snapshot --quiet").status == 0);
-  BOOST_TEST(drumdem("run " + scene.string() + " --out " + b.string() + " --no-snapshot --quiet").status == 0);
-  BOOST_TEST(drumdem("run " + scene.string() + " --out " + c.string() + " --no-snapshot --quiet --set run.seed=8").status == 0);
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + a.string() + " --no-snapshot --quiet").status == 0);
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + b.string() + " --no-snapshot --quiet").status == 0);
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + c.string() + " --no-snapshot --quiet --set run.seed=8").status == 0);
   for (int f = 0; f <= 5; ++f) {
     const std::string name = "frames/frame_00000" + std::to_string(f) + ".csv";
     BOOST_TEST(slurp(a / name) == slurp(b / name));
@@ -137,17 +94,17 @@ BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
 BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced) {
   const fs::path scene = write_scene("keep", small_drum);
   const fs::path out = scratch("keep");
-  BOOST_TEST(drumdem("run " + scene.string() + " --out " + out.string() + " --no-snapshot --quiet --set run.duration=0.01").status == 0);
-  const Result again = drumdem("run " + scene.string() + " --out " + out.string() + " --quiet");
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + out.string() + " --no-snapshot --quiet --set run.duration=0.01").status == 0);
+  const Result again = run_drumdem("run " + scene.string() + " --out " + out.string() + " --quiet");
   BOOST_TEST(again.status == 2);
   BOOST_TEST(contains(again.output, "already holds a run"));
-  BOOST_TEST(drumdem("run " + scene.string() + " --out " + out.string() + " --quiet --no-snapshot --force --set run.duration=0.01").status == 0);
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + out.string() + " --quiet --no-snapshot --force --set run.duration=0.01").status == 0);
 }
 
 BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
   const fs::path scene = write_scene("bad", small_drum);
   const fs::path out = scratch("bad-out");
-  const Result r = drumdem("run " + scene.string() + " --out " + out.string() + " --set contact.restitution=2");
+  const Result r = run_drumdem("run " + scene.string() + " --out " + out.string() + " --set contact.restitution=2");
   BOOST_TEST(r.status == 2);
   BOOST_TEST(contains(r.output, "contact.restitution = 2 is out of range; allowed: (0, 1]"));
   BOOST_TEST(!fs::exists(out));
@@ -156,12 +113,12 @@ BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
 BOOST_AUTO_TEST_CASE(coarse_dt_is_refused_unless_allowed) {
   const fs::path scene = write_scene("coarse", small_drum);
   const fs::path out = scratch("coarse-out");
-  const Result r = drumdem("run " + scene.string() + " --out " + out.string() + " --set integrator.dt=5e-5");
+  const Result r = run_drumdem("run " + scene.string() + " --out " + out.string() + " --set integrator.dt=5e-5");
   BOOST_TEST(r.status == 2);
   BOOST_TEST(contains(r.output, "in only 6.28"));
   BOOST_TEST(contains(r.output, "--allow-coarse-dt"));
   BOOST_TEST(!fs::exists(out));
-  const Result allowed = drumdem("run " + scene.string() + " --out " + out.string() +
+  const Result allowed = run_drumdem("run " + scene.string() + " --out " + out.string() +
                                  " --quiet --no-snapshot --allow-coarse-dt --set integrator.dt=5e-5");
   BOOST_TEST(allowed.status == 0);
 }
@@ -194,7 +151,7 @@ mass = 4e-6
 )";
   const fs::path scene = write_scene("violent", violent);
   const fs::path out = scratch("violent-out");
-  const Result r = drumdem("run " + scene.string() + " --out " + out.string());
+  const Result r = run_drumdem("run " + scene.string() + " --out " + out.string());
   BOOST_TEST_INFO(r.output);
   BOOST_TEST(r.status == 3);
   BOOST_TEST(contains(r.output, "grain 0 overlaps grain 1"));

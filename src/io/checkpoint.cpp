@@ -41,7 +41,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
                            {"scene_origin", c.scene_origin}, {"scheme", c.scheme},
                            {"step", c.step},              {"time", c.time},
                            {"frames_written", c.frames_written}, {"force_evaluations", c.force_evaluations},
-                           {"wall_seconds", c.wall_seconds}, {"grains", n},
+                           {"wall_seconds", c.wall_seconds}, {"energy_bound", c.energy_bound}, {"grains", n},
                            {"bytes", arrays * n * sizeof(double)}};
   std::string out(magic);
   out += header.dump();
@@ -84,6 +84,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     c.frames_written = h.at("frames_written");
     c.force_evaluations = h.at("force_evaluations");
     c.wall_seconds = h.at("wall_seconds");
+    c.energy_bound = h.at("energy_bound");
     n = h.at("grains");
     if (h.at("bytes").get<std::size_t>() != arrays * n * sizeof(double)) throw bad("has an inconsistent header");
   } catch (const nlohmann::json::exception& e) {

@@ -32,6 +32,7 @@ struct Checkpoint {
   int frames_written = 0;
   std::uint64_t force_evaluations = 0;
   double wall_seconds = 0;             // spent on the run so far, all sessions together
+  double energy_bound = 0;             // J/kg, the runaway-energy fault bound set at t = 0
   Grains grains;
   Accelerations carried;               // the integrator's acceleration from the last step
 };

@@ -1,0 +1,237 @@
+// Long runs lose nothing: checkpoints, exact restart after SIGINT or SIGKILL at a random step,
+// refused resumes, and numerical faults that leave the last good checkpoint intact.
+#include <boost/test/unit_test.hpp>
+
+#include "test_support.hpp"
+
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "io/checkpoint.hpp"
+
+namespace {
+
+// 200 grains, 2 s simulated: about two seconds of wall time, long enough to interrupt.
+const std::string drum_scene = R"(
+name = "restart-drum"
+[drum]
+radius = 0.012
+rpm = 40
+[fill]
+count = 200
+radius = 5e-4
+spread = 0.1
+mass = 4e-6
+[contact]
+stiffness = 200.0
+restitution = 0.9
+friction = 0.6
+[integrator]
+dt = 5e-6
+[run]
+duration = 2.0
+fps = 50
+seed = 7
+)";
+
+// Every file of a straight run's frames/ and frames.pvd, compared byte for byte.
+void expect_same_frames(const fs::path& straight, const fs::path& other) {
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(straight / "frames")) {
+    const fs::path twin = other / "frames" / entry.path().filename();
+    BOOST_TEST_REQUIRE(fs::exists(twin), twin);
+    BOOST_TEST(slurp(entry.path()) == slurp(twin), entry.path().filename());
+    ++compared;
+  }
+  BOOST_TEST(compared == 2 * 101 + 1);  // 101 frames as .csv and .vtp, and index.csv
+  BOOST_TEST(slurp(straight / "frames.pvd") == slurp(other / "frames.pvd"));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(other / "frames")) files += entry.is_regular_file();
+  BOOST_TEST(files == compared);  // nothing extra, no temporary left behind
+}
+
+nlohmann::json manifest(const fs::path& run) { return nlohmann::json::parse(slurp(run / "run.json")); }
+
+// A delay that lands the interruption at a different step each time the test runs.
+double random_delay() {
+  std::random_device device;
+  return std::uniform_real_distribution<double>(0.3, 1.4)(device);
+}
+
+struct StraightRun {
+  fs::path scene = write_scene("restart-drum", drum_scene);
+  fs::path dir = scratch("straight");
+  StraightRun() {
+    const Result r = run_drumdem("run " + scene.string() + " --out " + dir.string() + " --quiet --no-snapshot");
+    BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(restart)
+
+BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical) {
+  StraightRun straight;
+  const fs::path cut = scratch("interrupted");
+  const double delay = random_delay();
+  const Result stop = shell("\"$DRUMDEM\" run " + straight.scene.string() + " --out " + cut.string() +
+                            " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) +
+                            "; kill -INT $pid; wait $pid; echo \"exit $?\"");
+  BOOST_TEST_MESSAGE("SIGINT after " << delay << " s: " << stop.output);
+  BOOST_TEST_REQUIRE(contains(stop.output, "exit 4"), stop.output);
+  BOOST_TEST(contains(stop.output, "continue with: drumdem run --resume " + cut.string()), stop.output);
+  const auto interrupted = manifest(cut);
+  BOOST_TEST(interrupted["status"] == "interrupted");
+  BOOST_TEST(interrupted["resume_command"] == "drumdem run --resume " + cut.string());
+  const std::uint64_t stopped_at = interrupted["steps"];
+  BOOST_TEST(stopped_at > 0u);
+  BOOST_TEST(stopped_at < 400000u);
+  BOOST_TEST(drumdem::read_checkpoint(drumdem::checkpoint_path(cut)).step == stopped_at);
+
+  const Result resumed = run_drumdem("run --resume " + cut.string() + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+  const auto done = manifest(cut);
+  BOOST_TEST(done["status"] == "completed");
+  BOOST_TEST(done["steps"] == 400000);
+  BOOST_TEST(done["resumes"][0]["from_step"] == stopped_at);
+  BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
+  expect_same_frames(straight.dir, cut);
+}
+
+BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identical) {
+  StraightRun straight;
+  const fs::path killed = scratch("killed");
+  const double delay = random_delay();
+  const Result kill = shell("\"$DRUMDEM\" run " + straight.scene.string() + " --out " + killed.string() +
+                            " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) +
+                            "; kill -KILL $pid; wait $pid; echo \"exit $?\"");
+  BOOST_TEST_MESSAGE("SIGKILL after " << delay << " s: " << kill.output);
+  BOOST_TEST_REQUIRE(contains(kill.output, "exit 137"), kill.output);
+  // Whatever is under a final name is complete: every frame has all its rows, the manifest parses.
+  BOOST_TEST(manifest(killed)["status"] == "running");
+  for (const auto& entry : fs::directory_iterator(killed / "frames")) {
+    if (entry.path().extension() != ".csv" || entry.path().filename() == "index.csv") continue;
+    const std::string text = slurp(entry.path());
+    BOOST_TEST(std::count(text.begin(), text.end(), '\n') == 201, entry.path());
+  }
+  const auto checkpoint = drumdem::read_checkpoint(drumdem::checkpoint_path(killed));
+  BOOST_TEST(checkpoint.grains.size() == 200u);
+
+  const Result resumed = run_drumdem("run --resume " + killed.string() + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+  expect_same_frames(straight.dir, killed);
+}
+
+BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_changed) {
+  const fs::path scene = write_scene("short-drum", drum_scene);
+  const fs::path run = scratch("short");
+  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + run.string() + " --quiet --no-snapshot --set run.duration=0.02").status == 0);
+  const Result changed = run_drumdem("run " + scene.string() + " --resume " + run.string() +
+                                 " --set run.duration=0.04 --set contact.restitution=0.5 --set drum.rpm=20");
+  BOOST_TEST(changed.status == 2);
+  BOOST_TEST(contains(changed.output, "the scene differs from the checkpoint's: contact.restitution is 0.5 now, 0.9 in the "
+                                      "checkpoint; drum.rpm is 20.0 now, 40.0 in the checkpoint"),
+             changed.output);
+  // Extending the run is allowed, and continues from the last step.
+  const Result longer = run_drumdem("run --resume " + run.string() + " --set run.duration=0.04 --quiet --no-snapshot");
+  BOOST_TEST(longer.status == 0, longer.output);
+  BOOST_TEST(manifest(run)["steps"] == 8000);
+  const Result shorter = run_drumdem("run --resume " + run.string() + " --set run.duration=0.01");
+  BOOST_TEST(shorter.status == 2);
+  BOOST_TEST(contains(shorter.output, "run.duration = 0.01 s ends before the checkpoint (t = 0.04 s); allowed: >= 0.04"), shorter.output);
+}
+
+BOOST_AUTO_TEST_CASE(a_damaged_or_missing_checkpoint_is_named) {
+  const fs::path scene = write_scene("tiny-drum", drum_scene);
+  const fs::path run = scratch("tiny");
+  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + run.string() + " --quiet --no-snapshot --set run.duration=0.01").status == 0);
+  std::string bytes = slurp(drumdem::checkpoint_path(run));
+  bytes[bytes.size() / 2] ^= 0x10;
+  std::ofstream(drumdem::checkpoint_path(run), std::ios::binary) << bytes;
+  const Result damaged = run_drumdem("run --resume " + run.string());
+  BOOST_TEST(damaged.status == 2);
+  BOOST_TEST(contains(damaged.output, "checkpoint " + drumdem::checkpoint_path(run).string() + " is damaged (checksum mismatch)"),
+             damaged.output);
+  std::ofstream(drumdem::checkpoint_path(run), std::ios::binary) << bytes.substr(0, 100);
+  BOOST_TEST(contains(run_drumdem("run --resume " + run.string()).output, "is damaged"));
+  fs::remove(drumdem::checkpoint_path(run));
+  BOOST_TEST(contains(run_drumdem("run --resume " + run.string()).output, "no checkpoint at"));
+}
+
+BOOST_AUTO_TEST_CASE(checkpoint_round_trip_keeps_every_bit) {
+  drumdem::Checkpoint c;
+  c.scene_toml = "name = \"x\"\n";
+  c.overrides = {"run.duration=2"};
+  c.scene_origin = "x.toml";
+  c.scheme = "euler";
+  c.step = 123456789012ull;
+  c.time = 0.1 + 0.2;
+  c.frames_written = 17;
+  c.force_evaluations = 99;
+  c.wall_seconds = 1.5;
+  c.grains.add(0.1, -0.2, 1e-300, -0.0, 3.0, 5e-4, 4e-6, 0.5);
+  c.grains.add(1.0 / 3.0, 2.0, 4.0, 5.0, -6.0, 4.5e-4, 4e-6, 0.4);
+  c.carried.resize(2);
+  c.carried.ax[1] = -9.81;
+  const fs::path file = scratch("round-trip.bin");
+  drumdem::write_checkpoint(file, c);
+  const auto back = drumdem::read_checkpoint(file);
+  BOOST_TEST(back.scene_toml == c.scene_toml);
+  BOOST_TEST(back.overrides == c.overrides);
+  BOOST_TEST(back.step == c.step);
+  BOOST_TEST(back.time == c.time);
+  BOOST_TEST(back.frames_written == 17);
+  BOOST_TEST(back.grains.x == c.grains.x);
+  BOOST_TEST(back.grains.inverse_inertia == c.grains.inverse_inertia);
+  BOOST_TEST(std::signbit(back.grains.vy[0]));
+  BOOST_TEST(back.carried.ax == c.carried.ax);
+}
+
+BOOST_AUTO_TEST_CASE(energy_growth_stops_at_the_first_bad_step_and_keeps_the_last_good_checkpoint) {
+  // A stiff contact under forward Euler: the grain bounces higher at each landing. In so stiff a
+  // contact the overlap stays at a few percent of the radius while the energy runs away.
+  const fs::path scene = write_scene("unstable", R"(
+name = "unstable-stiff-contact"
+[drum]
+radius = 0.01
+rpm = 0
+[[grains]]
+x = 0.0
+y = -0.0095
+radius = 5e-4
+mass = 4e-6
+[contact]
+stiffness = 2e5
+restitution = 1.0
+[integrator]
+scheme = "euler"
+dt = 1e-6
+[run]
+duration = 2.0
+fps = 100
+)");
+  const fs::path run = scratch("unstable-run");
+  const Result r = run_drumdem("run " + scene.string() + " --out " + run.string() + " --allow-coarse-dt --quiet");
+  BOOST_TEST(r.status == 3, r.output);
+  BOOST_TEST(contains(r.output, "grain 0 has a specific kinetic energy of"), r.output);
+  BOOST_TEST(contains(r.output, "energy is growing, the integration is unstable"), r.output);
+  BOOST_TEST(contains(r.output, "euler is unstable at every dt on a contact with this damping"), r.output);
+  const auto m = manifest(run);
+  BOOST_TEST(m["status"] == "failed");
+  const std::uint64_t fault_step = m["fault"]["step"];
+  const std::uint64_t checkpoint_step = m["fault"]["last_checkpoint_step"];
+  BOOST_TEST(checkpoint_step < fault_step);
+  BOOST_TEST(fault_step - checkpoint_step <= 10000u);  // one frame interval
+  // The checkpoint is the last good state, and every frame up to it is listed and intact.
+  BOOST_TEST(drumdem::read_checkpoint(drumdem::checkpoint_path(run)).step == checkpoint_step);
+  const std::string index = slurp(run / "frames" / "index.csv");
+  BOOST_TEST(std::count(index.begin(), index.end(), '\n') == static_cast<long>(checkpoint_step / 10000 + 2));
+  // Resuming reproduces the same fault at the same step.
+  const Result again = run_drumdem("run --resume " + run.string() + " --allow-coarse-dt --quiet");
+  BOOST_TEST(again.status == 3);
+  BOOST_TEST(manifest(run)["fault"]["step"] == fault_step);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
