@@ -15,6 +15,20 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 # -O3 without -ffast-math: results must be bit-reproducible and IEEE-faithful.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
+# Checked builds (scripts/sanitize.sh, scripts/fuzz.sh): AddressSanitizer and
+# UndefinedBehaviorSanitizer, any undefined behaviour fatal; the fuzz build also instruments for
+# libFuzzer's coverage (clang only).
+option(DRUMDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRUMDEM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+if(DRUMDEM_SANITIZE OR DRUMDEM_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(DRUMDEM_SANITIZED)
+endif()
+if(DRUMDEM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial)
 find_package(GSL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -23,6 +37,8 @@ find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
+# Optional: Open MPI for distributed studies (app/ and tests/ read MPI_C_FOUND).
+find_package(MPI COMPONENTS C QUIET)
 find_program(GNUPLOT_EXECUTABLE gnuplot REQUIRED)
 
 # The version string written into every run manifest.
@@ -44,6 +60,10 @@ add_subdirectory(studies)
 add_subdirectory(app)
 if(benchmark_FOUND)
   add_subdirectory(bench)
+endif()
+
+if(DRUMDEM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 enable_testing()

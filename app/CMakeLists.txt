@@ -1,7 +1,17 @@
 # The command-line tool.
-add_library(drumdem_app run_command.cpp verify_command.cpp analyse_command.cpp)
+add_library(drumdem_app run_command.cpp verify_command.cpp analyse_command.cpp study_command.cpp)
+find_package(Threads REQUIRED)
 target_include_directories(drumdem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(drumdem_app PUBLIC drumdem_studies drumdem_verification)
+target_link_libraries(drumdem_app PUBLIC drumdem_studies drumdem_verification Threads::Threads)
+# Distributed studies: with Open MPI (Debian: libopenmpi-dev) the study command spreads its
+# points over the ranks of mpirun; without it, everything builds and studies run serially.
+if(MPI_C_FOUND)
+  target_link_libraries(drumdem_app PUBLIC MPI::MPI_C)
+  target_compile_definitions(drumdem_app PRIVATE DRUMDEM_WITH_MPI)
+  message(STATUS "drumdem: MPI found, distributed studies enabled")
+else()
+  message(STATUS "drumdem: MPI not found, studies run in one process")
+endif()
 
 add_executable(drumdem main.cpp)
 target_link_libraries(drumdem PRIVATE drumdem_app CLI11::CLI11)

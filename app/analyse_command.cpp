@@ -30,18 +30,12 @@ double transient_of(const std::filesystem::path& run) {
 nlohmann::ordered_json or_null(const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr); }
 }  // namespace
 
-int analyse_command(const AnalyseOptions& options) {
-  if (options.series) {
-    if (options.out.empty()) throw std::runtime_error("--series needs --out DIR");
-    write_series(options.runs, options.out);
-    return 0;
-  }
-  if (options.runs.size() != 1) throw std::runtime_error("analyse takes one run directory (several only with --series)");
-  const std::filesystem::path& run_dir = options.runs.front();
-  const double skip = options.skip >= 0 ? options.skip : transient_of(run_dir);
+RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_seconds, const std::filesystem::path& out_dir,
+                            bool quiet) {
+  const double skip = skip_seconds >= 0 ? skip_seconds : transient_of(run_dir);
   const RunFrames run = read_run(run_dir, skip);
   const SurfaceAnalysis surface = analyse_surface(run);
-  if (run.status != "completed")
+  if (run.status != "completed" && !quiet)
     std::fprintf(stderr, "drumdem analyse: warning: the run's status is '%s': analysing the %zu frames written so far\n",
                  run.status.c_str(), run.frames.size());
 
@@ -76,13 +70,25 @@ int analyse_command(const AnalyseOptions& options) {
   m["surface_points"] = surface.points.size();
   m["surface_columns"] = {surface.first_column, surface.last_column};
 
-  const auto out = options.out.empty() ? run_dir / "analysis" : options.out;
+  const auto out = out_dir.empty() ? run_dir / "analysis" : out_dir;
   std::filesystem::create_directories(out);
   write_analysis_figures(run, surface, profile, out);
   write_file_atomically(out / "measurements.json", m.dump(2) + "\n");
-  std::printf("drumdem analyse: %zu frames from t = %g s: dynamic angle %.2f deg (bottom %.2f, mid %.2f, top %.2f); %s\n",
+  if (!quiet)
+    std::printf("drumdem analyse: %zu frames from t = %g s: dynamic angle %.2f deg (bottom %.2f, mid %.2f, top %.2f); %s\n",
               run.frames.size(), skip, surface.global.angle_degrees(), surface.bottom.angle_degrees(), surface.mid.angle_degrees(),
               surface.top.angle_degrees(), (out / "measurements.json").c_str());
+  return {m, profile, R};
+}
+
+int analyse_command(const AnalyseOptions& options) {
+  if (options.series) {
+    if (options.out.empty()) throw std::runtime_error("--series needs --out DIR");
+    write_series(options.runs, options.out);
+    return 0;
+  }
+  if (options.runs.size() != 1) throw std::runtime_error("analyse takes one run directory (several only with --series)");
+  measure_run(options.runs.front(), options.skip, options.out, false);
   return 0;
 }
 

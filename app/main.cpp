@@ -4,9 +4,11 @@
 
 #include "app/analyse_command.hpp"
 #include "app/run_command.hpp"
+#include "app/study_command.hpp"
 #include "app/verify_command.hpp"
 #include "drumdem/version.hpp"
 #include "scene/scene.hpp"
+#include "studies/study_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"drumdem: 2D discrete-element simulation of a rotating drum, with measured accuracy"};
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--allow-coarse-dt", run.allow_coarse_dt, "Run even if dt resolves a collision in < 10 steps");
   run_cmd->add_flag("--no-snapshot", [&](std::int64_t) { run.snapshot = false; }, "Do not draw snapshot.png");
   run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
+  run_cmd->add_flag("--no-paraview", [&](std::int64_t) { run.paraview = false; }, "CSV frames only (no .vtp, no frames.pvd)");
 
   drumdem::VerifyOptions verify;
   auto* verify_cmd = app.add_subcommand(
@@ -43,6 +46,16 @@ int main(int argc, char** argv) {
   analyse_cmd->add_option("--skip", analyse.skip, "Seconds skipped at the start (default: the scene's run.transient)");
   analyse_cmd->add_option("--out", analyse.out, "Output directory (default: RUN/analysis)");
 
+  drumdem::StudyOptions study;
+  auto* study_cmd = app.add_subcommand(
+      "study", "Run a study (a sweep of scene keys, with seeds, observables and tolerances): study.json, points.csv, "
+               "report.md with work-precision and sensitivity figures, the recommended dt; resumable; spreads over mpirun ranks");
+  study_cmd->add_option("study", study.study, "Study file (TOML), see studies/*.toml")->required()->check(CLI::ExistingFile);
+  study_cmd->add_option("--out", study.out, "Output directory (rerun the same command to continue an interrupted study)")->required();
+  study_cmd->add_option("--jobs", study.jobs, "Points run at once in each process (default 1)");
+  study_cmd->add_flag("--select-dt", study.select_dt, "Print the largest dt within tolerance per scheme, and its cost");
+  study_cmd->add_flag("--quiet", study.quiet, "No progress on stderr");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) {
@@ -51,6 +64,10 @@ int main(int argc, char** argv) {
     }
     if (*verify_cmd) return drumdem::verify_command(verify);
     if (*analyse_cmd) return drumdem::analyse_command(analyse);
+    if (*study_cmd) return drumdem::study_command(study);
+  } catch (const drumdem::StudyError& e) {
+    std::fprintf(stderr, "drumdem: error: %s\n", e.what());
+    return 2;
   } catch (const drumdem::SceneError& e) {
     std::fprintf(stderr, "drumdem: error: %s\n", e.what());
     return 2;

@@ -32,8 +32,8 @@ constexpr double min_steps_per_collision = 10.0;
 
 class RunOutput : public SimulationObserver {
  public:
-  RunOutput(const std::filesystem::path& dir, std::size_t grains, bool quiet)
-      : writer_(dir), directory_(dir), grains_(grains), quiet_(quiet), started_(clock::now()), last_index_(started_),
+  RunOutput(const std::filesystem::path& dir, std::size_t grains, bool quiet, bool paraview)
+      : writer_(dir, paraview), directory_(dir), grains_(grains), quiet_(quiet), started_(clock::now()), last_index_(started_),
         last_report_(started_) {}
 
   void frame(const Grains& g, int frame, double time) override {
@@ -304,7 +304,11 @@ int run_command(const RunOptions& options) {
     scene_origin = options.scene.string();
     scene_overrides = options.overrides;
     scene = load_scene_from_string(scene_text, parse_overrides(scene_overrides), scene_origin);
-    make_integrator(scene.integrator.scheme);
+    try {
+      make_integrator(scene.integrator.scheme);
+    } catch (const SceneError& e) {
+      throw SceneError(scene_origin + ": " + e.what());
+    }
     grains = starting_grains(scene);
   }
   const DerivedValues derived = derive(scene, grains);
@@ -338,7 +342,7 @@ int run_command(const RunOptions& options) {
     std::fprintf(stderr, "drumdem run: %s%s, %zu grains, %s, dt = %g s (%.1f steps per collision), %g s simulated\n",
                  resuming ? "resuming " : "", scene.name.c_str(), grains.size(), scene.integrator.scheme.c_str(),
                  scene.integrator.dt, derived.steps_per_collision, scene.run.duration);
-  RunOutput output(out, grains.size(), options.quiet);
+  RunOutput output(out, grains.size(), options.quiet, options.paraview);
   output.keep_scene(scene_text, scene_origin, scene_overrides, scene.integrator.scheme);
   std::optional<ResumeState> resume_state;
   if (resuming) {

@@ -12,6 +12,7 @@ struct RunOptions {
   bool force = false;
   bool allow_coarse_dt = false;
   bool snapshot = true;
+  bool paraview = true;  // .vtp frames and frames.pvd beside the CSV frames
   bool quiet = false;
   std::filesystem::path resume;  // a run directory to continue from its checkpoint
 };

@@ -14,6 +14,8 @@ packages=(
   libbenchmark-dev     # throughput benchmarks
   nlohmann-json3-dev   # run manifests, verification reports
   gnuplot-nox          # figures (pngcairo terminal)
+  libopenmpi-dev openmpi-bin   # distributed studies (optional at build time; tested in CI)
+  clang libclang-rt-14-dev     # libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()

@@ -53,7 +53,8 @@ std::string frame_vtp(const Grains& g) {
 }
 }  // namespace
 
-FrameWriter::FrameWriter(std::filesystem::path run_directory) : directory_(std::move(run_directory)) {
+FrameWriter::FrameWriter(std::filesystem::path run_directory, bool paraview)
+    : directory_(std::move(run_directory)), paraview_(paraview) {
   std::filesystem::create_directories(directory_ / "frames");
 }
 
@@ -74,7 +75,7 @@ std::string FrameWriter::frame_csv(const Grains& g) {
 void FrameWriter::write(const Grains& grains, int frame, double time) {
   const std::string name = frame_name(frame);
   write_file_atomically(directory_ / "frames" / (name + ".csv"), frame_csv(grains));
-  write_file_atomically(directory_ / "frames" / (name + ".vtp"), frame_vtp(grains));
+  if (paraview_) write_file_atomically(directory_ / "frames" / (name + ".vtp"), frame_vtp(grains));
   entries_.push_back({frame, time, name});
 }
 
@@ -93,7 +94,7 @@ void FrameWriter::write_indexes() const {
   }
   pvd += "</Collection>\n</VTKFile>\n";
   write_file_atomically(directory_ / "frames" / "index.csv", index);
-  write_file_atomically(directory_ / "frames.pvd", pvd);
+  if (paraview_) write_file_atomically(directory_ / "frames.pvd", pvd);
 }
 
 std::filesystem::path FrameWriter::last_frame_csv() const {

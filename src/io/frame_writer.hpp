@@ -13,7 +13,8 @@ namespace drumdem {
 
 class FrameWriter {
  public:
-  explicit FrameWriter(std::filesystem::path run_directory);
+  // paraview = false: CSV frames and index.csv only (no .vtp, no frames.pvd).
+  explicit FrameWriter(std::filesystem::path run_directory, bool paraview = true);
 
   void write(const Grains& grains, int frame, double time);
   // A resumed run: frames 0..times.size()-1 are already on disk, at these times.
@@ -33,6 +34,7 @@ class FrameWriter {
     std::string name;  // without extension
   };
   std::filesystem::path directory_;
+  bool paraview_;
   std::vector<Entry> entries_;
 };
 

@@ -1,5 +1,6 @@
 #include "scene/scene.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -46,6 +47,7 @@ std::string format_number(double v) {
 
 std::string where(const toml::value& v, const std::string& origin) {
   const auto loc = v.location();
+  if (loc.file_name() == "--set") return origin + " (with --set): ";  // the value came from an override
   if (loc.line() == 0) return origin + ": ";
   return origin + ":" + std::to_string(loc.line()) + ": ";
 }
@@ -71,9 +73,33 @@ class TableReader {
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& message) {
-    const toml::value& v = has(key) ? raw(key) : table_;
+    const bool present = has(key);
+    const toml::value& v = present ? raw(key) : table_;
     const bool is_value = !message.empty() && message[0] == '=';
-    throw SceneError(where(v, origin_) + name(key) + (is_value ? " " : ": ") + message);
+    throw SceneError(where(v, origin_) + name(key) + (is_value ? " " : ": ") + message + (present ? "" : typo_hint(key)));
+  }
+
+  // A missing key is often a misspelt one: name the table's key closest to it.
+  std::string typo_hint(const std::string& key) const {
+    for (const auto& [present, value] : table_.as_table())
+      if (present != key && !known_.count(present) && edit_distance(present, key) <= 2)
+        return "; this table has '" + present + "', which is not a known key: a typo of '" + key + "'?";
+    return "";
+  }
+
+  static std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
   }
 
   double number(const std::string& key) {

@@ -1,0 +1,337 @@
+#include "app/study_command.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "app/analyse_command.hpp"
+#include "app/run_command.hpp"
+#include "integrators/integrators.hpp"
+#include "integrators/simulation.hpp"
+#include "io/atomic_file.hpp"
+#include "scene/scene.hpp"
+#include "studies/study_file.hpp"
+#include "studies/study_report.hpp"
+#include "verification/catalogue.hpp"
+
+#ifdef DRUMDEM_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace drumdem {
+
+namespace {
+
+// The ranks of an MPI launch, or one rank. MPI is initialised only when the process was
+// started by an MPI launcher, so a plain `drumdem study` never touches the MPI runtime.
+class Ranks {
+ public:
+  Ranks() {
+#ifdef DRUMDEM_WITH_MPI
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK")) {
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+      MPI_Comm_size(MPI_COMM_WORLD, &size_);
+      mpi_ = true;
+    }
+#endif
+  }
+  ~Ranks() {
+#ifdef DRUMDEM_WITH_MPI
+    if (mpi_) MPI_Finalize();
+#endif
+  }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+  // Every rank's strings, on rank 0 (others get an empty list).
+  std::vector<std::string> gather(const std::vector<std::string>& mine) const {
+    if (!mpi_) return mine;
+#ifdef DRUMDEM_WITH_MPI
+    std::string packed;
+    for (const auto& s : mine) packed += s + '\0';
+    int length = static_cast<int>(packed.size());
+    std::vector<int> lengths(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
+    MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::string all;
+    if (rank_ == 0) {
+      int total = 0;
+      for (int r = 0; r < size_; ++r) offsets[r] = total, total += lengths[r];
+      all.resize(static_cast<std::size_t>(total));
+    }
+    MPI_Gatherv(packed.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+    std::vector<std::string> out;
+    for (std::size_t start = 0; start < all.size();) {
+      const std::size_t end = all.find('\0', start);
+      out.push_back(all.substr(start, end - start));
+      start = end + 1;
+    }
+    return out;
+#else
+    return mine;
+#endif
+  }
+
+  // True on every rank when any rank says true.
+  bool any(bool mine) const {
+#ifdef DRUMDEM_WITH_MPI
+    if (mpi_) {
+      int local = mine ? 1 : 0, global = 0;
+      MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+      return global != 0;
+    }
+#endif
+    return mine;
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  bool mpi_ = false;
+};
+
+// Grain-steps times force evaluations: what a point costs, for spreading points over ranks.
+double estimated_cost(const Study& study, const StudyPoint& point) {
+  std::vector<Override> overrides;
+  for (const auto& o : study.base_overrides()) overrides.push_back(parse_override(o));
+  for (const auto& o : point.overrides()) overrides.push_back(parse_override(o));
+  const Scene scene = load_scene(study.scene, overrides);
+  const double grains = scene.fill ? scene.fill->count : static_cast<double>(scene.grains.size());
+  const double evaluations = std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
+                                        make_integrator(scene.integrator.scheme));
+  const double seconds = scene.run.duration + (scene.fill ? scene.fill->settle : 0.0);
+  return grains * evaluations * seconds / scene.integrator.dt;
+}
+
+// Longest point first, each to the rank with the least work so far: deterministic and balanced.
+std::vector<int> assign_ranks(const Study& study, int ranks) {
+  std::vector<std::pair<double, int>> costs;
+  for (const auto& p : study.points) costs.emplace_back(estimated_cost(study, p), p.index);
+  std::stable_sort(costs.begin(), costs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<double> load(static_cast<std::size_t>(ranks), 0.0);
+  std::vector<int> owner(study.points.size(), 0);
+  for (const auto& [cost, index] : costs) {
+    const auto r = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    owner[static_cast<std::size_t>(index)] = static_cast<int>(r);
+    load[r] += cost;
+  }
+  return owner;
+}
+
+std::optional<nlohmann::json> read_json(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// What makes a finished point reusable: the same scene file text and the same overrides.
+nlohmann::json point_identity(const Study& study, const StudyPoint& point) {
+  std::ifstream in(study.scene, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::vector<std::string> overrides = study.base_overrides();
+  for (const auto& o : point.overrides()) overrides.push_back(o);
+  return {{"scene_text", text.str()}, {"overrides", overrides}, {"allow_coarse_dt", study.allow_coarse_dt}};
+}
+
+nlohmann::json profile_json(const RunMeasurements& m) {
+  nlohmann::json depth = nlohmann::json::array(), velocity = nlohmann::json::array(), uncertainty = nlohmann::json::array();
+  for (std::size_t k = 0; k < m.profile.depth.size(); ++k) {
+    depth.push_back(m.profile.depth[k] / m.drum_radius);
+    velocity.push_back(m.profile.velocity[k]);
+    uncertainty.push_back(m.profile.velocity_uncertainty[k] ? nlohmann::json(*m.profile.velocity_uncertainty[k]) : nlohmann::json(nullptr));
+  }
+  return {{"depth_over_R", depth}, {"velocity", velocity}, {"velocity_uncertainty", uncertainty}};
+}
+
+// Runs (or resumes, or reuses) one point. Returns its result, or nothing when interrupted.
+std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& point, const std::filesystem::path& out,
+                                        std::string& line) {
+  const std::filesystem::path dir = out / "points" / point.id;
+  const std::filesystem::path run_dir = dir / "run";
+  const nlohmann::json identity = point_identity(study, point);
+  if (auto done = read_json(dir / "point.json"); done && (*done)["identity"] == identity) {
+    line = "already done";
+    return done;
+  }
+  nlohmann::json result = {{"index", point.index}, {"id", point.id}, {"seed", point.seed}, {"configuration", point.configuration}};
+  for (const auto& [key, value] : point.settings) result["settings"][key] = value.label;
+  result["identity"] = identity;
+
+  RunOptions run;
+  run.scene = study.scene;
+  run.out = run_dir;
+  run.overrides = identity["overrides"].get<std::vector<std::string>>();
+  run.force = true;
+  run.allow_coarse_dt = study.allow_coarse_dt;
+  run.quiet = true;
+  run.paraview = false;
+  const auto manifest = read_json(run_dir / "run.json");
+  const bool same_run = manifest && (*manifest)["overrides"] == identity["overrides"] &&
+                        (*manifest)["scene_file"] == study.scene.string();
+  const bool completed = same_run && (*manifest)["status"] == "completed";
+  const bool resumable = same_run && !completed && (*manifest)["status"] != "failed" &&
+                         std::filesystem::exists(run_dir / "checkpoint.bin");
+  int status = exit_failure;
+  try {
+    if (completed) {
+      status = exit_ok;  // interrupted during its analysis: only that is redone
+      line = "run already done; ";
+    } else if (resumable) {
+      RunOptions again = run;
+      again.out.clear();
+      again.resume = run_dir;
+      try {
+        status = run_command(again);
+        line = "resumed; ";
+      } catch (const SceneError&) {
+        status = run_command(run);  // the checkpoint is not this point's: start over
+      }
+    } else {
+      status = run_command(run);
+    }
+  } catch (const SceneError& e) {
+    result["status"] = "refused";
+    result["diagnostic"] = e.what();
+  }
+  if (status == exit_interrupted) return std::nullopt;
+  const auto after = read_json(run_dir / "run.json");
+  if (after) {
+    for (const char* key : {"steps", "simulated_time", "force_evaluations", "wall_seconds", "grain_steps_per_second", "grains"})
+      if (after->contains(key)) result[key] = (*after)[key];
+    result["dt"] = (*after)["scene"]["integrator"]["dt"];
+    result["scheme"] = (*after)["scene"]["integrator"]["scheme"];
+  }
+  if (status == exit_fault) {
+    result["status"] = "failed";
+    result["diagnostic"] = after ? (*after)["fault"]["diagnostic"] : nlohmann::json("numerical fault");
+  } else if (status == exit_ok) {
+    try {
+      const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
+      result["status"] = "completed";
+      for (const auto& name : study_observables()) {
+        if (name == "velocity_profile") continue;
+        result["observables"][name] = m.measurements.value(name, nlohmann::ordered_json(nullptr));
+        result["uncertainties"][name] = m.measurements.value(name + "_uncertainty", nlohmann::ordered_json(nullptr));
+      }
+      result["profile"] = profile_json(m);
+    } catch (const std::exception& e) {
+      if (stop_requested()) return std::nullopt;  // gnuplot was interrupted with us: not a failure
+      result["status"] = "analysis_failed";
+      result["diagnostic"] = e.what();
+    }
+  } else if (!result.contains("status")) {
+    result["status"] = "failed";
+    result["diagnostic"] = "drumdem run exited with status " + std::to_string(status);
+  }
+  std::filesystem::create_directories(dir);
+  write_file_atomically(dir / "point.json", result.dump(1) + "\n");
+  line += result["status"].get<std::string>();
+  return result;
+}
+
+}  // namespace
+
+int study_command(const StudyOptions& options) {
+  Ranks ranks;
+  const Study study = load_study(options.study);
+  if (options.jobs < 1 || options.jobs > 256)
+    throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
+  std::filesystem::create_directories(options.out / "points");
+  install_stop_handlers();
+
+  const std::vector<int> owner = assign_ranks(study, ranks.size());
+  std::vector<const StudyPoint*> mine;
+  for (const auto& p : study.points)
+    if (owner[static_cast<std::size_t>(p.index)] == ranks.rank()) mine.push_back(&p);
+  // Longest first, so the last point to finish is a short one.
+  std::vector<double> cost(study.points.size());
+  for (const auto* p : mine) cost[static_cast<std::size_t>(p->index)] = estimated_cost(study, *p);
+  std::stable_sort(mine.begin(), mine.end(), [&](auto* a, auto* b) { return cost[a->index] > cost[b->index]; });
+  if (!options.quiet && ranks.rank() == 0)
+    std::fprintf(stderr, "drumdem study: %s: %zu points (%d configurations x %zu seeds) on %d rank(s) x %d job(s)%s\n",
+                 study.name.c_str(), study.points.size(), study.configurations, study.seeds.size(), ranks.size(), options.jobs,
+                 study.expected_run_time.empty() ? "" : (", expected " + study.expected_run_time).c_str());
+
+  std::vector<std::optional<nlohmann::json>> results(mine.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> finished{0};
+  std::mutex print;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (;;) {
+      if (stop_requested()) return;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= mine.size()) return;
+      const auto started = std::chrono::steady_clock::now();
+      std::string line;
+      try {
+        results[k] = run_point(study, *mine[k], options.out, line);
+      } catch (...) {
+        std::lock_guard lock(print);
+        if (!error) error = std::current_exception();
+        request_stop();
+        return;
+      }
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      std::lock_guard lock(print);
+      const int done = ++finished;
+      if (!options.quiet)
+        std::fprintf(stderr, "  [rank %d: %d/%zu] %s: %s (%.0f s)\n", ranks.rank(), done, mine.size(), mine[k]->id.c_str(),
+                     results[k] ? line.c_str() : "interrupted, checkpoint kept", seconds);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(options.jobs, static_cast<int>(mine.size())); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+
+  bool incomplete = false;
+  std::vector<std::string> texts;
+  for (const auto& r : results) {
+    if (r) texts.push_back(r->dump());
+    else incomplete = true;
+  }
+  if (ranks.any(incomplete)) {
+    if (ranks.rank() == 0)
+      std::fprintf(stderr, "drumdem study: interrupted; finished points are kept in %s, unfinished runs keep their "
+                           "checkpoints; run the same command again to continue\n", (options.out / "points").c_str());
+    return exit_interrupted;
+  }
+  const std::vector<std::string> gathered = ranks.gather(texts);
+  if (ranks.rank() != 0) return exit_ok;
+
+  std::vector<nlohmann::json> all(study.points.size());
+  for (const auto& text : gathered) {
+    auto j = nlohmann::json::parse(text);
+    j.erase("identity");
+    const auto index = j["index"].get<std::size_t>();  // before the move: C++17 evaluates the right side first
+    all[index] = std::move(j);
+  }
+  std::optional<Verification> verification;
+  if (study.verification != "none") {
+    if (!options.quiet) std::fprintf(stderr, "drumdem study: verification catalogue (%s)\n", study.verification.c_str());
+    verification = run_verification({study.verification == "quick"});
+  }
+  StudyReportSettings settings;
+  settings.ranks = ranks.size();
+  settings.jobs = options.jobs;
+  const nlohmann::ordered_json selection = write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
+  if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
+  std::printf("drumdem study: report %s\n", (options.out / "report.md").c_str());
+  return exit_ok;
+}
+
+}  // namespace drumdem

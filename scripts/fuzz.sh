@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Fuzzes the scene and study parsers with libFuzzer (clang, AddressSanitizer, UBSan) for
+# SECONDS in all (default 60, split between the two targets), starting from the shipped scenes
+# and studies and the bad-input catalogue. A crash leaves its input in build-fuzz/artifacts/ and
+# fails the job: add that input to tests/fuzz-regressions/ (replayed by ctest) and fix the bug.
+# A longer campaign: bash scripts/fuzz.sh 3600
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+bash scripts/install-deps.sh
+CXX=clang++ CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRUMDEM_FUZZ=ON > /dev/null
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_study
+mkdir -p build-fuzz/artifacts
+for target in scene study; do
+  corpus=build-fuzz/corpus-$target
+  mkdir -p "$corpus"
+  if [ "$target" = scene ]; then seeds=(scenes tests/bad-input/scenes tests/fuzz-regressions); else seeds=(studies tests/bad-input/studies); fi
+  for dir in "${seeds[@]}"; do find "$dir" -maxdepth 1 -type f -exec cp {} "$corpus"/ \; ; done
+  echo "fuzz_$target: $((seconds / 2)) s"
+  ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 2)) -max_len=8192 \
+    -timeout=10 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/artifacts/ -print_final_stats=1 2>&1 | tail -n 12
+done
+echo "fuzzing done: no crash in ${seconds} s"

@@ -1,0 +1,160 @@
+// `drumdem study` end to end on the small drum: outputs, resume after an interruption equals an
+// uninterrupted study, MPI over two ranks equals one process, and bad study files are refused.
+#include <boost/test/unit_test.hpp>
+
+#include "test_support.hpp"
+
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/study_file.hpp"
+
+namespace {
+
+// Two schemes x two dts on the 400-grain drum, 0.6 s per run: about ten seconds in all.
+std::string small_study() {
+  return std::string(R"(
+name = "test-study"
+scene = ")") + DRUMDEM_SOURCE_DIR + R"(/scenes/small-drum.toml"
+allow_coarse_dt = true
+seeds = [1]
+verification = "none"
+
+[set]
+"run.duration" = 0.6
+"run.transient" = 0.2
+"fill.settle" = 0.1
+
+[sweep]
+"integrator.scheme" = ["position-leapfrog", "velocity-leapfrog"]
+"integrator.dt" = [1e-5, 2e-5]
+
+[reference]
+"integrator.scheme" = "position-leapfrog"
+
+[tolerance]
+angle_global_deg = 2.0
+surface_velocity = 0.02
+velocity_profile = 0.02
+)";
+}
+
+// points.csv without the columns that measure time: everything else must match bit for bit.
+std::string without_timings(const fs::path& csv) {
+  std::istringstream in(slurp(csv));
+  std::string line, out;
+  std::vector<std::size_t> drop;
+  bool header = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (header) {
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        if (cells[k] == "wall_seconds" || cells[k] == "grain_steps_per_second") drop.push_back(k);
+      header = false;
+    }
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      if (std::find(drop.begin(), drop.end(), k) == drop.end()) out += cells[k] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// study.json's observables and errors of every configuration (timings and the text that quotes
+// them left out).
+nlohmann::json outcomes(const fs::path& dir) {
+  const auto j = nlohmann::json::parse(slurp(dir / "study.json"));
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : j["configurations"]) out.push_back({c["settings"], c["status"], c["observables"], c["error"]});
+  return out;
+}
+
+struct UninterruptedStudy {
+  fs::path file = write_scene("test-study", small_study());
+  fs::path dir = scratch("study-straight");
+  Result result;
+  UninterruptedStudy() {
+    result = run_drumdem("study " + file.string() + " --out " + dir.string() + " --jobs 2 --select-dt --quiet");
+    BOOST_TEST_REQUIRE(result.status == 0, result.output);
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(study)
+
+BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection) {
+  UninterruptedStudy s;
+  for (const char* f : {"study.json", "points.csv", "report.md", "work_precision.png", "sensitivity.png", "profiles.png"})
+    BOOST_TEST(fs::exists(s.dir / f), f);
+  const std::string csv = slurp(s.dir / "points.csv");
+  BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 5);  // header + 4 runs
+  BOOST_TEST(contains(first_line(s.dir / "points.csv"), "integrator.dt,integrator.scheme,seed,status,angle_global_deg,"
+                                                          "angle_global_deg_uncertainty"));
+  BOOST_TEST(contains(first_line(s.dir / "points.csv"), ",wall_seconds,grain_steps_per_second,force_evaluations,"));
+  const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
+  BOOST_TEST(j["configurations"].size() == 4u);
+  BOOST_TEST(j["reference"]["settings"] == "integrator.dt = 1e-05, integrator.scheme = position-leapfrog");
+  for (const auto& c : j["configurations"]) {
+    BOOST_TEST(c["status"] == "completed");
+    BOOST_TEST(c["observables"]["angle_global_deg"]["value"].get<double>() > 5.0);
+    BOOST_TEST(c["observables"]["angle_global_deg"]["uncertainty"].get<double>() > 0.0);
+    BOOST_TEST(c["wall_seconds"].get<double>() > 0.0);
+  }
+  // The reference has no error; the other runs have a measured one.
+  BOOST_TEST(j["configurations"][0]["error"]["angle_global_deg"]["value"] == 0.0);
+  BOOST_TEST(j["configurations"][2]["error"]["angle_global_deg"]["value"] != 0.0);
+  BOOST_TEST(j["dt_selection"].size() == 2u);
+  for (const auto& f : j["dt_selection"]) BOOST_TEST(f.contains("recommended_dt"));
+  // Force evaluations follow the schemes: one per step, plus one at start for velocity leapfrog.
+  BOOST_TEST(j["points"][0]["force_evaluations"] == 60000);
+  BOOST_TEST(j["points"][1]["force_evaluations"] == 60001);
+  const std::string report = slurp(s.dir / "report.md");
+  BOOST_TEST(contains(report, "## Recommended timestep"));
+  BOOST_TEST(contains(report, "## Work-precision on the drum"));
+  BOOST_TEST(contains(s.result.output, "scheme position-leapfrog: "), s.result.output);
+}
+
+BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one) {
+  UninterruptedStudy straight;
+  const fs::path dir = scratch("study-interrupted");
+  std::random_device device;
+  const double delay = std::uniform_real_distribution<double>(1.0, 4.0)(device);
+  const Result stop = shell("\"$DRUMDEM\" study " + straight.file.string() + " --out " + dir.string() +
+                            " --jobs 2 --quiet & pid=$!; sleep " + std::to_string(delay) +
+                            "; kill -INT $pid; wait $pid; echo \"exit $?\"");
+  BOOST_TEST_MESSAGE("SIGINT after " << delay << " s: " << stop.output);
+  // Either the interruption landed (exit 4) or the study had already finished (exit 0).
+  BOOST_TEST((contains(stop.output, "exit 4") || contains(stop.output, "exit 0")), stop.output);
+  const Result again = run_drumdem("study " + straight.file.string() + " --out " + dir.string() + " --jobs 2 --quiet");
+  BOOST_TEST_REQUIRE(again.status == 0, again.output);
+  BOOST_TEST(without_timings(dir / "points.csv") == without_timings(straight.dir / "points.csv"));
+  BOOST_TEST(outcomes(dir) == outcomes(straight.dir));
+  // Rerunning a finished study runs nothing again.
+  const Result third = run_drumdem("study " + straight.file.string() + " --out " + dir.string());
+  BOOST_TEST(third.status == 0);
+  BOOST_TEST(contains(third.output, ": already done"), third.output);
+  BOOST_TEST(!contains(third.output, ": completed ("), third.output);
+}
+
+BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process) {
+#ifndef DRUMDEM_WITH_MPI
+  BOOST_TEST_MESSAGE("built without MPI: the distributed path is not compiled in, nothing to compare");
+  BOOST_TEST(true);
+#else
+  UninterruptedStudy serial;
+  const fs::path dir = scratch("study-mpi");
+  const Result mpi = shell("export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1; "
+                           "mpirun -np 2 \"$DRUMDEM\" study " + serial.file.string() + " --out " + dir.string() + " 2>&1");
+  BOOST_TEST_REQUIRE(mpi.status == 0, mpi.output);
+  BOOST_TEST(contains(mpi.output, "on 2 rank(s)"), mpi.output);
+  BOOST_TEST(contains(mpi.output, "[rank 1: "), mpi.output);
+  BOOST_TEST(without_timings(dir / "points.csv") == without_timings(serial.dir / "points.csv"));
+  BOOST_TEST(outcomes(dir) == outcomes(serial.dir));
+  BOOST_TEST(nlohmann::json::parse(slurp(dir / "study.json"))["study"]["ranks"] == 2);
+#endif
+}
+
+BOOST_AUTO_TEST_SUITE_END()
