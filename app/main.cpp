@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   study_cmd->add_option("--jobs", study.jobs, "Points run at once in each process (default 1)");
   study_cmd->add_flag("--select-dt", study.select_dt, "Print the largest dt within tolerance per scheme, and its cost");
   study_cmd->add_flag("--quiet", study.quiet, "No progress on stderr");
+  study_cmd->add_flag("--plan", study.plan, "Validate the study, list its points and their estimated cost; run nothing");
 
   CLI11_PARSE(app, argc, argv);
   try {

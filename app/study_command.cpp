@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -107,8 +109,10 @@ double estimated_cost(const Study& study, const StudyPoint& point) {
   const double grains = scene.fill ? scene.fill->count : static_cast<double>(scene.grains.size());
   const double evaluations = std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
                                         make_integrator(scene.integrator.scheme));
-  const double seconds = scene.run.duration + (scene.fill ? scene.fill->settle : 0.0);
-  return grains * evaluations * seconds / scene.integrator.dt;
+  // Settling runs at t_c / settle_steps_per_collision whatever the run's dt (one evaluation a step).
+  const double collision_time = std::numbers::pi * std::sqrt(0.5 * scene.reference_mass() / scene.contact.stiffness);
+  const double settle_steps = scene.fill ? scene.fill->settle / (collision_time / settle_steps_per_collision) : 0.0;
+  return grains * (evaluations * scene.run.duration / scene.integrator.dt + settle_steps);
 }
 
 // Longest point first, each to the rank with the least work so far: deterministic and balanced.
@@ -249,6 +253,22 @@ int study_command(const StudyOptions& options) {
   const Study study = load_study(options.study);
   if (options.jobs < 1 || options.jobs > 256)
     throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
+  if (options.plan) {
+    double total = 0;
+    for (const auto& p : study.points) {
+      const double cost = estimated_cost(study, p);
+      total += cost;
+      std::string settings;
+      for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
+      std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost, settings.c_str());
+    }
+    const double workers = static_cast<double>(ranks.size()) * options.jobs;
+    std::printf("drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
+                "concurrent run(s) at %.2g grain-steps/s each%s\n",
+                study.points.size(), total, total / (planning_grain_steps_per_second * workers) / 60.0, workers,
+                planning_grain_steps_per_second, study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
+    return exit_ok;
+  }
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();
 

@@ -9,7 +9,12 @@ struct StudyOptions {
   int jobs = 1;            // points run at once in this process (threads)
   bool select_dt = false;  // print the recommended dt per scheme at the end
   bool quiet = false;
+  bool plan = false;       // validate, print the points and the estimated cost, run nothing
 };
+
+// Throughput assumed by --plan, per concurrent run: the thesis drum's rate measured with two runs
+// at once on the 2-core development VM (one run alone: 2.6e7, README, Throughput).
+inline constexpr double planning_grain_steps_per_second = 2.2e7;
 
 // `drumdem study`: runs (or resumes) every point of a study, analyses it, and on rank 0 writes
 // study.json, points.csv, report.md and the figures. Under mpirun the points are spread over

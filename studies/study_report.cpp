@@ -89,18 +89,25 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
     for (const auto& name : study_observables()) {
       if (name == "velocity_profile") continue;
       std::vector<double> values, uncertainties;
+      bool every_run_has_one = true;  // flowing-layer and plug depths, the isoperimetric ratio: none
       for (const auto* r : c.runs) {
         const auto v = optional_number((*r)["observables"], name);
         if (!v) break;
         values.push_back(*v);
-        uncertainties.push_back(optional_number((*r)["uncertainties"], name).value_or(0.0));
+        const auto u = optional_number((*r)["uncertainties"], name);
+        every_run_has_one = every_run_has_one && u.has_value();
+        uncertainties.push_back(u.value_or(0.0));
       }
       if (values.size() != c.runs.size()) continue;
       double mean = 0, u2 = 0, s2 = 0;
       for (double v : values) mean += v / n;
       for (double u : uncertainties) u2 += u * u / (n * n);
       for (double v : values) s2 += (v - mean) * (v - mean) / std::max(1.0, n - 1.0);
-      c.observables[name] = {mean, std::sqrt(u2 + (n > 1 ? s2 / n : 0.0))};
+      // Without a per-run uncertainty, the scatter between seeds is all there is (none for one seed).
+      std::optional<double> u;
+      if (every_run_has_one) u = std::sqrt(u2 + (n > 1 ? s2 / n : 0.0));
+      else if (n > 1) u = std::sqrt(s2 / n);
+      c.observables[name] = {mean, u};
     }
     // The profile: bins share one grid (one grain diameter wide from the surface), so seeds
     // are averaged bin by bin over the bins they all have.
@@ -160,14 +167,17 @@ void compare(const Study& study, std::vector<Configuration>& configs, const Conf
         const Measured& a = c.observables.at(name);
         const Measured& b = ref.observables.at(name);
         e.value = *a.value - *b.value;
-        e.uncertainty = &c == &ref ? 0.0 : std::hypot(a.uncertainty.value_or(0), b.uncertainty.value_or(0));
+        if (&c == &ref) e.uncertainty = 0.0;
+        else if (a.uncertainty && b.uncertainty) e.uncertainty = std::hypot(*a.uncertainty, *b.uncertainty);
       }
       c.error[name] = e;
       // Not shown to exceed the tolerance: |error| <= tolerance + 2 u. Where 2 u > tolerance the
-      // comparison cannot tell, and says so (conclusive = false).
-      c.within[name] = e.value && std::abs(*e.value) <= tolerance + 2.0 * e.uncertainty.value_or(0);
-      c.conclusive[name] = e.value && 2.0 * e.uncertainty.value_or(0) <= tolerance;
-      c.resolved[name] = e.value && std::abs(*e.value) > 2.0 * e.uncertainty.value_or(0);
+      // comparison cannot tell, and says so (conclusive = false). An observable without an
+      // uncertainty is compared with the tolerance alone and never counts as resolved.
+      const double slack = 2.0 * e.uncertainty.value_or(0);
+      c.within[name] = e.value && std::abs(*e.value) <= tolerance + slack;
+      c.conclusive[name] = e.value && slack <= tolerance;
+      c.resolved[name] = e.value && e.uncertainty && std::abs(*e.value) > slack;
       c.all_within = c.all_within && c.within[name];
     }
   }

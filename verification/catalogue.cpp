@@ -695,7 +695,9 @@ double mechanical_energy(const Grains& g, const Scene& scene) {
     for (std::size_t j = i + 1; j < g.size(); ++j) {
       const double gap = std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]) - g.radius[i] - g.radius[j];
       if (gap < 0) {
-        e += 0.5 * k * gap * gap;
+        // A touching pair sits at the bottom of the cohesive well, U(0) = -2/3 F_c p, plus its
+        // spring; leaving that out made every new contact look like 2/3 F_c p of energy gained.
+        e += 0.5 * k * gap * gap + (scene.cohesion.enabled() ? -2.0 / 3.0 * fc * p : 0.0);
       } else if (scene.cohesion.enabled() && gap < p) {
         const double u = 2 * gap / p - 1;
         e += 0.5 * fc * p * (-2.0 / 3.0 - (u * u * u / 3.0 - u));
