@@ -37,8 +37,9 @@ find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
-# Optional: Open MPI for distributed studies (app/ and tests/ read MPI_C_FOUND).
-find_package(MPI COMPONENTS C QUIET)
+# Optional: Open MPI for distributed studies (app/ and tests/ read MPI_CXX_FOUND).
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindings
+find_package(MPI COMPONENTS CXX QUIET)
 find_program(GNUPLOT_EXECUTABLE gnuplot REQUIRED)
 
 # The version string written into every run manifest.

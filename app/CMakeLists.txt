@@ -5,8 +5,8 @@ target_include_directories(drumdem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drumdem_app PUBLIC drumdem_studies drumdem_verification Threads::Threads)
 # Distributed studies: with Open MPI (Debian: libopenmpi-dev) the study command spreads its
 # points over the ranks of mpirun; without it, everything builds and studies run serially.
-if(MPI_C_FOUND)
-  target_link_libraries(drumdem_app PUBLIC MPI::MPI_C)
+if(MPI_CXX_FOUND)
+  target_link_libraries(drumdem_app PUBLIC MPI::MPI_CXX)
   target_compile_definitions(drumdem_app PRIVATE DRUMDEM_WITH_MPI)
   message(STATUS "drumdem: MPI found, distributed studies enabled")
 else()

@@ -16,6 +16,7 @@
 
 #include "app/analyse_command.hpp"
 #include "app/run_command.hpp"
+#include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"
 #include "integrators/simulation.hpp"
 #include "io/atomic_file.hpp"
@@ -53,6 +54,15 @@ class Ranks {
 #endif
   }
   int rank() const { return rank_; }
+  // One rank failed on its own: the others would wait for it forever.
+  [[noreturn]] void abort_all(const std::string& why) const {
+    std::fprintf(stderr, "drumdem study: rank %d: error: %s\n", rank_, why.c_str());
+#ifdef DRUMDEM_WITH_MPI
+    if (mpi_) MPI_Abort(MPI_COMM_WORLD, exit_failure);
+#endif
+    std::exit(exit_failure);
+  }
+  bool distributed() const { return mpi_ && size_ > 1; }
   int size() const { return size_; }
 
   // Every rank's strings, on rank 0 (others get an empty list).
@@ -140,14 +150,16 @@ std::optional<nlohmann::json> read_json(const std::filesystem::path& file) {
   }
 }
 
-// What makes a finished point reusable: the same scene file text and the same overrides.
+// What makes a finished point reusable: the same scene file text, overrides and drumdem build.
 nlohmann::json point_identity(const Study& study, const StudyPoint& point) {
   std::ifstream in(study.scene, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
   std::vector<std::string> overrides = study.base_overrides();
   for (const auto& o : point.overrides()) overrides.push_back(o);
-  return {{"scene_text", text.str()}, {"overrides", overrides}, {"allow_coarse_dt", study.allow_coarse_dt}};
+  // The code is part of a result: a point made by another drumdem build is run again.
+  return {{"scene_text", text.str()}, {"overrides", overrides}, {"allow_coarse_dt", study.allow_coarse_dt},
+          {"drumdem_version", version}};
 }
 
 nlohmann::json profile_json(const RunMeasurements& m) {
@@ -184,7 +196,8 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   run.paraview = false;
   const auto manifest = read_json(run_dir / "run.json");
   const bool same_run = manifest && (*manifest)["overrides"] == identity["overrides"] &&
-                        (*manifest)["scene_file"] == study.scene.string();
+                        (*manifest)["scene_file"] == study.scene.string() &&
+                        (*manifest)["drumdem_version"] == version;
   const bool completed = same_run && (*manifest)["status"] == "completed";
   const bool resumable = same_run && !completed && (*manifest)["status"] != "failed" &&
                          std::filesystem::exists(run_dir / "checkpoint.bin");
@@ -316,7 +329,14 @@ int study_command(const StudyOptions& options) {
   std::vector<std::thread> threads;
   for (int j = 0; j < std::min<int>(options.jobs, static_cast<int>(mine.size())); ++j) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  if (error) {
+    if (!ranks.distributed()) std::rethrow_exception(error);
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      ranks.abort_all(e.what());
+    }
+  }
 
   bool incomplete = false;
   std::vector<std::string> texts;

@@ -1,7 +1,12 @@
 # Fuzz targets (clang + libFuzzer), built only with -DDRUMDEM_FUZZ=ON (see scripts/fuzz.sh).
+# They link only what they exercise, so the fuzz build skips the verification catalogue.
+add_executable(fuzz_scene fuzz_scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE drumdem_core)
+
+add_executable(fuzz_study fuzz_study.cpp ${PROJECT_SOURCE_DIR}/studies/study_file.cpp)
+target_link_libraries(fuzz_study PRIVATE drumdem_integrators)
+target_compile_definitions(fuzz_study PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 foreach(target fuzz_scene fuzz_study)
-  add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE drumdem_studies)
-  target_compile_definitions(${target} PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -126,6 +126,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
     last_checkpoint = clock::now();
   };
   report.steps = first_step - 1;
+  if (!resume) checkpoint(0);  // a run always has a checkpoint to fall back on
 
   for (std::uint64_t step = first_step; step <= steps; ++step) {
     const double t = static_cast<double>(step - 1) * dt;

@@ -48,8 +48,8 @@ class SimulationObserver {
  public:
   virtual ~SimulationObserver() = default;
   virtual void frame(const Grains& grains, int frame, double time) = 0;
-  // Called after the frame of each frame step (or every run.checkpoint_every s), every five
-  // minutes of wall time, at the last step, and when a stop was requested.
+  // Called at step 0, after the frame of each frame step (or every run.checkpoint_every s),
+  // every five minutes of wall time, at the last step, and when a stop was requested.
   virtual void checkpoint(const LoopState& /*state*/) {}
   // Called every few thousand steps; time and steps done so far.
   virtual void progress(double /*time*/, std::uint64_t /*step*/, std::uint64_t /*total*/) {}

@@ -7,6 +7,6 @@
 # build. Interrupted (Ctrl-C), it keeps what is done: run it again to continue.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+bash scripts/build.sh drumdem
 ./build/app/drumdem study studies/thesis-drum-quick.toml --out runs/thesis-drum-study --jobs 2 --select-dt
 echo "main job done: runs/thesis-drum-study/report.md"

@@ -296,8 +296,13 @@ std::string dt_axis(const std::vector<Configuration>& configs) {
   for (const auto& c : configs)
     if (c.dt > 0) low = std::min(low, c.dt), high = std::max(high, c.dt);
   if (!(high > 0)) return "";
+  std::set<double> dts;
+  for (const auto& c : configs)
+    if (c.dt > 0) dts.insert(c.dt);
   std::ostringstream s;
-  s << "set logscale x\nset xrange [" << low / 1.4 << ":" << high * 1.4 << "]\nset format x '%g'\n";
+  s << "set logscale x\nset xrange [" << low / 1.4 << ":" << high * 1.4 << "]\nset format x '%g'\nset xtics (";
+  for (auto it = dts.begin(); it != dts.end(); ++it) s << (it == dts.begin() ? "" : ", ") << *it;
+  s << ")\n";
   return s.str();
 }
 
@@ -683,6 +688,35 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
     md << "\n";
     for (const auto& c : configs)
       if (c.status != "completed") md << "- " << settings_text(c) << ": " << c.status << ": " << c.diagnostic << "\n";
+    if (study.sweeps("integrator.dt")) {
+      // Per family and observable: the coarsest dt up to which (from the finest) no error is
+      // resolved, i.e. where the observable stops changing beyond its uncertainty.
+      std::map<std::string, std::vector<const Configuration*>> families;
+      for (const auto& c : configs) families[c.family].push_back(&c);
+      md << "\n### Where each observable stops changing\n\nThe coarsest dt up to which (from the finest) "
+            "the error against the reference stays within twice its uncertainty:\n\n| family |";
+      for (const auto& [name, tol] : study.tolerances) md << " " << name << " |";
+      md << "\n|---|";
+      for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|";
+      md << "\n";
+      for (auto& [family, members] : families) {
+        std::sort(members.begin(), members.end(), [](auto* a, auto* b) { return a->dt < b->dt; });
+        md << "| " << family << " |";
+        for (const auto& [name, tol] : study.tolerances) {
+          const Configuration* last = nullptr;
+          bool any_uncertainty = false;
+          for (const auto* c : members) {
+            if (c->status != "completed" || c->resolved.at(name)) break;
+            any_uncertainty = any_uncertainty || (c->error.at(name).uncertainty && c != ref);
+            last = c;
+          }
+          if (!any_uncertainty && last && last != ref) md << " no uncertainty |";
+          else if (!last) md << " still changing at dt = " << text(members.front()->dt) << " s |";
+          else md << " dt <= " << text(last->dt) << " s |";
+        }
+        md << "\n";
+      }
+    }
     const std::string ref_id = study.points[static_cast<std::size_t>(std::find_if(study.points.begin(), study.points.end(),
                                                                                   [&](const StudyPoint& p) { return p.configuration == ref->index; }) -
                                                                      study.points.begin())]
