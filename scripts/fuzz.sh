@@ -8,7 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 bash scripts/install-deps.sh
-CXX=clang++ CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRUMDEM_FUZZ=ON > /dev/null
+CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON -DDRUMDEM_FUZZ=ON > /dev/null
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_study
 mkdir -p build-fuzz/artifacts
 for target in scene study; do

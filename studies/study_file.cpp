@@ -10,6 +10,7 @@
 
 #include "integrators/integrators.hpp"
 #include "scene/scene.hpp"
+#include "scene/toml_text.hpp"
 
 namespace drumdem {
 
@@ -97,6 +98,7 @@ std::vector<std::string> Study::base_overrides() const {
 
 Study load_study_from_string(const std::string& text, const std::filesystem::path& file) {
   const std::string origin = file.string();
+  if (const auto problem = toml_text_problem(text)) throw StudyError(origin + ": " + *problem);
   Value root;
   try {
     std::istringstream in(text);

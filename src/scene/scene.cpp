@@ -11,6 +11,8 @@
 
 #include <toml.hpp>
 
+#include "scene/toml_text.hpp"
+
 namespace drumdem {
 
 double DrumSpec::angular_velocity() const { return rpm * 2.0 * std::numbers::pi / 60.0; }
@@ -219,6 +221,7 @@ void apply_override(toml::value& root, const Override& o) {
   }
   if (path.empty()) throw SceneError("--set: missing key in '" + o.key + "'");
 
+  if (const auto problem = toml_text_problem(o.value)) throw SceneError("--set " + o.key + ": " + *problem);
   toml::value parsed;
   try {
     std::istringstream in("v = " + o.value);
@@ -442,9 +445,11 @@ Override parse_override(const std::string& text) {
 }
 
 namespace {
-Scene load(std::istream& in, const std::string& origin, const std::vector<Override>& overrides) {
+Scene load(const std::string& text, const std::string& origin, const std::vector<Override>& overrides) {
+  if (const auto problem = toml_text_problem(text)) throw SceneError(origin + ": " + *problem);
   toml::value root;
   try {
+    std::istringstream in(text);
     root = toml::parse(in, origin);
   } catch (const toml::syntax_error& e) {
     throw SceneError(std::string("TOML syntax error in ") + e.what());
@@ -465,13 +470,14 @@ Scene load(std::istream& in, const std::string& origin, const std::vector<Overri
 Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError("cannot open scene file '" + file.string() + "'");
-  return load(in, file.string(), overrides);
+  std::stringstream text;
+  text << in.rdbuf();
+  return load(text.str(), file.string(), overrides);
 }
 
 Scene load_scene_from_string(const std::string& toml_text, const std::vector<Override>& overrides,
                              const std::string& origin) {
-  std::istringstream in(toml_text);
-  return load(in, origin, overrides);
+  return load(toml_text, origin, overrides);
 }
 
 }  // namespace drumdem
