@@ -4,6 +4,7 @@
 
 #include "test_support.hpp"
 
+#include <chrono>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -53,17 +54,21 @@ void expect_same_frames(const fs::path& straight, const fs::path& other) {
 
 nlohmann::json manifest(const fs::path& run) { return nlohmann::json::parse(slurp(run / "run.json")); }
 
-// A delay that lands the interruption at a different step each time the test runs.
-double random_delay() {
+// A delay that lands the interruption at a different step each time the test runs, within the
+// first 15-60% of a run as long as the straight one took (process start and settling included).
+double random_delay(double straight_seconds) {
   std::random_device device;
-  return std::uniform_real_distribution<double>(0.3, 1.4)(device);
+  return std::uniform_real_distribution<double>(0.15, 0.6)(device) * straight_seconds;
 }
 
 struct StraightRun {
   fs::path scene = write_scene("restart-drum", drum_scene);
   fs::path dir = scratch("straight");
+  double seconds = 0;  // wall time of the whole command
   StraightRun() {
+    const auto started = std::chrono::steady_clock::now();
     const Result r = run_drumdem("run " + scene.string() + " --out " + dir.string() + " --quiet --no-snapshot");
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     BOOST_TEST_REQUIRE(r.status == 0, r.output);
   }
 };
@@ -75,7 +80,7 @@ BOOST_AUTO_TEST_SUITE(restart)
 BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical) {
   StraightRun straight;
   const fs::path cut = scratch("interrupted");
-  const double delay = random_delay();
+  const double delay = random_delay(straight.seconds);
   const Result stop = shell("\"$DRUMDEM\" run " + straight.scene.string() + " --out " + cut.string() +
                             " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) +
                             "; kill -INT $pid; wait $pid; echo \"exit $?\"");
@@ -103,7 +108,7 @@ BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical) {
 BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identical) {
   StraightRun straight;
   const fs::path killed = scratch("killed");
-  const double delay = random_delay();
+  const double delay = random_delay(straight.seconds);
   const Result kill = shell("\"$DRUMDEM\" run " + straight.scene.string() + " --out " + killed.string() +
                             " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) +
                             "; kill -KILL $pid; wait $pid; echo \"exit $?\"");
