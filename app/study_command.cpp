@@ -126,16 +126,16 @@ double estimated_cost(const Study& study, const StudyPoint& point) {
 }
 
 // Longest point first, each to the rank with the least work so far: deterministic and balanced.
-std::vector<int> assign_ranks(const Study& study, int ranks) {
+std::vector<int> assign_ranks(const std::vector<double>& cost, int ranks) {
   std::vector<std::pair<double, int>> costs;
-  for (const auto& p : study.points) costs.emplace_back(estimated_cost(study, p), p.index);
+  for (std::size_t k = 0; k < cost.size(); ++k) costs.emplace_back(cost[k], static_cast<int>(k));
   std::stable_sort(costs.begin(), costs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<double> load(static_cast<std::size_t>(ranks), 0.0);
-  std::vector<int> owner(study.points.size(), 0);
-  for (const auto& [cost, index] : costs) {
+  std::vector<int> owner(cost.size(), 0);
+  for (const auto& [point_cost, index] : costs) {
     const auto r = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
     owner[static_cast<std::size_t>(index)] = static_cast<int>(r);
-    load[r] += cost;
+    load[r] += point_cost;
   }
   return owner;
 }
@@ -285,13 +285,13 @@ int study_command(const StudyOptions& options) {
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();
 
-  const std::vector<int> owner = assign_ranks(study, ranks.size());
+  std::vector<double> cost;
+  for (const auto& p : study.points) cost.push_back(estimated_cost(study, p));
+  const std::vector<int> owner = assign_ranks(cost, ranks.size());
   std::vector<const StudyPoint*> mine;
   for (const auto& p : study.points)
     if (owner[static_cast<std::size_t>(p.index)] == ranks.rank()) mine.push_back(&p);
   // Longest first, so the last point to finish is a short one.
-  std::vector<double> cost(study.points.size());
-  for (const auto* p : mine) cost[static_cast<std::size_t>(p->index)] = estimated_cost(study, *p);
   std::stable_sort(mine.begin(), mine.end(), [&](auto* a, auto* b) { return cost[a->index] > cost[b->index]; });
   if (!options.quiet && ranks.rank() == 0)
     std::fprintf(stderr, "drumdem study: %s: %zu points (%d configurations x %zu seeds) on %d rank(s) x %d job(s)%s\n",

@@ -14,27 +14,7 @@
 namespace {
 
 // 200 grains, 2 s simulated: about two seconds of wall time, long enough to interrupt.
-const std::string drum_scene = R"(
-name = "restart-drum"
-[drum]
-radius = 0.012
-rpm = 40
-[fill]
-count = 200
-radius = 5e-4
-spread = 0.1
-mass = 4e-6
-[contact]
-stiffness = 200.0
-restitution = 0.9
-friction = 0.6
-[integrator]
-dt = 5e-6
-[run]
-duration = 2.0
-fps = 50
-seed = 7
-)";
+const std::string drum_scene = small_drum_scene("2.0", "50");
 
 // Every file of a straight run's frames/ and frames.pvd, compared byte for byte.
 void expect_same_frames(const fs::path& straight, const fs::path& other) {
@@ -61,6 +41,13 @@ double random_delay(double straight_seconds) {
   return std::uniform_real_distribution<double>(0.15, 0.6)(device) * straight_seconds;
 }
 
+// Starts `drumdem run scene --out dir`, sends it the signal after delay seconds, and reports
+// its exit status as "exit N" in the output.
+Result interrupt_run(const fs::path& scene, const fs::path& dir, const std::string& signal, double delay) {
+  return shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() + " --quiet --no-snapshot & pid=$!; sleep " +
+               std::to_string(delay) + "; kill -" + signal + " $pid; wait $pid; echo \"exit $?\"");
+}
+
 struct StraightRun {
   fs::path scene = write_scene("restart-drum", drum_scene);
   fs::path dir = scratch("straight");
@@ -81,9 +68,7 @@ BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical) {
   StraightRun straight;
   const fs::path cut = scratch("interrupted");
   const double delay = random_delay(straight.seconds);
-  const Result stop = shell("\"$DRUMDEM\" run " + straight.scene.string() + " --out " + cut.string() +
-                            " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) +
-                            "; kill -INT $pid; wait $pid; echo \"exit $?\"");
+  const Result stop = interrupt_run(straight.scene, cut, "INT", delay);
   BOOST_TEST_MESSAGE("SIGINT after " << delay << " s: " << stop.output);
   BOOST_TEST_REQUIRE(contains(stop.output, "exit 4"), stop.output);
   BOOST_TEST(contains(stop.output, "continue with: drumdem run --resume " + cut.string()), stop.output);
@@ -109,9 +94,7 @@ BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identic
   StraightRun straight;
   const fs::path killed = scratch("killed");
   const double delay = random_delay(straight.seconds);
-  const Result kill = shell("\"$DRUMDEM\" run " + straight.scene.string() + " --out " + killed.string() +
-                            " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) +
-                            "; kill -KILL $pid; wait $pid; echo \"exit $?\"");
+  const Result kill = interrupt_run(straight.scene, killed, "KILL", delay);
   BOOST_TEST_MESSAGE("SIGKILL after " << delay << " s: " << kill.output);
   BOOST_TEST_REQUIRE(contains(kill.output, "exit 137"), kill.output);
   // Whatever is under a final name is complete: every frame has all its rows, the manifest parses.

@@ -14,27 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string small_drum = R"(
-name = "small-drum"
-[drum]
-radius = 0.012
-rpm = 40
-[fill]
-count = 200
-radius = 5e-4
-spread = 0.1
-mass = 4e-6
-[contact]
-stiffness = 200.0
-restitution = 0.9
-friction = 0.6
-[integrator]
-dt = 5e-6
-[run]
-duration = 0.05
-fps = 100
-seed = 7
-)";
+const std::string small_drum = small_drum_scene("0.05", "100");
 
 }  // namespace
 

@@ -139,11 +139,10 @@ BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one) {
   BOOST_TEST(!contains(third.output, ": completed ("), third.output);
 }
 
+// Only where drumdem is built with MPI (CI installs Open MPI); without it there is no
+// distributed path to compare.
+#ifdef DRUMDEM_WITH_MPI
 BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process) {
-#ifndef DRUMDEM_WITH_MPI
-  BOOST_TEST_MESSAGE("built without MPI: the distributed path is not compiled in, nothing to compare");
-  BOOST_TEST(true);
-#else
   UninterruptedStudy serial;
   const fs::path dir = scratch("study-mpi");
   const Result mpi = shell("export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1; "
@@ -154,7 +153,7 @@ BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process) {
   BOOST_TEST(without_timings(dir / "points.csv") == without_timings(serial.dir / "points.csv"));
   BOOST_TEST(outcomes(dir) == outcomes(serial.dir));
   BOOST_TEST(nlohmann::json::parse(slurp(dir / "study.json"))["study"]["ranks"] == 2);
-#endif
 }
+#endif
 
 BOOST_AUTO_TEST_SUITE_END()

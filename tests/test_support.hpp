@@ -65,3 +65,26 @@ inline std::string first_line(const fs::path& p) {
 }
 
 
+
+// The 200-grain drum the run and restart tests share: radius 0.012 m at 40 rpm, seed 7, with
+// the simulated duration and frame rate each test needs.
+inline std::string small_drum_scene(const std::string& duration, const std::string& fps) {
+  return R"(
+name = "small-drum"
+[drum]
+radius = 0.012
+rpm = 40
+[fill]
+count = 200
+radius = 5e-4
+spread = 0.1
+mass = 4e-6
+[contact]
+stiffness = 200.0
+restitution = 0.9
+friction = 0.6
+[integrator]
+dt = 5e-6
+[run]
+duration = )" + duration + "\nfps = " + fps + "\nseed = 7\n";
+}

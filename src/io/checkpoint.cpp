@@ -22,8 +22,9 @@ std::uint64_t fnv1a(std::string_view bytes) {
   return h;
 }
 
-template <class F>
-void for_each_array(Grains& g, Accelerations& a, F&& f) {
+// The arrays in file order; G and A are Grains and Accelerations, const or not.
+template <class G, class A, class F>
+void for_each_array(G& g, A& a, F&& f) {
   for (auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.radius, &g.mass, &g.inertia, &g.inverse_mass,
                   &g.inverse_inertia, &a.ax, &a.ay, &a.alpha})
     f(*v);
@@ -46,12 +47,10 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   std::string out(magic);
   out += header.dump();
   out += '\n';
-  // The integrator may not have sized its carried acceleration yet (schemes that carry none).
-  Grains g = c.grains;
-  Accelerations a = c.carried;
-  if (a.ax.size() != n) a.resize(n);
-  for_each_array(g, a, [&](const std::vector<double>& v) {
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+  // A scheme that has not evaluated forces yet carries no acceleration: written as zeros.
+  for_each_array(c.grains, c.carried, [&](const std::vector<double>& v) {
+    if (v.size() == n) out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
+    else out.append(n * sizeof(double), '\0');
   });
   const std::uint64_t sum = fnv1a(out);
   out.append(reinterpret_cast<const char*>(&sum), sizeof sum);
