@@ -27,16 +27,19 @@ double transient_of(const std::filesystem::path& run) {
   }
 }
 
-nlohmann::ordered_json or_null(const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr); }
+nlohmann::ordered_json or_null(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
 }  // namespace
 
-RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_seconds, const std::filesystem::path& out_dir,
-                            bool quiet) {
+RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_seconds,
+                            const std::filesystem::path& out_dir, bool quiet) {
   const double skip = skip_seconds >= 0 ? skip_seconds : transient_of(run_dir);
   const RunFrames run = read_run(run_dir, skip);
   const SurfaceAnalysis surface = analyse_surface(run);
   if (run.status != "completed" && !quiet)
-    std::fprintf(stderr, "drumdem analyse: warning: the run's status is '%s': analysing the %zu frames written so far\n",
+    std::fprintf(stderr,
+                 "drumdem analyse: warning: the run's status is '%s': analysing the %zu frames written so far\n",
                  run.status.c_str(), run.frames.size());
 
   nlohmann::ordered_json m;
@@ -57,11 +60,14 @@ RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_se
   m["angle_top_deg"] = surface.top.angle_degrees();
   m["angle_top_deg_uncertainty"] = or_null(block_standard_error(surface.top_angle_per_frame));
   m["fluct_spatiotemporal_over_d"] = surface.fluctuation_over_d;
-  m["fluct_theta_mid_deg"] = surface.mid_angle_per_frame.size() >= 2 ? nlohmann::ordered_json(standard_deviation(surface.mid_angle_per_frame))
-                                                                     : nlohmann::ordered_json(nullptr);
+  m["fluct_theta_mid_deg"] = surface.mid_angle_per_frame.size() >= 2
+                                 ? nlohmann::ordered_json(standard_deviation(surface.mid_angle_per_frame))
+                                 : nlohmann::ordered_json(nullptr);
   const VelocityProfile profile = velocity_profile(run, surface);
   const double R = *run.drum_radius;
-  auto over_R = [&](const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v / R) : nlohmann::ordered_json(nullptr); };
+  auto over_R = [&](const std::optional<double>& v) {
+    return v ? nlohmann::ordered_json(*v / R) : nlohmann::ordered_json(nullptr);
+  };
   m["surface_velocity"] = profile.surface_velocity;
   m["surface_velocity_uncertainty"] = or_null(profile.surface_velocity_uncertainty);
   m["flowing_layer_depth_over_R"] = over_R(profile.flowing_layer_depth);
@@ -75,9 +81,10 @@ RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_se
   write_analysis_figures(run, surface, profile, out);
   write_file_atomically(out / "measurements.json", m.dump(2) + "\n");
   if (!quiet)
-    std::printf("drumdem analyse: %zu frames from t = %g s: dynamic angle %.2f deg (bottom %.2f, mid %.2f, top %.2f); %s\n",
-              run.frames.size(), skip, surface.global.angle_degrees(), surface.bottom.angle_degrees(), surface.mid.angle_degrees(),
-              surface.top.angle_degrees(), (out / "measurements.json").c_str());
+    std::printf(
+        "drumdem analyse: %zu frames from t = %g s: dynamic angle %.2f deg (bottom %.2f, mid %.2f, top %.2f); %s\n",
+        run.frames.size(), skip, surface.global.angle_degrees(), surface.bottom.angle_degrees(),
+        surface.mid.angle_degrees(), surface.top.angle_degrees(), (out / "measurements.json").c_str());
   return {m, profile, R};
 }
 
@@ -87,7 +94,8 @@ int analyse_command(const AnalyseOptions& options) {
     write_series(options.runs, options.out);
     return 0;
   }
-  if (options.runs.size() != 1) throw std::runtime_error("analyse takes one run directory (several only with --series)");
+  if (options.runs.size() != 1)
+    throw std::runtime_error("analyse takes one run directory (several only with --series)");
   measure_run(options.runs.front(), options.skip, options.out, false);
   return 0;
 }

@@ -24,8 +24,8 @@ struct RunMeasurements {
 
 // Measures the run in run_dir from skip_seconds on (< 0: its run.transient) and writes
 // measurements.json and the figures to out_dir (empty: RUN/analysis).
-RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_seconds, const std::filesystem::path& out_dir,
-                            bool quiet);
+RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_seconds,
+                            const std::filesystem::path& out_dir, bool quiet);
 
 // `drumdem analyse`: returns the exit status.
 int analyse_command(const AnalyseOptions& options);

@@ -25,13 +25,16 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.overrides, "Override a scene key: section.key=value (repeatable)");
   run_cmd->add_flag("--force", run.force, "Replace a run already in the output directory");
   run_cmd->add_flag("--allow-coarse-dt", run.allow_coarse_dt, "Run even if dt resolves a collision in < 10 steps");
-  run_cmd->add_flag("--no-snapshot", [&](std::int64_t) { run.snapshot = false; }, "Do not draw snapshot.png");
+  run_cmd->add_flag(
+      "--no-snapshot", [&](std::int64_t) { run.snapshot = false; }, "Do not draw snapshot.png");
   run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
-  run_cmd->add_flag("--no-paraview", [&](std::int64_t) { run.paraview = false; }, "CSV frames only (no .vtp, no frames.pvd)");
+  run_cmd->add_flag(
+      "--no-paraview", [&](std::int64_t) { run.paraview = false; }, "CSV frames only (no .vtp, no frames.pvd)");
 
   drumdem::VerifyOptions verify;
   auto* verify_cmd = app.add_subcommand(
-      "verify", "Run the verification catalogue; writes verify.json and report.md with figures; exits 1 on any failure");
+      "verify",
+      "Run the verification catalogue; writes verify.json and report.md with figures; exits 1 on any failure");
   verify_cmd->add_option("--out", verify.out, "Report directory (default: verification)");
   verify_cmd->add_flag("--quick", verify.quick, "Fewer restitutions, phases and collisions (a few seconds)");
   verify_cmd->add_option("--write-golden", verify.write_golden,
@@ -39,23 +42,34 @@ int main(int argc, char** argv) {
 
   drumdem::AnalyseOptions analyse;
   auto* analyse_cmd = app.add_subcommand(
-      "analyse", "Measure a run (angles, velocity profile, flowing layer, plug flow, isoperimetric ratio, fluctuations) "
-                 "into measurements.json and figures; with --series, gather analysed runs and fit the Dury model");
-  analyse_cmd->add_option("run", analyse.runs, "Run directory (several with --series)")->required()->check(CLI::ExistingDirectory);
-  analyse_cmd->add_flag("--series", analyse.series, "Gather already analysed runs into series.csv, series.json and figures");
+      "analyse",
+      "Measure a run (angles, velocity profile, flowing layer, plug flow, isoperimetric ratio, fluctuations) "
+      "into measurements.json and figures; with --series, gather analysed runs and fit the Dury model");
+  analyse_cmd->add_option("run", analyse.runs, "Run directory (several with --series)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  analyse_cmd->add_flag("--series", analyse.series,
+                        "Gather already analysed runs into series.csv, series.json and figures");
   analyse_cmd->add_option("--skip", analyse.skip, "Seconds skipped at the start (default: the scene's run.transient)");
   analyse_cmd->add_option("--out", analyse.out, "Output directory (default: RUN/analysis)");
 
   drumdem::StudyOptions study;
   auto* study_cmd = app.add_subcommand(
-      "study", "Run a study (a sweep of scene keys, with seeds, observables and tolerances): study.json, points.csv, "
-               "report.md with work-precision and sensitivity figures, the recommended dt; resumable; spreads over mpirun ranks");
-  study_cmd->add_option("study", study.study, "Study file (TOML), see studies/*.toml")->required()->check(CLI::ExistingFile);
-  study_cmd->add_option("--out", study.out, "Output directory (rerun the same command to continue an interrupted study)")->required();
+      "study",
+      "Run a study (a sweep of scene keys, with seeds, observables and tolerances): study.json, points.csv, "
+      "report.md with work-precision and sensitivity figures, the recommended dt; resumable; spreads over mpirun "
+      "ranks");
+  study_cmd->add_option("study", study.study, "Study file (TOML), see studies/*.toml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  study_cmd
+      ->add_option("--out", study.out, "Output directory (rerun the same command to continue an interrupted study)")
+      ->required();
   study_cmd->add_option("--jobs", study.jobs, "Points run at once in each process (default 1)");
   study_cmd->add_flag("--select-dt", study.select_dt, "Print the largest dt within tolerance per scheme, and its cost");
   study_cmd->add_flag("--quiet", study.quiet, "No progress on stderr");
-  study_cmd->add_flag("--plan", study.plan, "Validate the study, list its points and their estimated cost; run nothing");
+  study_cmd->add_flag("--plan", study.plan,
+                      "Validate the study, list its points and their estimated cost; run nothing");
 
   CLI11_PARSE(app, argc, argv);
   try {

@@ -2,11 +2,11 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <map>
-#include <cstdio>
-#include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -33,7 +33,12 @@ constexpr double min_steps_per_collision = 10.0;
 class RunOutput : public SimulationObserver {
  public:
   RunOutput(const std::filesystem::path& dir, std::size_t grains, bool quiet, bool paraview)
-      : writer_(dir, paraview), directory_(dir), grains_(grains), quiet_(quiet), started_(clock::now()), last_index_(started_),
+      : writer_(dir, paraview),
+        directory_(dir),
+        grains_(grains),
+        quiet_(quiet),
+        started_(clock::now()),
+        last_index_(started_),
         last_report_(started_) {}
 
   void frame(const Grains& g, int frame, double time) override {
@@ -54,8 +59,8 @@ class RunOutput : public SimulationObserver {
     const double eta = static_cast<double>(total - step) / rate;
     std::fprintf(stderr, "\r  t = %.4g s  step %llu/%llu (%.1f%%)  %.3g grain-steps/s  ETA %.0f s   ", time,
                  static_cast<unsigned long long>(step), static_cast<unsigned long long>(total),
-                 100.0 * static_cast<double>(step) / static_cast<double>(total),
-                 rate * static_cast<double>(grains_), eta);
+                 100.0 * static_cast<double>(step) / static_cast<double>(total), rate * static_cast<double>(grains_),
+                 eta);
     reported_ = true;
   }
 
@@ -162,7 +167,8 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
 // Every scene value as "key" -> text, explicit grains included, for naming what changed.
 void flatten(const nlohmann::ordered_json& j, const std::string& prefix, std::map<std::string, std::string>& out) {
   if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
   } else {
     out[prefix] = j.dump();
   }
@@ -174,9 +180,9 @@ std::map<std::string, std::string> scene_values(const Scene& scene) {
   for (std::size_t i = 0; i < scene.grains.size(); ++i) {
     const ExplicitGrain& g = scene.grains[i];
     const std::string key = "grains[" + std::to_string(i) + "].";
-    const std::pair<const char*, double> fields[] = {{"x", g.x},         {"y", g.y},           {"vx", g.vx},
-                                                     {"vy", g.vy},       {"omega", g.omega},   {"radius", g.radius},
-                                                     {"mass", g.mass},   {"inertia_factor", g.inertia_factor}};
+    const std::pair<const char*, double> fields[] = {
+        {"x", g.x},         {"y", g.y},           {"vx", g.vx},     {"vy", g.vy},
+        {"omega", g.omega}, {"radius", g.radius}, {"mass", g.mass}, {"inertia_factor", g.inertia_factor}};
     for (const auto& [name, value] : fields) values[key + name] = exact_text(value);
   }
   return values;
@@ -197,8 +203,10 @@ std::string scene_changes(const Scene& before, const Scene& now) {
   };
   for (const auto& [key, value] : a) {
     const auto it = b.find(key);
-    if (it == b.end()) add(key, value, "absent");
-    else if (it->second != value) add(key, value, it->second);
+    if (it == b.end())
+      add(key, value, "absent");
+    else if (it->second != value)
+      add(key, value, it->second);
   }
   for (const auto& [key, value] : b)
     if (!a.count(key)) add(key, "absent", value);
@@ -262,7 +270,8 @@ int run_command(const RunOptions& options) {
   // Everything that can be refused is checked before the first file is written.
   const bool resuming = !options.resume.empty();
   if (resuming && !options.out.empty() && options.out != options.resume)
-    throw SceneError("--resume " + options.resume.string() + " continues the run in place; drop --out " + options.out.string());
+    throw SceneError("--resume " + options.resume.string() + " continues the run in place; drop --out " +
+                     options.out.string());
   if (!resuming && options.scene.empty()) throw SceneError("run: give a scene file, or --resume DIR");
   if (!resuming && options.out.empty()) throw SceneError("run: --out DIR is required (or --resume DIR)");
   const std::filesystem::path out = resuming ? options.resume : options.out;
@@ -278,7 +287,8 @@ int run_command(const RunOptions& options) {
     } catch (const CheckpointError& e) {
       throw SceneError(std::string("--resume: ") + e.what());
     }
-    const Scene stored = load_scene_from_string(checkpoint->scene_toml, parse_overrides(checkpoint->overrides), checkpoint->scene_origin);
+    const Scene stored = load_scene_from_string(checkpoint->scene_toml, parse_overrides(checkpoint->overrides),
+                                                checkpoint->scene_origin);
     if (options.scene.empty()) {
       scene_text = checkpoint->scene_toml;
       scene_origin = checkpoint->scene_origin;
@@ -296,8 +306,9 @@ int run_command(const RunOptions& options) {
                        "; resume with the scene the run started with (only run.duration, run.transient and "
                        "run.checkpoint_every may change), or start a new run elsewhere");
     if (checkpoint->step > total_steps(scene))
-      throw SceneError("--resume: run.duration = " + exact_text(scene.run.duration) + " s ends before the checkpoint (t = " +
-                       exact_text(checkpoint->time) + " s); allowed: >= " + exact_text(checkpoint->time));
+      throw SceneError("--resume: run.duration = " + exact_text(scene.run.duration) +
+                       " s ends before the checkpoint (t = " + exact_text(checkpoint->time) +
+                       " s); allowed: >= " + exact_text(checkpoint->time));
     grains = checkpoint->grains;
   } else {
     scene_text = read_text(options.scene);
@@ -315,10 +326,10 @@ int run_command(const RunOptions& options) {
   if (derived.steps_per_collision < min_steps_per_collision && !options.allow_coarse_dt) {
     std::ostringstream s;
     s.precision(4);
-    s << "integrator.dt = " << scene.integrator.dt << " s resolves the shortest collision (t_c = "
-      << derived.grain_grain.collision_time() << " s) in only " << derived.steps_per_collision
-      << " steps; allowed: at least " << min_steps_per_collision << " (integrator.dt <= "
-      << derived.grain_grain.collision_time() / min_steps_per_collision
+    s << "integrator.dt = " << scene.integrator.dt
+      << " s resolves the shortest collision (t_c = " << derived.grain_grain.collision_time() << " s) in only "
+      << derived.steps_per_collision << " steps; allowed: at least " << min_steps_per_collision
+      << " (integrator.dt <= " << derived.grain_grain.collision_time() / min_steps_per_collision
       << " s), or pass --allow-coarse-dt to run anyway";
     throw SceneError(s.str());
   }
@@ -350,8 +361,8 @@ int run_command(const RunOptions& options) {
     for (int k = 0; k < checkpoint->frames_written; ++k)
       times.push_back(k == 0 ? 0.0 : static_cast<double>(step_of_frame(scene, k)) * scene.integrator.dt);
     output.adopt_frames(times);
-    resume_state = ResumeState{checkpoint->step, checkpoint->frames_written, checkpoint->force_evaluations,
-                               checkpoint->wall_seconds, checkpoint->energy_bound, checkpoint->carried};
+    resume_state = ResumeState{checkpoint->step,         checkpoint->frames_written, checkpoint->force_evaluations,
+                               checkpoint->wall_seconds, checkpoint->energy_bound,   checkpoint->carried};
   }
   const SimulationReport report = simulate(scene, grains, output, resume_state ? &*resume_state : nullptr);
   output.finish();
@@ -364,12 +375,9 @@ int run_command(const RunOptions& options) {
   manifest["wall_seconds"] = report.wall_seconds;
   manifest["grain_steps_per_second"] = report.grain_steps_per_second;
   if (report.fault)
-    manifest["fault"] = {{"step", report.fault->step},
-                         {"time", report.fault->time},
-                         {"grain", report.fault->grain},
-                         {"partner", report.fault->partner},
-                         {"diagnostic", report.fault->what},
-                         {"last_checkpoint_step", output.last_checkpoint_step()}};
+    manifest["fault"] = {{"step", report.fault->step},       {"time", report.fault->time},
+                         {"grain", report.fault->grain},     {"partner", report.fault->partner},
+                         {"diagnostic", report.fault->what}, {"last_checkpoint_step", output.last_checkpoint_step()}};
   const std::string resume_command = "drumdem run --resume " + out.string();
   if (report.interrupted) manifest["resume_command"] = resume_command;
   write_file_atomically(out / "run.json", manifest.dump(2) + "\n");
@@ -390,8 +398,8 @@ int run_command(const RunOptions& options) {
   }
   if (options.snapshot && scene.drum) {
     std::ostringstream title;
-    title << scene.name << ", t = " << manifest["simulated_time"].get<double>() << " s, "
-          << grains.size() << " grains, " << scene.drum->rpm << " rpm";
+    title << scene.name << ", t = " << manifest["simulated_time"].get<double>() << " s, " << grains.size()
+          << " grains, " << scene.drum->rpm << " rpm";
     try {
       snapshot_figure(output.writer().last_frame_csv(), out / "snapshot.png", scene.drum->radius, title.str());
     } catch (const std::exception& e) {

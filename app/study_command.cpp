@@ -4,10 +4,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -80,7 +80,8 @@ class Ranks {
       for (int r = 0; r < size_; ++r) offsets[r] = total, total += lengths[r];
       all.resize(static_cast<std::size_t>(total));
     }
-    MPI_Gatherv(packed.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+    MPI_Gatherv(packed.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
     std::vector<std::string> out;
     for (std::size_t start = 0; start < all.size();) {
       const std::size_t end = all.find('\0', start);
@@ -117,8 +118,9 @@ double estimated_cost(const Study& study, const StudyPoint& point) {
   for (const auto& o : point.overrides()) overrides.push_back(parse_override(o));
   const Scene scene = load_scene(study.scene, overrides);
   const double grains = scene.fill ? scene.fill->count : static_cast<double>(scene.grains.size());
-  const double evaluations = std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
-                                        make_integrator(scene.integrator.scheme));
+  const double evaluations =
+      std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
+                 make_integrator(scene.integrator.scheme));
   // Settling runs at t_c / settle_steps_per_collision whatever the run's dt (one evaluation a step).
   const double collision_time = std::numbers::pi * std::sqrt(0.5 * scene.reference_mass() / scene.contact.stiffness);
   const double settle_steps = scene.fill ? scene.fill->settle / (collision_time / settle_steps_per_collision) : 0.0;
@@ -158,16 +160,20 @@ nlohmann::json point_identity(const Study& study, const StudyPoint& point) {
   std::vector<std::string> overrides = study.base_overrides();
   for (const auto& o : point.overrides()) overrides.push_back(o);
   // The code is part of a result: a point made by another drumdem build is run again.
-  return {{"scene_text", text.str()}, {"overrides", overrides}, {"allow_coarse_dt", study.allow_coarse_dt},
+  return {{"scene_text", text.str()},
+          {"overrides", overrides},
+          {"allow_coarse_dt", study.allow_coarse_dt},
           {"drumdem_version", version}};
 }
 
 nlohmann::json profile_json(const RunMeasurements& m) {
-  nlohmann::json depth = nlohmann::json::array(), velocity = nlohmann::json::array(), uncertainty = nlohmann::json::array();
+  nlohmann::json depth = nlohmann::json::array(), velocity = nlohmann::json::array(),
+                 uncertainty = nlohmann::json::array();
   for (std::size_t k = 0; k < m.profile.depth.size(); ++k) {
     depth.push_back(m.profile.depth[k] / m.drum_radius);
     velocity.push_back(m.profile.velocity[k]);
-    uncertainty.push_back(m.profile.velocity_uncertainty[k] ? nlohmann::json(*m.profile.velocity_uncertainty[k]) : nlohmann::json(nullptr));
+    uncertainty.push_back(m.profile.velocity_uncertainty[k] ? nlohmann::json(*m.profile.velocity_uncertainty[k])
+                                                            : nlohmann::json(nullptr));
   }
   return {{"depth_over_R", depth}, {"velocity", velocity}, {"velocity_uncertainty", uncertainty}};
 }
@@ -182,7 +188,8 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
     line = "already done";
     return done;
   }
-  nlohmann::json result = {{"index", point.index}, {"id", point.id}, {"seed", point.seed}, {"configuration", point.configuration}};
+  nlohmann::json result = {
+      {"index", point.index}, {"id", point.id}, {"seed", point.seed}, {"configuration", point.configuration}};
   for (const auto& [key, value] : point.settings) result["settings"][key] = value.label;
   result["identity"] = identity;
 
@@ -196,8 +203,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   run.paraview = false;
   const auto manifest = read_json(run_dir / "run.json");
   const bool same_run = manifest && (*manifest)["overrides"] == identity["overrides"] &&
-                        (*manifest)["scene_file"] == study.scene.string() &&
-                        (*manifest)["drumdem_version"] == version;
+                        (*manifest)["scene_file"] == study.scene.string() && (*manifest)["drumdem_version"] == version;
   const bool completed = same_run && (*manifest)["status"] == "completed";
   const bool resumable = same_run && !completed && (*manifest)["status"] != "failed" &&
                          std::filesystem::exists(run_dir / "checkpoint.bin");
@@ -226,7 +232,8 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   if (status == exit_interrupted) return std::nullopt;
   const auto after = read_json(run_dir / "run.json");
   if (after) {
-    for (const char* key : {"steps", "simulated_time", "force_evaluations", "wall_seconds", "grain_steps_per_second", "grains"})
+    for (const char* key :
+         {"steps", "simulated_time", "force_evaluations", "wall_seconds", "grain_steps_per_second", "grains"})
       if (after->contains(key)) result[key] = (*after)[key];
     result["dt"] = (*after)["scene"]["integrator"]["dt"];
     result["scheme"] = (*after)["scene"]["integrator"]["scheme"];
@@ -276,10 +283,12 @@ int study_command(const StudyOptions& options) {
       std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost, settings.c_str());
     }
     const double workers = static_cast<double>(ranks.size()) * options.jobs;
-    std::printf("drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
-                "concurrent run(s) at %.2g grain-steps/s each%s\n",
-                study.points.size(), total, total / (planning_grain_steps_per_second * workers) / 60.0, workers,
-                planning_grain_steps_per_second, study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
+    std::printf(
+        "drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
+        "concurrent run(s) at %.2g grain-steps/s each%s\n",
+        study.points.size(), total, total / (planning_grain_steps_per_second * workers) / 60.0, workers,
+        planning_grain_steps_per_second,
+        study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
     return exit_ok;
   }
   std::filesystem::create_directories(options.out / "points");
@@ -295,7 +304,8 @@ int study_command(const StudyOptions& options) {
   std::stable_sort(mine.begin(), mine.end(), [&](auto* a, auto* b) { return cost[a->index] > cost[b->index]; });
   if (!options.quiet && ranks.rank() == 0)
     std::fprintf(stderr, "drumdem study: %s: %zu points (%d configurations x %zu seeds) on %d rank(s) x %d job(s)%s\n",
-                 study.name.c_str(), study.points.size(), study.configurations, study.seeds.size(), ranks.size(), options.jobs,
+                 study.name.c_str(), study.points.size(), study.configurations, study.seeds.size(), ranks.size(),
+                 options.jobs,
                  study.expected_run_time.empty() ? "" : (", expected " + study.expected_run_time).c_str());
 
   std::vector<std::optional<nlohmann::json>> results(mine.size());
@@ -322,8 +332,8 @@ int study_command(const StudyOptions& options) {
       std::lock_guard lock(print);
       const int done = ++finished;
       if (!options.quiet)
-        std::fprintf(stderr, "  [rank %d: %d/%zu] %s: %s (%.0f s)\n", ranks.rank(), done, mine.size(), mine[k]->id.c_str(),
-                     results[k] ? line.c_str() : "interrupted, checkpoint kept", seconds);
+        std::fprintf(stderr, "  [rank %d: %d/%zu] %s: %s (%.0f s)\n", ranks.rank(), done, mine.size(),
+                     mine[k]->id.c_str(), results[k] ? line.c_str() : "interrupted, checkpoint kept", seconds);
     }
   };
   std::vector<std::thread> threads;
@@ -341,13 +351,17 @@ int study_command(const StudyOptions& options) {
   bool incomplete = false;
   std::vector<std::string> texts;
   for (const auto& r : results) {
-    if (r) texts.push_back(r->dump());
-    else incomplete = true;
+    if (r)
+      texts.push_back(r->dump());
+    else
+      incomplete = true;
   }
   if (ranks.any(incomplete)) {
     if (ranks.rank() == 0)
-      std::fprintf(stderr, "drumdem study: interrupted; finished points are kept in %s, unfinished runs keep their "
-                           "checkpoints; run the same command again to continue\n", (options.out / "points").c_str());
+      std::fprintf(stderr,
+                   "drumdem study: interrupted; finished points are kept in %s, unfinished runs keep their "
+                   "checkpoints; run the same command again to continue\n",
+                   (options.out / "points").c_str());
     return exit_interrupted;
   }
   const std::vector<std::string> gathered = ranks.gather(texts);
@@ -362,13 +376,15 @@ int study_command(const StudyOptions& options) {
   }
   std::optional<Verification> verification;
   if (study.verification != "none") {
-    if (!options.quiet) std::fprintf(stderr, "drumdem study: verification catalogue (%s)\n", study.verification.c_str());
+    if (!options.quiet)
+      std::fprintf(stderr, "drumdem study: verification catalogue (%s)\n", study.verification.c_str());
     verification = run_verification({study.verification == "quick"});
   }
   StudyReportSettings settings;
   settings.ranks = ranks.size();
   settings.jobs = options.jobs;
-  const nlohmann::ordered_json selection = write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
+  const nlohmann::ordered_json selection =
+      write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
   if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
   std::printf("drumdem study: report %s\n", (options.out / "report.md").c_str());
   return exit_ok;

@@ -9,7 +9,7 @@ struct StudyOptions {
   int jobs = 1;            // points run at once in this process (threads)
   bool select_dt = false;  // print the recommended dt per scheme at the end
   bool quiet = false;
-  bool plan = false;       // validate, print the points and the estimated cost, run nothing
+  bool plan = false;  // validate, print the points and the estimated cost, run nothing
 };
 
 // Throughput assumed by --plan, per concurrent run: the thesis drum's rate measured with two runs

@@ -29,9 +29,9 @@ const Scene& thesis_scene(bool cohesive) {
 // rotates); computed once per process.
 const Grains& settled_pile(bool cohesive) {
   auto settle = [](bool c) {
-    const Scene scene = load_scene(DRUMDEM_SOURCE_DIR + std::string(c ? "/scenes/thesis-drum-cohesive.toml"
-                                                                         : "/scenes/thesis-drum.toml"),
-                                   {{"run.duration", "0.3"}, {"run.transient", "0"}, {"run.fps", "10"}});
+    const Scene scene = load_scene(
+        DRUMDEM_SOURCE_DIR + std::string(c ? "/scenes/thesis-drum-cohesive.toml" : "/scenes/thesis-drum.toml"),
+        {{"run.duration", "0.3"}, {"run.transient", "0"}, {"run.fps", "10"}});
     Grains g = starting_grains(scene);  // the cohesive scene settles first (fill.settle)
     NoFrames none;
     const auto report = simulate(scene, g, none);
@@ -73,11 +73,47 @@ void drum_steps(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::Trapezoid>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::VelocityLeapfrogPredicted>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::PositionLeapfrogPredicted>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
-BENCHMARK(drum_steps<drumdem::Euler>)->Arg(0)->Arg(1)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)
+    ->Arg(0)
+    ->Arg(1)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)
+    ->Arg(0)
+    ->Arg(1)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::Trapezoid>)
+    ->Arg(0)
+    ->Arg(1)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::VelocityLeapfrogPredicted>)
+    ->Arg(0)
+    ->Arg(1)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::PositionLeapfrogPredicted>)
+    ->Arg(0)
+    ->Arg(1)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(drum_steps<drumdem::Euler>)
+    ->Arg(0)
+    ->Arg(1)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -16,8 +16,7 @@ struct Euler {
   // fitted slopes in tests/test_verify.cpp).
   static constexpr int order_conservative = 1;
   static constexpr int order_velocity_dependent = 1;
-  static constexpr const char* velocity_feeding =
-      "force at (x_n, v_n): the velocity at the start of the step";
+  static constexpr const char* velocity_feeding = "force at (x_n, v_n): the velocity at the start of the step";
   Accelerations acc;
 
   template <class Kernel>

@@ -24,7 +24,8 @@ std::vector<std::string> integrator_names() {
   std::vector<std::string> names;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (names.emplace_back(std::variant_alternative_t<I, AnyIntegrator>::name), ...);
-  }(std::make_index_sequence<std::variant_size_v<AnyIntegrator>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<AnyIntegrator>>{});
   return names;
 }
 

@@ -76,8 +76,9 @@ std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
       << " is unstable at every dt on a contact with this damping (see `drumdem verify`, group stability): "
          "use integrator.scheme = \"position-leapfrog-predicted\" or \"velocity-leapfrog\"";
   } else {
-    s << "; the linear stability limit of " << scene.integrator.scheme << " at this damping is w0*dt <= "
-      << std::min(limit_gg, scene.drum ? limit_gw : 1e300) << " (checked by `drumdem verify`), dt <= " << stable
+    s << "; the linear stability limit of " << scene.integrator.scheme
+      << " at this damping is w0*dt <= " << std::min(limit_gg, scene.drum ? limit_gw : 1e300)
+      << " (checked by `drumdem verify`), dt <= " << stable
       << " s for the stiffest contact: try integrator.dt = " << std::min(dt / 2.0, stable / 2.0) << " s or smaller";
   }
   if (overlap)
@@ -145,9 +146,9 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
         f.grain = c.grain;
         f.partner = c.partner;
         s << "step " << step << " (t = " << now << " s): grain " << c.grain << " overlaps "
-          << (c.partner < 0 ? std::string("the drum wall") : "grain " + std::to_string(c.partner))
-          << " by " << (-c.gap / c.radius * 100.0) << "% of its radius (allowed: "
-          << kernel.settings().overlap_fault_fraction * 100.0 << "%)";
+          << (c.partner < 0 ? std::string("the drum wall") : "grain " + std::to_string(c.partner)) << " by "
+          << (-c.gap / c.radius * 100.0)
+          << "% of its radius (allowed: " << kernel.settings().overlap_fault_fraction * 100.0 << "%)";
       } else {
         f.grain = bad;
         const bool finite = std::isfinite(g.x[bad]) && std::isfinite(g.y[bad]) && std::isfinite(g.vx[bad]) &&
@@ -160,8 +161,8 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
           s << " left the drum";
         else
           s << " has a specific kinetic energy of " << specific_kinetic_energy(g, static_cast<std::size_t>(bad))
-            << " J/kg, beyond the runaway bound " << energy_bound
-            << " J/kg (" << runaway_energy_factor << " times the most this scene can give a grain): energy is growing, the integration is unstable";
+            << " J/kg, beyond the runaway bound " << energy_bound << " J/kg (" << runaway_energy_factor
+            << " times the most this scene can give a grain): energy is growing, the integration is unstable";
         s << ", at (" << g.x[bad] << ", " << g.y[bad] << ") with velocity (" << g.vx[bad] << ", " << g.vy[bad]
           << ") and spin " << g.omega[bad];
       }
@@ -194,7 +195,8 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   report.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
   const std::uint64_t steps_now = report.steps - (first_step - 1);
   report.grain_steps_per_second =
-      report.wall_seconds > 0 ? static_cast<double>(steps_now) * static_cast<double>(g.size()) / report.wall_seconds : 0.0;
+      report.wall_seconds > 0 ? static_cast<double>(steps_now) * static_cast<double>(g.size()) / report.wall_seconds
+                              : 0.0;
   report.wall_seconds += earlier_wall;
   report.force_evaluations = earlier_evaluations + kernel.evaluations();
   report.frames = next_frame;
@@ -251,7 +253,8 @@ SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver
   AnyIntegrator integrator = make_integrator(scene.integrator.scheme);
   return std::visit(
       [&](auto& scheme) {
-        return with_force_kernel(scene, [&](auto& kernel) { return time_loop(scene, grains, scheme, kernel, observer, resume); });
+        return with_force_kernel(
+            scene, [&](auto& kernel) { return time_loop(scene, grains, scheme, kernel, observer, resume); });
       },
       integrator);
 }

@@ -18,8 +18,8 @@ struct StepFault {
   std::uint64_t step = 0;  // the step during which the fault appeared (1-based)
   double time = 0;         // s, at the end of that step
   int grain = -1;
-  int partner = -1;        // another grain, -1 for the wall or none
-  std::string what;        // the diagnostic, with a suggested dt
+  int partner = -1;  // another grain, -1 for the wall or none
+  std::string what;  // the diagnostic, with a suggested dt
 };
 
 // The loop's whole state after a step: what a checkpoint holds besides the scene.
@@ -30,8 +30,8 @@ struct LoopState {
   double time;
   int frames_written;
   std::uint64_t force_evaluations;
-  double wall_seconds;           // all sessions of this run together
-  double energy_bound;           // the runaway bound, fixed by the state at t = 0
+  double wall_seconds;  // all sessions of this run together
+  double energy_bound;  // the runaway bound, fixed by the state at t = 0
 };
 
 // Where a resumed run picks up (read from a checkpoint; the grains are passed separately).

@@ -27,11 +27,12 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
     std::ofstream f(dir / "profile.csv");
     f << "depth_over_R,velocity,velocity_uncertainty,samples\n";
     for (std::size_t k = 0; k < p.depth.size(); ++k)
-      f << p.depth[k] / R << "," << p.velocity[k] << "," << (p.velocity_uncertainty[k] ? *p.velocity_uncertainty[k] : 0.0) << ","
-        << p.samples[k] << "\n";
+      f << p.depth[k] / R << "," << p.velocity[k] << ","
+        << (p.velocity_uncertainty[k] ? *p.velocity_uncertainty[k] : 0.0) << "," << p.samples[k] << "\n";
     std::ofstream g(dir / "profile_derivative.csv");
     g << "depth_over_R,derivative\n";
-    for (std::size_t k = 0; k < p.derivative.size(); ++k) g << p.derivative_depth[k] / R << "," << p.derivative[k] << "\n";
+    for (std::size_t k = 0; k < p.derivative.size(); ++k)
+      g << p.derivative_depth[k] / R << "," << p.derivative[k] << "\n";
   }
   {
     std::ofstream f(dir / "theta_mid.csv");
@@ -41,15 +42,18 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
   const double a = s.global.slope, b = s.global.intercept, n = std::sqrt(1 + a * a);
   const double mx = -a * b / (1 + a * a), my = b / (1 + a * a);
   std::ostringstream snap;
-  snap << "set terminal pngcairo size 900,860 enhanced font 'Sans,11'\nset output 'snapshot.png'\nset datafile separator ','\n"
-       << "set size ratio -1\nset xrange [" << -1.05 * R << ":" << 1.05 * R << "]\nset yrange [" << -1.05 * R << ":" << 1.05 * R << "]\n"
+  snap << "set terminal pngcairo size 900,860 enhanced font 'Sans,11'\nset output 'snapshot.png'\nset datafile "
+          "separator ','\n"
+       << "set size ratio -1\nset xrange [" << -1.05 * R << ":" << 1.05 * R << "]\nset yrange [" << -1.05 * R << ":"
+       << 1.05 * R << "]\n"
        << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset cblabel 'speed |v| (m/s)'\nset key top left\n"
        << "set title 'last analysed frame (t = " << last.time << " s): mean surface and its normal'\n"
        << "set object 1 circle at 0,0 size " << R << " front fillstyle empty border lc rgb 'black' lw 2\n"
        << "set palette defined (0 '#2c3e91', 0.35 '#1fa187', 0.7 '#f7d13d', 1 '#d7301f')\n"
        << "plot 'snapshot.csv' every ::1 using 1:2:3:4 with circles lc palette fs solid noborder title 'grains', "
        << "[" << -R << ":" << R << "] " << a << "*x+" << b << " with lines lw 2 lc rgb 'black' title 'fitted surface', "
-       << "'+' using (" << mx << "+($0/100.0)*" << p.wall_depth << "*" << a / n << "):(" << my << "-($0/100.0)*" << p.wall_depth << "/" << n
+       << "'+' using (" << mx << "+($0/100.0)*" << p.wall_depth << "*" << a / n << "):(" << my << "-($0/100.0)*"
+       << p.wall_depth << "/" << n
        << ") every ::0::100 with lines lw 2 lc rgb 'blue' title 'normal (velocity profile)'\n";
   run_gnuplot(dir / "snapshot.gp", snap.str());
 
@@ -60,19 +64,23 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
     return o.str();
   };
   std::ostringstream surf;
-  surf << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\nset output 'surface.png'\nset datafile separator ','\n"
+  surf << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\nset output 'surface.png'\nset datafile "
+          "separator ','\n"
        << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset key top left\nset grid\n"
        << "set title 'surface points of all frames and the local fits'\n"
-       << "plot 'surface.csv' every ::1 using 1:2 with points pt 7 ps 0.4 lc rgb 'gray50' title 'highest grain per column', "
+       << "plot 'surface.csv' every ::1 using 1:2 with points pt 7 ps 0.4 lc rgb 'gray50' title 'highest grain per "
+          "column', "
        << line(s.bottom) << " lw 2 title sprintf('bottom %.1f deg', " << s.bottom.angle_degrees() << "), "
-       << line(s.mid) << " lw 2 title sprintf('mid %.1f deg', " << s.mid.angle_degrees() << "), "
-       << line(s.top) << " lw 2 title sprintf('top %.1f deg', " << s.top.angle_degrees() << "), "
-       << line(s.global) << " dt 2 lc rgb 'black' title sprintf('global %.1f deg', " << s.global.angle_degrees() << ")\n";
+       << line(s.mid) << " lw 2 title sprintf('mid %.1f deg', " << s.mid.angle_degrees() << "), " << line(s.top)
+       << " lw 2 title sprintf('top %.1f deg', " << s.top.angle_degrees() << "), " << line(s.global)
+       << " dt 2 lc rgb 'black' title sprintf('global %.1f deg', " << s.global.angle_degrees() << ")\n";
   run_gnuplot(dir / "surface.gp", surf.str());
 
   std::ostringstream prof;
-  prof << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\nset output 'profile.png'\nset datafile separator ','\n"
-       << "set xlabel 'depth d/R (0 = surface)'\nset ylabel 'down-slope velocity, drum frame (m/s)'\nset y2label 'dv/d(depth) (1/s)'\n"
+  prof << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\nset output 'profile.png'\nset datafile "
+          "separator ','\n"
+       << "set xlabel 'depth d/R (0 = surface)'\nset ylabel 'down-slope velocity, drum frame (m/s)'\nset y2label "
+          "'dv/d(depth) (1/s)'\n"
        << "set ytics nomirror\nset y2tics\nset grid\nset key top right\n"
        << "set title 'velocity profile along the normal through the middle of the surface'\n"
        << "plot 'profile.csv' every ::1 using 1:2:3 with yerrorlines pt 7 lw 2 title 'velocity', "
@@ -80,7 +88,8 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
   run_gnuplot(dir / "profile.gp", prof.str());
 
   std::ostringstream theta;
-  theta << "set terminal pngcairo size 900,500 enhanced font 'Sans,11'\nset output 'theta_mid.png'\nset datafile separator ','\n"
+  theta << "set terminal pngcairo size 900,500 enhanced font 'Sans,11'\nset output 'theta_mid.png'\nset datafile "
+           "separator ','\n"
         << "set xlabel 'analysed frame'\nset ylabel '{/Symbol q}_{mid} (deg)'\nset grid\nset key top right\n"
         << "set title 'central surface angle over frames'\n"
         << "plot 'theta_mid.csv' every ::1 using 1:2 with linespoints pt 7 title '{/Symbol q}_{mid}'\n";

@@ -11,8 +11,10 @@ namespace {
 std::string quoted(const std::filesystem::path& p) {
   std::string out = "'";
   for (char c : p.string()) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -31,10 +33,10 @@ void run_gnuplot(const std::filesystem::path& script_path, const std::string& sc
     throw std::runtime_error("gnuplot failed on " + script_path.string() + " (status " + std::to_string(status) + ")");
 }
 
-void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesystem::path& png,
-                     double drum_radius, const std::string& title) {
-  const auto data = std::filesystem::relative(std::filesystem::absolute(frame_csv),
-                                              std::filesystem::absolute(png).parent_path());
+void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesystem::path& png, double drum_radius,
+                     const std::string& title) {
+  const auto data =
+      std::filesystem::relative(std::filesystem::absolute(frame_csv), std::filesystem::absolute(png).parent_path());
   std::ostringstream s;
   s.precision(10);
   const double R = drum_radius * 1.05;

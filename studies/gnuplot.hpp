@@ -12,7 +12,7 @@ void run_gnuplot(const std::filesystem::path& script_path, const std::string& sc
 
 // A frame drawn as disks coloured by speed inside the drum outline (thesis Figure 22).
 // frame_csv is a frames/frame_NNNNNN.csv file; the PNG and its .gp script go to png.
-void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesystem::path& png,
-                     double drum_radius, const std::string& title);
+void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesystem::path& png, double drum_radius,
+                     const std::string& title);
 
 }  // namespace drumdem

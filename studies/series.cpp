@@ -37,8 +37,9 @@ double value(const nlohmann::json& m, const std::string& key) {
 
 // One figure: y against x, one block (and legend entry) per value of the group key.
 void group_figure(const std::vector<SeriesRun>& runs, const std::filesystem::path& dir, const std::string& stem,
-                  const std::string& x_key, const std::string& x_label, const std::vector<std::pair<std::string, std::string>>& ys,
-                  const std::string& y_label, const std::string& group_key, const std::string& group_label) {
+                  const std::string& x_key, const std::string& x_label,
+                  const std::vector<std::pair<std::string, std::string>>& ys, const std::string& y_label,
+                  const std::string& group_key, const std::string& group_label) {
   auto field = [](const SeriesRun& r, const std::string& key) {
     if (key == "froude") return r.froude;
     if (key == "bond") return r.bond;
@@ -67,10 +68,12 @@ void group_figure(const std::vector<SeriesRun>& runs, const std::filesystem::pat
   for (const auto& r : runs)
     for (const auto& y : ys) any = any || std::isfinite(field(r, y.first));
   std::ostringstream s;
-  s << "set terminal pngcairo size 800,560 enhanced font 'Sans,11'\nset output '" << stem << ".png'\nset grid\nset key outside right\n"
+  s << "set terminal pngcairo size 800,560 enhanced font 'Sans,11'\nset output '" << stem
+    << ".png'\nset grid\nset key outside right\n"
     << "set xlabel '" << x_label << "'\nset ylabel '" << y_label << "'\nset datafile missing 'nan'\n";
   if (!any) {  // every value null (no plug flow in any run, say): say so instead of plotting nothing
-    s << "set label 1 'no run has a value for this measure' at graph 0.5, 0.5 center\nset yrange [0:1]\nplot 0 notitle lc rgb 'white'\n";
+    s << "set label 1 'no run has a value for this measure' at graph 0.5, 0.5 center\nset yrange [0:1]\nplot 0 notitle "
+         "lc rgb 'white'\n";
     run_gnuplot(dir / (stem + ".gp"), s.str());
     return;
   }
@@ -78,13 +81,15 @@ void group_figure(const std::vector<SeriesRun>& runs, const std::filesystem::pat
   int block = 0, style = 1;
   for (const auto& [g, members] : groups) {
     for (std::size_t k = 0; k < ys.size(); ++k, ++style)
-      s << (block || k ? ", " : "") << "'" << stem << ".dat' index " << block << " using 1:" << k + 2 << " with linespoints pt "
-        << (style % 12 + 1) << " title '" << ys[k].second << (groups.size() > 1 ? ", " + group_label + " = " + [&] {
-             std::ostringstream o;
-             o << g;
-             return o.str();
-           }()
-                                                                                    : std::string(""))
+      s << (block || k ? ", " : "") << "'" << stem << ".dat' index " << block << " using 1:" << k + 2
+        << " with linespoints pt " << (style % 12 + 1) << " title '" << ys[k].second
+        << (groups.size() > 1 ? ", " + group_label + " = " +
+                                    [&] {
+                                      std::ostringstream o;
+                                      o << g;
+                                      return o.str();
+                                    }()
+                              : std::string(""))
         << "'";
     ++block;
   }
@@ -101,9 +106,11 @@ void write_series(const std::vector<std::filesystem::path>& dirs, const std::fil
     SeriesRun r;
     r.dir = dir;
     const auto manifest = read_json(dir / "run.json", ": is it a drumdem run directory?");
-    r.m = read_json(dir / "analysis" / "measurements.json", ": analyse the run first (drumdem analyse " + dir.string() + ")");
+    r.m = read_json(dir / "analysis" / "measurements.json",
+                    ": analyse the run first (drumdem analyse " + dir.string() + ")");
     const auto& scene = manifest.at("scene");
-    if (!scene.contains("drum")) throw std::runtime_error(dir.string() + ": a drum-less run has no place in a drum series");
+    if (!scene.contains("drum"))
+      throw std::runtime_error(dir.string() + ": a drum-less run has no place in a drum series");
     r.rpm = scene["drum"]["rpm"].get<double>();
     r.radius = scene["drum"]["radius"].get<double>();
     r.friction = scene["contact"]["friction"].get<double>();
@@ -114,9 +121,18 @@ void write_series(const std::vector<std::filesystem::path>& dirs, const std::fil
   std::filesystem::create_directories(out);
 
   std::ostringstream csv;
-  const std::vector<std::string> keys{"angle_global_deg", "angle_global_deg_uncertainty", "angle_bottom_deg", "angle_mid_deg",
-                                      "angle_top_deg", "surface_velocity", "flowing_layer_depth_over_R", "plug_flow_depth_over_R",
-                                      "isoperimetric_ratio", "fluct_spatiotemporal_over_d", "fluct_theta_mid_deg", "frames_used"};
+  const std::vector<std::string> keys{"angle_global_deg",
+                                      "angle_global_deg_uncertainty",
+                                      "angle_bottom_deg",
+                                      "angle_mid_deg",
+                                      "angle_top_deg",
+                                      "surface_velocity",
+                                      "flowing_layer_depth_over_R",
+                                      "plug_flow_depth_over_R",
+                                      "isoperimetric_ratio",
+                                      "fluct_spatiotemporal_over_d",
+                                      "fluct_theta_mid_deg",
+                                      "frames_used"};
   csv << "run,rpm,froude,bond,friction";
   for (const auto& k : keys) csv << "," << k;
   csv << "\n";
@@ -127,33 +143,45 @@ void write_series(const std::vector<std::filesystem::path>& dirs, const std::fil
   }
   write_file_atomically(out / "series.csv", csv.str());
 
-  const std::vector<std::pair<std::string, std::string>> angles{
-      {"angle_global_deg", "global"}, {"angle_bottom_deg", "bottom"}, {"angle_mid_deg", "mid"}, {"angle_top_deg", "top"}};
-  group_figure(runs, out, "angles_vs_froude", "froude", "Froude number Fr", angles, "dynamic angle (deg)", "bond", "Bo");
+  const std::vector<std::pair<std::string, std::string>> angles{{"angle_global_deg", "global"},
+                                                                {"angle_bottom_deg", "bottom"},
+                                                                {"angle_mid_deg", "mid"},
+                                                                {"angle_top_deg", "top"}};
+  group_figure(runs, out, "angles_vs_froude", "froude", "Froude number Fr", angles, "dynamic angle (deg)", "bond",
+               "Bo");
   group_figure(runs, out, "angles_vs_bond", "bond", "Bond number Bo", angles, "dynamic angle (deg)", "froude", "Fr");
-  group_figure(runs, out, "angles_vs_friction", "friction", "friction coefficient {/Symbol m}", angles, "dynamic angle (deg)", "bond", "Bo");
-  group_figure(runs, out, "plug_flow", "froude", "Froude number Fr", {{"plug_flow_depth_over_R", "plug-flow depth"}}, "depth / R", "bond", "Bo");
-  group_figure(runs, out, "isoperimetric", "froude", "Froude number Fr", {{"isoperimetric_ratio", "4{/Symbol p}A/L^2"}}, "isoperimetric ratio", "bond", "Bo");
-  group_figure(runs, out, "plug_flow_vs_bond", "bond", "Bond number Bo", {{"plug_flow_depth_over_R", "plug-flow depth"}}, "depth / R", "froude", "Fr");
-  group_figure(runs, out, "isoperimetric_vs_bond", "bond", "Bond number Bo", {{"isoperimetric_ratio", "4{/Symbol p}A/L^2"}}, "isoperimetric ratio", "froude", "Fr");
-  group_figure(runs, out, "fluctuations_vs_bond", "bond", "Bond number Bo",
-               {{"fluct_spatiotemporal_over_d", "<{/Symbol s}>/d"}, {"fluct_theta_mid_deg", "{/Symbol s}_{/Symbol q}mid (deg)"}},
-               "fluctuation", "froude", "Fr");
-  group_figure(runs, out, "fluctuations", "froude", "Froude number Fr",
-               {{"fluct_spatiotemporal_over_d", "<{/Symbol s}>/d"}, {"fluct_theta_mid_deg", "{/Symbol s}_{/Symbol q}mid (deg)"}},
-               "fluctuation", "bond", "Bo");
+  group_figure(runs, out, "angles_vs_friction", "friction", "friction coefficient {/Symbol m}", angles,
+               "dynamic angle (deg)", "bond", "Bo");
+  group_figure(runs, out, "plug_flow", "froude", "Froude number Fr", {{"plug_flow_depth_over_R", "plug-flow depth"}},
+               "depth / R", "bond", "Bo");
+  group_figure(runs, out, "isoperimetric", "froude", "Froude number Fr", {{"isoperimetric_ratio", "4{/Symbol p}A/L^2"}},
+               "isoperimetric ratio", "bond", "Bo");
+  group_figure(runs, out, "plug_flow_vs_bond", "bond", "Bond number Bo",
+               {{"plug_flow_depth_over_R", "plug-flow depth"}}, "depth / R", "froude", "Fr");
+  group_figure(runs, out, "isoperimetric_vs_bond", "bond", "Bond number Bo",
+               {{"isoperimetric_ratio", "4{/Symbol p}A/L^2"}}, "isoperimetric ratio", "froude", "Fr");
+  group_figure(
+      runs, out, "fluctuations_vs_bond", "bond", "Bond number Bo",
+      {{"fluct_spatiotemporal_over_d", "<{/Symbol s}>/d"}, {"fluct_theta_mid_deg", "{/Symbol s}_{/Symbol q}mid (deg)"}},
+      "fluctuation", "froude", "Fr");
+  group_figure(
+      runs, out, "fluctuations", "froude", "Froude number Fr",
+      {{"fluct_spatiotemporal_over_d", "<{/Symbol s}>/d"}, {"fluct_theta_mid_deg", "{/Symbol s}_{/Symbol q}mid (deg)"}},
+      "fluctuation", "bond", "Bo");
 
   // Velocity profiles of every run on one plot.
   {
     std::ostringstream s;
-    s << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\nset output 'profiles.png'\nset datafile separator ','\nset grid\n"
-      << "set xlabel 'depth d/R (0 = surface)'\nset ylabel 'down-slope velocity, drum frame (m/s)'\nset key top right\nplot ";
+    s << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\nset output 'profiles.png'\nset datafile "
+         "separator ','\nset grid\n"
+      << "set xlabel 'depth d/R (0 = surface)'\nset ylabel 'down-slope velocity, drum frame (m/s)'\nset key top "
+         "right\nplot ";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const auto csv_path = std::filesystem::absolute(runs[k].dir / "analysis" / "profile.csv");
       std::ostringstream title;
       title << runs[k].rpm << " rpm, Bo " << runs[k].bond << ", {/Symbol m} " << runs[k].friction;
-      s << (k ? ", " : "") << "'" << csv_path.string() << "' every ::1 using 1:2 with linespoints pt " << (k % 12 + 1) << " title '"
-        << title.str() << "'";
+      s << (k ? ", " : "") << "'" << csv_path.string() << "' every ::1 using 1:2 with linespoints pt " << (k % 12 + 1)
+        << " title '" << title.str() << "'";
     }
     s << "\n";
     run_gnuplot(out / "profiles.gp", s.str());
@@ -165,11 +193,16 @@ void write_series(const std::vector<std::filesystem::path>& dirs, const std::fil
   std::vector<DuryPoint> points;
   for (const auto& r : runs)
     if (std::isfinite(value(r.m, "angle_global_deg")))
-      points.push_back({r.rpm * 2 * std::numbers::pi / 60, r.radius, r.bond, r.friction, value(r.m, "angle_global_deg")});
+      points.push_back(
+          {r.rpm * 2 * std::numbers::pi / 60, r.radius, r.bond, r.friction, value(r.m, "angle_global_deg")});
   if (points.size() >= 2) {
     const DuryFit fit = fit_dury(points);
-    j["dury_fit"] = {{"c", fit.c}, {"c_uncertainty", fit.c_uncertainty}, {"residual_rms_deg", fit.residual_rms_deg}, {"points", fit.points},
-                     {"model", "tan(theta_0) = (1 + f(Bo)) mu; y'^3 - y'^2 tan(theta_0) + y' - c omega R^2 = tan(theta_0)"}};
+    j["dury_fit"] = {
+        {"c", fit.c},
+        {"c_uncertainty", fit.c_uncertainty},
+        {"residual_rms_deg", fit.residual_rms_deg},
+        {"points", fit.points},
+        {"model", "tan(theta_0) = (1 + f(Bo)) mu; y'^3 - y'^2 tan(theta_0) + y' - c omega R^2 = tan(theta_0)"}};
     std::map<double, std::vector<DuryPoint>> by_bond;
     for (const auto& p : points) by_bond[p.bond].push_back(p);
     std::ofstream data(out / "dury_fit.dat");
@@ -188,14 +221,16 @@ void write_series(const std::vector<std::filesystem::path>& dirs, const std::fil
     }
     data.close();
     std::ostringstream s;
-    s << "set terminal pngcairo size 800,560 enhanced font 'Sans,11'\nset output 'dury_fit.png'\nset grid\nset key top left\n"
+    s << "set terminal pngcairo size 800,560 enhanced font 'Sans,11'\nset output 'dury_fit.png'\nset grid\nset key top "
+         "left\n"
       << "set xlabel 'drum angular velocity {/Symbol w} (rad/s)'\nset ylabel 'global dynamic angle (deg)'\n"
-      << "set title sprintf('cohesive Dury model, c = %.4g +- %.2g s/m^2, residual %.2f deg', " << fit.c << ", " << fit.c_uncertainty
-      << ", " << fit.residual_rms_deg << ")\nplot ";
+      << "set title sprintf('cohesive Dury model, c = %.4g +- %.2g s/m^2, residual %.2f deg', " << fit.c << ", "
+      << fit.c_uncertainty << ", " << fit.residual_rms_deg << ")\nplot ";
     int block = 0;
     for (const auto& entry : by_bond) {
-      s << (block ? ", " : "") << "'dury_fit.dat' index " << block << " with points pt 7 ps 1.5 title 'measured, Bo = " << entry.first
-        << "', '' index " << block + 1 << " with lines lw 2 title 'model, Bo = " << entry.first << "'";
+      s << (block ? ", " : "") << "'dury_fit.dat' index " << block
+        << " with points pt 7 ps 1.5 title 'measured, Bo = " << entry.first << "', '' index " << block + 1
+        << " with lines lw 2 title 'model, Bo = " << entry.first << "'";
       block += 2;
     }
     s << "\n";

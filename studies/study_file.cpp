@@ -36,19 +36,22 @@ std::string type_of(const Value& v) {
 
 // A swept or set value as the text `--set` reads back, and its label.
 SweepValue sweep_value(const Value& v, const std::string& where) {
-  if (v.is_integer()) return {std::to_string(v.as_integer()), static_cast<double>(v.as_integer()), std::to_string(v.as_integer())};
+  if (v.is_integer())
+    return {std::to_string(v.as_integer()), static_cast<double>(v.as_integer()), std::to_string(v.as_integer())};
   if (v.is_floating()) {
     const double d = v.as_floating();
     if (!std::isfinite(d)) throw StudyError(where + " = " + number_text(d) + ": must be a finite number");
     return {number_text(d), d, number_text(d)};
   }
-  if (v.is_boolean()) return {v.as_boolean() ? "true" : "false", v.as_boolean() ? 1.0 : 0.0, v.as_boolean() ? "true" : "false"};
+  if (v.is_boolean())
+    return {v.as_boolean() ? "true" : "false", v.as_boolean() ? 1.0 : 0.0, v.as_boolean() ? "true" : "false"};
   if (v.is_string()) {
     const std::string& s = v.as_string().str;
     std::string quoted = "\"";
     for (char c : s) {
       if (c == '"' || c == '\\') quoted += '\\';
-      if (static_cast<unsigned char>(c) < 0x20) throw StudyError(where + ": control characters are not allowed in a value");
+      if (static_cast<unsigned char>(c) < 0x20)
+        throw StudyError(where + ": control characters are not allowed in a value");
       quoted += c;
     }
     return {quoted + "\"", NAN, s};
@@ -70,10 +73,17 @@ std::string string_of(const Value& v, const std::string& where) {
 }  // namespace
 
 const std::vector<std::string>& study_observables() {
-  static const std::vector<std::string> names = {
-      "angle_global_deg",  "angle_bottom_deg",           "angle_mid_deg",          "angle_top_deg",
-      "fluct_spatiotemporal_over_d", "fluct_theta_mid_deg", "surface_velocity", "flowing_layer_depth_over_R",
-      "plug_flow_depth_over_R",      "isoperimetric_ratio", "velocity_profile"};
+  static const std::vector<std::string> names = {"angle_global_deg",
+                                                 "angle_bottom_deg",
+                                                 "angle_mid_deg",
+                                                 "angle_top_deg",
+                                                 "fluct_spatiotemporal_over_d",
+                                                 "fluct_theta_mid_deg",
+                                                 "surface_velocity",
+                                                 "flowing_layer_depth_over_R",
+                                                 "plug_flow_depth_over_R",
+                                                 "isoperimetric_ratio",
+                                                 "velocity_profile"};
   return names;
 }
 
@@ -109,9 +119,10 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
     throw StudyError("cannot read " + origin + ": " + e.what());
   }
   if (!root.is_table()) throw StudyError(origin + ": a study must be a TOML table");
-  static const std::set<std::string> known = {"name",  "description", "expected_run_time", "scene", "allow_coarse_dt",
-                                              "seeds", "verification", "work_precision",   "set",   "sweep",
-                                              "reference", "tolerance"};
+  static const std::set<std::string> known = {"name",         "description",     "expected_run_time",
+                                              "scene",        "allow_coarse_dt", "seeds",
+                                              "verification", "work_precision",  "set",
+                                              "sweep",        "reference",       "tolerance"};
   std::string known_list;
   for (const auto& k : known) known_list += (known_list.empty() ? "" : ", ") + k;
   for (const auto& [key, value] : root.as_table())
@@ -123,8 +134,10 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   auto has = [&](const std::string& k) { return t.count(k) != 0; };
   s.name = has("name") ? string_of(t.at("name"), origin + ": name") : file.stem().string();
   if (has("description")) s.description = string_of(t.at("description"), origin + ": description");
-  if (has("expected_run_time")) s.expected_run_time = string_of(t.at("expected_run_time"), origin + ": expected_run_time");
-  if (!has("scene")) throw StudyError(origin + ": missing required key 'scene' (the base scene file, relative to the study file)");
+  if (has("expected_run_time"))
+    s.expected_run_time = string_of(t.at("expected_run_time"), origin + ": expected_run_time");
+  if (!has("scene"))
+    throw StudyError(origin + ": missing required key 'scene' (the base scene file, relative to the study file)");
   s.scene = (file.parent_path() / string_of(t.at("scene"), origin + ": scene")).lexically_normal();
   if (!std::filesystem::is_regular_file(s.scene))
     throw StudyError(origin + ": scene = '" + s.scene.string() + "': no such file");
@@ -136,14 +149,16 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   if (has("verification")) {
     s.verification = string_of(t.at("verification"), origin + ": verification");
     if (s.verification != "none" && s.verification != "quick" && s.verification != "full")
-      throw StudyError(origin + ": verification = \"" + s.verification + "\" is not known; allowed: \"none\", \"quick\", \"full\"");
+      throw StudyError(origin + ": verification = \"" + s.verification +
+                       "\" is not known; allowed: \"none\", \"quick\", \"full\"");
   }
   if (has("seeds")) {
     const auto& v = t.at("seeds");
     if (!v.is_array()) throw StudyError(origin + ": seeds: expected an array of integers, got " + type_of(v));
     if (v.as_array().empty()) throw StudyError(origin + ": seeds: empty list; allowed: at least one seed");
     if (v.as_array().size() > max_seeds)
-      throw StudyError(origin + ": seeds: " + std::to_string(v.as_array().size()) + " seeds; allowed: at most " + std::to_string(max_seeds));
+      throw StudyError(origin + ": seeds: " + std::to_string(v.as_array().size()) + " seeds; allowed: at most " +
+                       std::to_string(max_seeds));
     s.seeds.clear();
     for (const auto& e : v.as_array()) {
       if (!e.is_integer() || e.as_integer() < 0)
@@ -157,14 +172,16 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
 
   if (has("set"))
     for (const auto& [key, value] : table_of(root, "set", origin)) {
-      if (value.is_table()) throw StudyError(origin + ": set." + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
+      if (value.is_table())
+        throw StudyError(origin + ": set." + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
       s.set.emplace_back(key, sweep_value(value, origin + ": set.\"" + key + "\"").text);
     }
 
   if (!has("sweep")) throw StudyError(origin + ": missing table [sweep]: a study sweeps at least one scene key");
   for (const auto& [key, value] : table_of(root, "sweep", origin)) {
     const std::string where = origin + ": sweep.\"" + key + "\"";
-    if (value.is_table()) throw StudyError(where + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
+    if (value.is_table())
+      throw StudyError(where + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
     if (!value.is_array()) throw StudyError(where + ": expected a list of values, got " + type_of(value));
     if (value.as_array().empty()) throw StudyError(where + ": empty sweep; allowed: at least one value");
     if (key == "run.seed") throw StudyError(where + ": seeds are repeats, not a sweep: give them as seeds = [...]");
@@ -172,7 +189,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
     std::set<std::string> seen;
     for (const auto& e : value.as_array()) {
       values.push_back(sweep_value(e, where));
-      if (!seen.insert(values.back().text).second) throw StudyError(where + ": the value " + values.back().label + " is repeated");
+      if (!seen.insert(values.back().text).second)
+        throw StudyError(where + ": the value " + values.back().label + " is repeated");
     }
     s.sweep.emplace_back(key, std::move(values));
   }
@@ -180,7 +198,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   for (const auto& [key, value_text] : s.set)
     if (s.sweeps(key)) throw StudyError(origin + ": \"" + key + "\" is both in [set] and in [sweep]; keep one");
 
-  if (!has("tolerance")) throw StudyError(origin + ": missing table [tolerance]: name at least one observable and its tolerance");
+  if (!has("tolerance"))
+    throw StudyError(origin + ": missing table [tolerance]: name at least one observable and its tolerance");
   const auto& names = study_observables();
   std::string allowed;
   for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
@@ -188,18 +207,22 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
     const std::string where = origin + ": tolerance." + key;
     if (std::find(names.begin(), names.end(), key) == names.end())
       throw StudyError(where + ": no such observable; allowed: " + allowed);
-    if (!value.is_floating() && !value.is_integer()) throw StudyError(where + ": expected a number, got " + type_of(value));
+    if (!value.is_floating() && !value.is_integer())
+      throw StudyError(where + ": expected a number, got " + type_of(value));
     const double tol = value.is_integer() ? static_cast<double>(value.as_integer()) : value.as_floating();
-    if (!(tol > 0) || !std::isfinite(tol)) throw StudyError(where + " = " + number_text(tol) + " is out of range; allowed: > 0, finite");
+    if (!(tol > 0) || !std::isfinite(tol))
+      throw StudyError(where + " = " + number_text(tol) + " is out of range; allowed: > 0, finite");
     s.tolerances.emplace_back(key, tol);
   }
-  if (s.tolerances.empty()) throw StudyError(origin + ": [tolerance] is empty: name at least one observable and its tolerance");
+  if (s.tolerances.empty())
+    throw StudyError(origin + ": [tolerance] is empty: name at least one observable and its tolerance");
   s.work_precision_observable = s.tolerances.front().first;
   if (has("work_precision")) {
     s.work_precision_observable = string_of(t.at("work_precision"), origin + ": work_precision");
     bool found = false;
     for (const auto& [k, tol] : s.tolerances) found |= k == s.work_precision_observable;
-    if (!found) throw StudyError(origin + ": work_precision = \"" + s.work_precision_observable + "\" is not in [tolerance]");
+    if (!found)
+      throw StudyError(origin + ": work_precision = \"" + s.work_precision_observable + "\" is not in [tolerance]");
   }
 
   if (has("reference"))
@@ -220,8 +243,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   for (const auto& [key, values] : s.sweep) {
     count *= values.size();
     if (count > max_points)
-      throw StudyError(origin + ": the sweep has more than " + std::to_string(max_points) + " points; allowed: at most " +
-                       std::to_string(max_points));
+      throw StudyError(origin + ": the sweep has more than " + std::to_string(max_points) +
+                       " points; allowed: at most " + std::to_string(max_points));
   }
   std::vector<std::size_t> digit(s.sweep.size(), 0);
   const std::size_t configurations = count / s.seeds.size();
@@ -236,7 +259,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
       p.index = static_cast<int>(s.points.size());
       p.configuration = static_cast<int>(c);
       p.seed = seed;
-      for (std::size_t k = 0; k < s.sweep.size(); ++k) p.settings.emplace_back(s.sweep[k].first, s.sweep[k].second[digit[k]]);
+      for (std::size_t k = 0; k < s.sweep.size(); ++k)
+        p.settings.emplace_back(s.sweep[k].first, s.sweep[k].second[digit[k]]);
       char prefix[16];
       std::snprintf(prefix, sizeof prefix, "p%04d", p.index);
       p.id = prefix;
@@ -245,7 +269,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
         p.id += '_';
         p.id.append(key, key.find('.') + 1);
         p.id += '-';
-        for (char ch : value.label) p.id += std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' ? ch : '_';
+        for (char ch : value.label)
+          p.id += std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' ? ch : '_';
       }
       p.id += "_seed-" + std::to_string(seed);
       s.points.push_back(std::move(p));

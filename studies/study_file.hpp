@@ -27,27 +27,27 @@ struct SweepValue {
 };
 
 struct StudyPoint {
-  int index = 0;                                            // position in the study, 0-based
+  int index = 0;                                             // position in the study, 0-based
   std::vector<std::pair<std::string, SweepValue>> settings;  // swept key -> value, in sweep order
   std::uint64_t seed = 1;
-  int configuration = 0;                                    // index of its settings without the seed
-  std::string id;                                           // directory name under DIR/points
-  std::vector<std::string> overrides() const;               // base [set] not included
+  int configuration = 0;                       // index of its settings without the seed
+  std::string id;                              // directory name under DIR/points
+  std::vector<std::string> overrides() const;  // base [set] not included
 };
 
 struct Study {
   std::filesystem::path file;
   std::string name, description, expected_run_time;
-  std::filesystem::path scene;                       // resolved against the study file's folder
+  std::filesystem::path scene;                           // resolved against the study file's folder
   std::vector<std::pair<std::string, std::string>> set;  // base overrides, key -> TOML text
   std::vector<std::pair<std::string, std::vector<SweepValue>>> sweep;
   std::vector<std::uint64_t> seeds{1};
   std::vector<std::pair<std::string, double>> tolerances;  // observable -> absolute tolerance
-  std::map<std::string, std::string> reference;             // swept key -> value label
+  std::map<std::string, std::string> reference;            // swept key -> value label
   std::string work_precision_observable;
   std::string verification = "quick";  // none | quick | full
   bool allow_coarse_dt = false;
-  std::vector<StudyPoint> points;       // grid of every sweep value, times the seeds
+  std::vector<StudyPoint> points;  // grid of every sweep value, times the seeds
   int configurations = 0;
 
   bool sweeps(const std::string& key) const;

@@ -63,8 +63,10 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
     if (c.settings.empty()) {
       for (const auto& [key, value] : p.settings) {
         c.settings.emplace_back(key, value.label);
-        if (key == "integrator.dt") c.dt = value.number;
-        else c.family += (c.family.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + value.label;
+        if (key == "integrator.dt")
+          c.dt = value.number;
+        else
+          c.family += (c.family.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + value.label;
       }
       if (c.family.empty()) c.family = "all";
     }
@@ -105,8 +107,10 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
       for (double v : values) s2 += (v - mean) * (v - mean) / std::max(1.0, n - 1.0);
       // Without a per-run uncertainty, the scatter between seeds is all there is (none for one seed).
       std::optional<double> u;
-      if (every_run_has_one) u = std::sqrt(u2 + (n > 1 ? s2 / n : 0.0));
-      else if (n > 1) u = std::sqrt(s2 / n);
+      if (every_run_has_one)
+        u = std::sqrt(u2 + (n > 1 ? s2 / n : 0.0));
+      else if (n > 1)
+        u = std::sqrt(s2 / n);
       c.observables[name] = {mean, u};
     }
     // The profile: bins share one grid (one grain diameter wide from the surface), so seeds
@@ -154,12 +158,14 @@ void compare(const Study& study, std::vector<Configuration>& configs, const Conf
         if (bins > 0) {
           double d2 = 0, u2 = 0;
           std::size_t used = 0;
-          for (std::size_t k = 0; k < bins; ++k) used += std::isfinite(c.profile_velocity[k]) && std::isfinite(ref.profile_velocity[k]);
+          for (std::size_t k = 0; k < bins; ++k)
+            used += std::isfinite(c.profile_velocity[k]) && std::isfinite(ref.profile_velocity[k]);
           for (std::size_t k = 0; k < bins; ++k) {
             if (!std::isfinite(c.profile_velocity[k]) || !std::isfinite(ref.profile_velocity[k])) continue;
             d2 += std::pow(c.profile_velocity[k] - ref.profile_velocity[k], 2) / static_cast<double>(used);
-            u2 += (std::pow(c.profile_uncertainty[k], 2) + (&c == &ref ? 0.0 : std::pow(ref.profile_uncertainty[k], 2))) /
-                  static_cast<double>(used);
+            u2 +=
+                (std::pow(c.profile_uncertainty[k], 2) + (&c == &ref ? 0.0 : std::pow(ref.profile_uncertainty[k], 2))) /
+                static_cast<double>(used);
           }
           if (used) e = {std::sqrt(d2), std::sqrt(u2)};
         }
@@ -167,8 +173,10 @@ void compare(const Study& study, std::vector<Configuration>& configs, const Conf
         const Measured& a = c.observables.at(name);
         const Measured& b = ref.observables.at(name);
         e.value = *a.value - *b.value;
-        if (&c == &ref) e.uncertainty = 0.0;
-        else if (a.uncertainty && b.uncertainty) e.uncertainty = std::hypot(*a.uncertainty, *b.uncertainty);
+        if (&c == &ref)
+          e.uncertainty = 0.0;
+        else if (a.uncertainty && b.uncertainty)
+          e.uncertainty = std::hypot(*a.uncertainty, *b.uncertainty);
       }
       c.error[name] = e;
       // Not shown to exceed the tolerance: |error| <= tolerance + 2 u. Where 2 u > tolerance the
@@ -201,7 +209,8 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
       if (!c->all_within) {
         for (const auto& [name, tol] : study.tolerances)
           if (!c->within.at(name)) {
-            stopped_by = "dt = " + text(c->dt) + " s: " + name + " off by " + text(c->error.at(name).value) + " (tolerance " + text(tol) + ")";
+            stopped_by = "dt = " + text(c->dt) + " s: " + name + " off by " + text(c->error.at(name).value) +
+                         " (tolerance " + text(tol) + ")";
             break;
           }
         break;
@@ -270,7 +279,8 @@ double axis_value(const Configuration& c, const std::string& key) {
 }
 
 // Families for figures: configurations that differ only in the axis key.
-std::map<std::string, std::vector<const Configuration*>> curves(const std::vector<Configuration>& configs, const std::string& axis) {
+std::map<std::string, std::vector<const Configuration*>> curves(const std::vector<Configuration>& configs,
+                                                                const std::string& axis) {
   std::map<std::string, std::vector<const Configuration*>> out;
   for (const auto& c : configs) {
     std::string name;
@@ -279,7 +289,8 @@ std::map<std::string, std::vector<const Configuration*>> curves(const std::vecto
     out[name.empty() ? "all" : name].push_back(&c);
   }
   for (auto& [name, members] : out)
-    std::sort(members.begin(), members.end(), [&](auto* a, auto* b) { return axis_value(*a, axis) < axis_value(*b, axis); });
+    std::sort(members.begin(), members.end(),
+              [&](auto* a, auto* b) { return axis_value(*a, axis) < axis_value(*b, axis); });
   return out;
 }
 
@@ -326,8 +337,10 @@ void work_precision_figure(const Study& study, const std::vector<Configuration>&
     data << "\n\n";
     if (rows) {
       const std::string sep = plot_wall.empty() ? "" : ", ";
-      plot_wall += sep + "'work_precision.dat' index " + std::to_string(block) + " using 1:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
-      plot_evals += sep + "'work_precision.dat' index " + std::to_string(block) + " using 2:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
+      plot_wall += sep + "'work_precision.dat' index " + std::to_string(block) +
+                   " using 1:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
+      plot_evals += sep + "'work_precision.dat' index " + std::to_string(block) +
+                    " using 2:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
     }
     ++block;
   }
@@ -356,7 +369,8 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
   std::vector<std::string> observables;
   for (const auto& [name, tol] : study.tolerances) observables.push_back(name);
   std::ofstream data(out / "sensitivity.dat");
-  data << "# " << axis << ", then per observable: value (error for velocity_profile) and uncertainty; one block per curve\n# ";
+  data << "# " << axis
+       << ", then per observable: value (error for velocity_profile) and uncertainty; one block per curve\n# ";
   for (const auto& o : observables) data << o << " " << o << "_u ";
   data << "\n";
   for (const auto& [name, members] : families) {
@@ -365,7 +379,8 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
       if (c->status != "completed") continue;
       data << axis_value(*c, axis);
       for (const auto& o : observables) {
-        const Measured m = o == "velocity_profile" ? c->error.at(o) : (c->observables.count(o) ? c->observables.at(o) : Measured{});
+        const Measured m =
+            o == "velocity_profile" ? c->error.at(o) : (c->observables.count(o) ? c->observables.at(o) : Measured{});
         data << " " << (m.value ? *m.value : NAN) << " " << m.uncertainty.value_or(0);
       }
       data << "\n";
@@ -375,7 +390,8 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
   const int columns = static_cast<int>(std::min<std::size_t>(observables.size(), 3));
   const int rows = static_cast<int>((observables.size() + 2) / 3);
   std::ostringstream gp;
-  gp << "set terminal pngcairo size " << 520 * columns << "," << 430 * rows << " noenhanced font ',10'\nset output 'sensitivity.png'\n"
+  gp << "set terminal pngcairo size " << 520 * columns << "," << 430 * rows
+     << " noenhanced font ',10'\nset output 'sensitivity.png'\n"
      << "set multiplot layout " << rows << "," << columns << " title \"" << gp_title(study.name)
      << ": observables against " << gp_title(axis) << " (reference band: its value +- tolerance)\"\n"
      << "set grid\nset key below font ',8'\nset xlabel '" << gp_title(axis) << "'\n";
@@ -383,7 +399,8 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
   for (std::size_t k = 0; k < observables.size(); ++k) {
     const std::string& o = observables[k];
     double tol = study.tolerances[k].second;
-    const double centre = o == "velocity_profile" ? 0.0 : (ref.observables.count(o) ? ref.observables.at(o).value.value_or(NAN) : NAN);
+    const double centre =
+        o == "velocity_profile" ? 0.0 : (ref.observables.count(o) ? ref.observables.at(o).value.value_or(NAN) : NAN);
     gp << "set ylabel '" << gp_title(o == "velocity_profile" ? "RMS profile difference (m/s)" : o) << "'\n";
     gp << "unset object\n";
     if (std::isfinite(centre))
@@ -440,15 +457,19 @@ void verification_work_precision_figure(const Verification& v, const std::filesy
     std::string problem, metric, title;
     double restitution, phase;
   };
-  std::vector<Panel> panels = {{"collision", "restitution", "analytic two-grain collision, eps = 0.9: restitution error", 0.9, 1.0 / 3.0}};
+  std::vector<Panel> panels = {
+      {"collision", "restitution", "analytic two-grain collision, eps = 0.9: restitution error", 0.9, 1.0 / 3.0}};
   std::string cvode_metric;
   for (const auto& l : v.ladders)
     if (l.problem == cvode_problem) cvode_metric = l.metric;
-  if (!cvode_problem.empty()) panels.push_back({cvode_problem, cvode_metric, cvode_problem + ": " + cvode_metric + " error", -1, -1});
+  if (!cvode_problem.empty())
+    panels.push_back({cvode_problem, cvode_metric, cvode_problem + ": " + cvode_metric + " error", -1, -1});
   std::ofstream data(out / "verification_work_precision.dat");
   std::ostringstream gp;
-  gp << "set terminal pngcairo size " << 620 * panels.size() << ",520 noenhanced font ',10'\nset output 'verification_work_precision.png'\n"
-     << "set multiplot layout 1," << panels.size() << " title 'Work-precision on references (from the verification catalogue)'\n"
+  gp << "set terminal pngcairo size " << 620 * panels.size()
+     << ",520 noenhanced font ',10'\nset output 'verification_work_precision.png'\n"
+     << "set multiplot layout 1," << panels.size()
+     << " title 'Work-precision on references (from the verification catalogue)'\n"
      << "set logscale xy\nset grid\nset key bottom left font ',8'\nset xlabel 'force evaluations per collision time'\n"
      << "set ylabel '|error|'\nset format y '%g'\n";
   int block = 0;
@@ -457,14 +478,17 @@ void verification_work_precision_figure(const Verification& v, const std::filesy
     int drawn = 0;
     for (const auto& l : v.ladders) {
       if (l.problem != panel.problem || l.metric != panel.metric) continue;
-      if (panel.restitution > 0 && (std::abs(l.restitution - panel.restitution) > 1e-9 || std::abs(l.onset_phase - panel.phase) > 1e-9)) continue;
+      if (panel.restitution > 0 &&
+          (std::abs(l.restitution - panel.restitution) > 1e-9 || std::abs(l.onset_phase - panel.phase) > 1e-9))
+        continue;
       const int evals = std::visit([](const auto& s) { return std::decay_t<decltype(s)>::force_evaluations_per_step; },
                                    make_integrator(l.scheme));
       data << "# " << panel.problem << " " << l.scheme << "\n";
       for (std::size_t k = 0; k < l.error.size(); ++k)
         if (l.error[k] > 0) data << l.steps_per_collision[k] * evals << " " << l.error[k] << "\n";
       data << "\n\n";
-      plot << (drawn++ ? ", " : "") << "'verification_work_precision.dat' index " << block++ << " using 1:2 with linespoints lw 2 pt 7 title '" << l.scheme << "'";
+      plot << (drawn++ ? ", " : "") << "'verification_work_precision.dat' index " << block++
+           << " using 1:2 with linespoints lw 2 pt 7 title '" << l.scheme << "'";
     }
     gp << "set title \"" << gp_title(panel.title) << "\"\n";
     if (drawn) gp << "plot " << plot.str() << "\n";
@@ -475,7 +499,8 @@ void verification_work_precision_figure(const Verification& v, const std::filesy
 }
 
 json measured_json(const Measured& m) {
-  return {{"value", m.value ? json(*m.value) : json(nullptr)}, {"uncertainty", m.uncertainty ? json(*m.uncertainty) : json(nullptr)}};
+  return {{"value", m.value ? json(*m.value) : json(nullptr)},
+          {"uncertainty", m.uncertainty ? json(*m.uncertainty) : json(nullptr)}};
 }
 
 }  // namespace
@@ -489,8 +514,9 @@ std::string selection_summary(const json& selection) {
       continue;
     }
     s << "largest dt within tolerance " << text(f["recommended_dt"].get<double>()) << " s; a 50-s run "
-      << text(f["wall_seconds_for_50_s"].get<double>(), 3) << " s wall vs " << text(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>(), 3)
-      << " s at dt = 5e-6 s (" << text(f["saving_factor"].get<double>(), 3) << "x cheaper)";
+      << text(f["wall_seconds_for_50_s"].get<double>(), 3) << " s wall vs "
+      << text(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>(), 3) << " s at dt = 5e-6 s ("
+      << text(f["saving_factor"].get<double>(), 3) << "x cheaper)";
     if (f.contains("limited_by")) s << "; next coarser: " << f["limited_by"].get<std::string>();
     if (f.contains("noise_limited")) s << "; noise-limited: " << f["noise_limited"].get<std::string>();
     s << "\n";
@@ -534,10 +560,14 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
 
   // study.json
   json j;
-  j["study"] = {{"name", study.name},          {"file", study.file.string()},
-                {"description", study.description}, {"expected_run_time", study.expected_run_time},
-                {"scene", study.scene.string()}, {"set", study.base_overrides()},
-                {"seeds", study.seeds},          {"ranks", settings.ranks},
+  j["study"] = {{"name", study.name},
+                {"file", study.file.string()},
+                {"description", study.description},
+                {"expected_run_time", study.expected_run_time},
+                {"scene", study.scene.string()},
+                {"set", study.base_overrides()},
+                {"seeds", study.seeds},
+                {"ranks", settings.ranks},
                 {"jobs", settings.jobs}};
   for (const auto& [key, values] : study.sweep) {
     json list = json::array();
@@ -586,27 +616,30 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
     md << "## Recommended timestep\n\n"
        << "Largest dt whose every observable stays within its tolerance of the reference (" << settings_text(*ref)
        << "), at that dt and at every finer one, and what a thesis-length run (50 s simulated) then costs here:\n\n"
-       << "| family | recommended dt (s) | 50-s run at it | 50-s run at dt = 5e-6 s | saving | next coarser dt |\n|---|---|---|---|---|---|\n";
+       << "| family | recommended dt (s) | 50-s run at it | 50-s run at dt = 5e-6 s | saving | next coarser dt "
+          "|\n|---|---|---|---|---|---|\n";
     for (const auto& f : selection) {
       md << "| " << f["family"].get<std::string>() << " | ";
       if (f["recommended_dt"].is_null()) {
         md << "none | | | | " << f["why"].get<std::string>() << " |\n";
         continue;
       }
-      md << text(f["recommended_dt"].get<double>()) << " | " << text(f["wall_seconds_for_50_s"].get<double>() / 60.0, 3) << " min | "
-         << text(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>() / 60.0, 3) << " min (" << f["thesis_cost_how"].get<std::string>()
-         << ") | " << text(f["saving_factor"].get<double>(), 3) << "x | "
+      md << text(f["recommended_dt"].get<double>()) << " | " << text(f["wall_seconds_for_50_s"].get<double>() / 60.0, 3)
+         << " min | " << text(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>() / 60.0, 3) << " min ("
+         << f["thesis_cost_how"].get<std::string>() << ") | " << text(f["saving_factor"].get<double>(), 3) << "x | "
          << (f.contains("limited_by") ? f["limited_by"].get<std::string>() : "all tried dts pass") << " |\n";
     }
     for (const auto& f : selection)
       if (f.contains("noise_limited"))
-        md << "\n*" << f["family"].get<std::string>() << "*: the comparison of " << f["noise_limited"].get<std::string>()
+        md << "\n*" << f["family"].get<std::string>() << "*: the comparison of "
+           << f["noise_limited"].get<std::string>()
            << " is noise-limited (twice its uncertainty exceeds the tolerance): the selection says only that no error "
               "beyond the tolerance was shown; longer runs or more seeds would sharpen it.";
     md << "\nTolerances: ";
     for (const auto& [name, tol] : study.tolerances) md << "`" << name << "` " << text(tol) << "; ";
     md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs
-       << " concurrent run(s) per rank (concurrent runs share the memory bus: single-run timings are a little lower).\n\n";
+       << " concurrent run(s) per rank (concurrent runs share the memory bus: single-run timings are a little "
+          "lower).\n\n";
   }
   if (verification) {
     int total = 0, failed = 0;
@@ -624,7 +657,8 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
     md << "## Verification summary (" << study.verification << " catalogue)\n\n"
        << total - failed << " of " << total << " checks passed";
     if (failed) md << " (**" << failed << " failed**)";
-    md << "; the full report with every figure comes from `drumdem verify --out DIR`.\n\n| group | passed |\n|---|---|\n";
+    md << "; the full report with every figure comes from `drumdem verify --out DIR`.\n\n| group | passed "
+          "|\n|---|---|\n";
     for (const auto& [name, g] : groups) md << "| " << name << " | " << g.second << " / " << g.first << " |\n";
     md << "\n![work-precision on the references](verification_work_precision.png)\n\n"
        << "Error against the analytic two-grain collision and against a CVODE reference (rtol 1e-12) on a small "
@@ -642,12 +676,13 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
           "trajectories; an error below its error bar is noise, not accuracy.\n\n";
     const Configuration* cheapest = nullptr;
     for (const auto& c : configs)
-      if (c.status == "completed" && c.within.count(obs) && c.within.at(obs) && (!cheapest || c.wall_seconds < cheapest->wall_seconds))
+      if (c.status == "completed" && c.within.count(obs) && c.within.at(obs) &&
+          (!cheapest || c.wall_seconds < cheapest->wall_seconds))
         cheapest = &c;
     if (cheapest)
-      md << "Cheapest run with |error of `" << obs << "`| <= " << text(tol) << ": **" << settings_text(*cheapest) << "**, "
-         << text(cheapest->wall_seconds, 3) << " s wall for " << text(cheapest->simulated_time, 3) << " s simulated ("
-         << text(cheapest->force_evaluations, 3) << " force evaluations).\n\n";
+      md << "Cheapest run with |error of `" << obs << "`| <= " << text(tol) << ": **" << settings_text(*cheapest)
+         << "**, " << text(cheapest->wall_seconds, 3) << " s wall for " << text(cheapest->simulated_time, 3)
+         << " s simulated (" << text(cheapest->force_evaluations, 3) << " force evaluations).\n\n";
     std::map<std::string, const Configuration*> per_family;
     for (const auto& c : configs)
       if (c.status == "completed" && c.within.count(obs) && c.within.at(obs) &&
@@ -655,29 +690,37 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
         per_family[c.family] = &c;
     md << "| family | cheapest within tolerance | wall (s) | force evaluations |\n|---|---|---|---|\n";
     for (const auto& [family, c] : per_family)
-      if (c) md << "| " << family << " | dt = " << text(c->dt) << " s | " << text(c->wall_seconds, 3) << " | " << text(c->force_evaluations, 3) << " |\n";
+      if (c)
+        md << "| " << family << " | dt = " << text(c->dt) << " s | " << text(c->wall_seconds, 3) << " | "
+           << text(c->force_evaluations, 3) << " |\n";
     md << "\n";
   }
   if (ref) {
     md << "## Sensitivity\n\n![sensitivity](sensitivity.png)\n\n"
        << "Each observable against " << axis_key(study) << "; grey band: reference +- tolerance. In the table, "
        << "an error is **bold** when it is resolved (beyond twice its uncertainty, the observable still changes), "
-       << "marked with a cross when it is shown to exceed the tolerance (|error| > tolerance + 2 u), and with ? when the "
+       << "marked with a cross when it is shown to exceed the tolerance (|error| > tolerance + 2 u), and with ? when "
+          "the "
        << "comparison is noise-limited (2 u > tolerance).\n\n| configuration | status | wall (s) |";
     for (const auto& [name, tol] : study.tolerances) md << " " << name << " | error |";
     md << "\n|---|---|---|";
     for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|---|";
     md << "\n";
     for (const auto& c : configs) {
-      md << "| " << settings_text(c) << (&c == ref ? " (reference)" : "") << " | " << c.status << " | " << text(c.wall_seconds, 3) << " |";
+      md << "| " << settings_text(c) << (&c == ref ? " (reference)" : "") << " | " << c.status << " | "
+         << text(c.wall_seconds, 3) << " |";
       for (const auto& [name, tol] : study.tolerances) {
         if (c.status != "completed") {
           md << " | |";
           continue;
         }
-        if (name == "velocity_profile") md << " (profile) |";
-        else if (c.observables.count(name)) md << " " << text(c.observables.at(name).value) << " +- " << text(c.observables.at(name).uncertainty, 2) << " |";
-        else md << " n/a |";
+        if (name == "velocity_profile")
+          md << " (profile) |";
+        else if (c.observables.count(name))
+          md << " " << text(c.observables.at(name).value) << " +- " << text(c.observables.at(name).uncertainty, 2)
+             << " |";
+        else
+          md << " n/a |";
         const Measured& e = c.error.at(name);
         const std::string v = text(e.value, 3) + " +- " + text(e.uncertainty, 2);
         md << " " << (c.resolved.at(name) ? "**" + v + "**" : v) << (c.within.at(name) ? "" : " x")
@@ -710,17 +753,23 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
             any_uncertainty = any_uncertainty || (c->error.at(name).uncertainty && c != ref);
             last = c;
           }
-          if (!any_uncertainty && last && last != ref) md << " no uncertainty |";
-          else if (!last) md << " still changing at dt = " << text(members.front()->dt) << " s |";
-          else md << " dt <= " << text(last->dt) << " s |";
+          if (!any_uncertainty && last && last != ref)
+            md << " no uncertainty |";
+          else if (!last)
+            md << " still changing at dt = " << text(members.front()->dt) << " s |";
+          else
+            md << " dt <= " << text(last->dt) << " s |";
         }
         md << "\n";
       }
     }
-    const std::string ref_id = study.points[static_cast<std::size_t>(std::find_if(study.points.begin(), study.points.end(),
-                                                                                  [&](const StudyPoint& p) { return p.configuration == ref->index; }) -
-                                                                     study.points.begin())]
-                                   .id;
+    const std::string ref_id =
+        study
+            .points[static_cast<std::size_t>(
+                std::find_if(study.points.begin(), study.points.end(),
+                             [&](const StudyPoint& p) { return p.configuration == ref->index; }) -
+                study.points.begin())]
+            .id;
     md << "\n## Reference run\n\n![snapshot](points/" << ref_id << "/run/snapshot.png)\n\n"
        << "![velocity profiles](profiles.png)\n\nAll runs, analyses and figures: `points/<id>/run/` "
           "(run.json, frames, analysis/measurements.json); one row per run in points.csv.\n";

@@ -36,8 +36,8 @@ struct StudyReportSettings {
   int jobs = 1;
 };
 
-inline constexpr double thesis_dt = 5e-6;         // s, the thesis's timestep
-inline constexpr double thesis_duration = 50.0;   // s simulated, the thesis's run length
+inline constexpr double thesis_dt = 5e-6;        // s, the thesis's timestep
+inline constexpr double thesis_duration = 50.0;  // s simulated, the thesis's run length
 
 // points: one result per study point, in index order (as run_point writes them). Returns the
 // dt selection (also in study.json).

@@ -32,12 +32,13 @@ std::string phase_text(double phase) { return phase < 0 ? "-" : fmt(phase, "%.2f
 double error_near(const Ladder& l, double steps) {
   std::size_t best = 0;
   for (std::size_t k = 0; k < l.steps_per_collision.size(); ++k)
-    if (std::abs(std::log(l.steps_per_collision[k] / steps)) < std::abs(std::log(l.steps_per_collision[best] / steps))) best = k;
+    if (std::abs(std::log(l.steps_per_collision[k] / steps)) < std::abs(std::log(l.steps_per_collision[best] / steps)))
+      best = k;
   return l.error[best];
 }
 
-const Ladder* find(const Verification& v, const std::string& problem, const std::string& metric, const std::string& scheme,
-                   double eps, double phase) {
+const Ladder* find(const Verification& v, const std::string& problem, const std::string& metric,
+                   const std::string& scheme, double eps, double phase) {
   for (const auto& l : v.ladders)
     if (l.problem == problem && l.metric == metric && l.scheme == scheme && std::abs(l.restitution - eps) < 1e-12 &&
         std::abs(l.onset_phase - phase) < 1e-12)
@@ -84,7 +85,8 @@ void convergence_figure(const Verification& v, const std::filesystem::path& dir,
     for (std::size_t k = 0; k < names.size(); ++k)
       s << "'" << stem << ".dat' index " << e * names.size() + k << " using 1:2 with linespoints lw 1.5 pt " << (k + 4)
         << " title '" << names[k] << "', ";
-    s << "0.1*(x/10)**-1 with lines dt 2 lc rgb 'gray40' title 'slope 1', 0.01*(x/10)**-2 with lines dt 3 lc rgb 'gray20' title 'slope 2'\n";
+    s << "0.1*(x/10)**-1 with lines dt 2 lc rgb 'gray40' title 'slope 1', 0.01*(x/10)**-2 with lines dt 3 lc rgb "
+         "'gray20' title 'slope 2'\n";
   }
   s << "unset multiplot\n";
   run_gnuplot(dir / (stem + ".gp"), s.str());
@@ -93,7 +95,8 @@ void convergence_figure(const Verification& v, const std::filesystem::path& dir,
 void overlay_figure(const Verification& v, const std::filesystem::path& dir) {
   std::ofstream data(dir / "overlay_gap.dat");
   data << "# time_from_onset_s gap_m; block 0: analytic, then one block per scheme\n";
-  for (std::size_t k = 0; k < v.analytic_time.size(); ++k) data << v.analytic_time[k] << " " << v.analytic_gap[k] << "\n";
+  for (std::size_t k = 0; k < v.analytic_time.size(); ++k)
+    data << v.analytic_time[k] << " " << v.analytic_gap[k] << "\n";
   data << "\n\n";
   for (const auto& t : v.traces) {
     data << "# " << t.scheme << "\n";
@@ -106,7 +109,8 @@ void overlay_figure(const Verification& v, const std::filesystem::path& dir) {
   s << "set terminal pngcairo size 900,560 enhanced font 'Sans,10'\nset output 'overlay_gap.png'\n"
     << "set xlabel 'time from contact onset (s)'\nset ylabel 'gap {/Symbol d} (m)'\nset grid\nset key bottom right\n"
     << "set title 'Two-grain collision, {/Symbol e} = " << v.trace_restitution << ", "
-    << (v.traces.empty() ? 0.0 : v.traces.front().steps_per_collision) << " steps per collision, onset 1/3 into a step'\n"
+    << (v.traces.empty() ? 0.0 : v.traces.front().steps_per_collision)
+    << " steps per collision, onset 1/3 into a step'\n"
     << "set xrange [" << v.analytic_time.front() << ":" << v.analytic_time.back() << "]\n"
     << "plot 'overlay_gap.dat' index 0 with lines lw 2 lc rgb 'black' title 'analytic (MODEL.md §5)'";
   for (std::size_t k = 0; k < v.traces.size(); ++k)
@@ -122,14 +126,18 @@ std::string explain_difference(const Ladder& l) {
   const bool leapfrog = l.scheme.find("leapfrog") != std::string::npos;
   if (l.fit.order < l.expected_order) return "**lower than expected: not explained**";
   if (l.metric == "velocity at t_c/2" && l.restitution == 1.0)
-    return "the velocity passes through zero at t_c/2 for the elastic contact, where the first-order error term vanishes";
+    return "the velocity passes through zero at t_c/2 for the elastic contact, where the first-order error term "
+           "vanishes";
   if (l.metric == "restitution" && leapfrog && l.restitution == 1.0)
     return "a symplectic scheme's energy error is bounded and returns to about zero after a symmetric contact";
-  if (l.metric == "restitution" || l.metric == "duration" || (predicted && l.problem.find("CVODE") != std::string::npos))
-    return "the O(dt) errors made where a contact begins and where it ends are equal and opposite here and cancel in the "
+  if (l.metric == "restitution" || l.metric == "duration" ||
+      (predicted && l.problem.find("CVODE") != std::string::npos))
+    return "the O(dt) errors made where a contact begins and where it ends are equal and opposite here and cancel in "
+           "the "
            "outgoing velocity and the duration; inside the contact the trajectory keeps its first-order error";
   if (predicted && l.onset_phase == 0.0)
-    return "the onset falls on a step boundary: no step straddles it, and the peak comes before the end-of-contact jump";
+    return "the onset falls on a step boundary: no step straddles it, and the peak comes before the end-of-contact "
+           "jump";
   return "**higher than expected: not explained**";
 }
 
@@ -154,10 +162,12 @@ nlohmann::ordered_json verification_json(const Verification& v, bool quick) {
     x["error"] = l.error;
     x["fitted_order"] = l.fit.valid() ? nlohmann::ordered_json(l.fit.order) : nlohmann::ordered_json(nullptr);
     x["fitted_order_stderr"] = l.fit.order_stderr;
-    x["fit_window_steps_per_collision"] = l.fit.valid() ? nlohmann::ordered_json{l.steps_per_collision[l.fit.first], l.steps_per_collision[l.fit.last]}
-                                                        : nlohmann::ordered_json(nullptr);
+    x["fit_window_steps_per_collision"] =
+        l.fit.valid() ? nlohmann::ordered_json{l.steps_per_collision[l.fit.first], l.steps_per_collision[l.fit.last]}
+                      : nlohmann::ordered_json(nullptr);
     nlohmann::ordered_json pairwise = nlohmann::ordered_json::array();
-    for (double p : l.fit.pairwise) pairwise.push_back(std::isfinite(p) ? nlohmann::ordered_json(p) : nlohmann::ordered_json(nullptr));
+    for (double p : l.fit.pairwise)
+      pairwise.push_back(std::isfinite(p) ? nlohmann::ordered_json(p) : nlohmann::ordered_json(nullptr));
     x["pairwise_orders"] = pairwise;
     x["expected_order"] = l.expected_order;
     x["why"] = l.why;
@@ -167,14 +177,20 @@ nlohmann::ordered_json verification_json(const Verification& v, bool quick) {
   auto& checks = j["checks"];
   checks = nlohmann::ordered_json::array();
   for (const auto& c : v.checks)
-    checks.push_back({{"group", c.group}, {"name", c.name}, {"scheme", c.scheme}, {"measured", c.measured},
-                      {"reference", c.reference}, {"criterion", c.criterion}, {"note", c.note}, {"pass", c.pass}});
+    checks.push_back({{"group", c.group},
+                      {"name", c.name},
+                      {"scheme", c.scheme},
+                      {"measured", c.measured},
+                      {"reference", c.reference},
+                      {"criterion", c.criterion},
+                      {"note", c.note},
+                      {"pass", c.pass}});
   return j;
 }
 
 void print_verification_table(const Verification& v) {
-  std::printf("%-11s %-18s %-28s %5s %5s %11s %11s %7s %5s %s\n", "test", "metric", "integrator", "eps", "phase", "err N=80",
-              "err N=5120", "order", "exp", "result");
+  std::printf("%-11s %-18s %-28s %5s %5s %11s %11s %7s %5s %s\n", "test", "metric", "integrator", "eps", "phase",
+              "err N=80", "err N=5120", "order", "exp", "result");
   for (const auto& l : v.ladders)
     std::printf("%-11s %-18s %-28s %5.2f %5s %11.3e %11.3e %7s %5.1f %s\n", l.problem.c_str(), l.metric.c_str(),
                 l.scheme.c_str(), l.restitution, phase_text(l.onset_phase).c_str(), error_near(l, 80), l.error.back(),
@@ -190,7 +206,7 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
   write_file_atomically(dir / "verify.json", verification_json(v, quick).dump(1) + "\n");
   convergence_figure(v, dir, "convergence_restitution", "collision", "restitution", 1.0 / 3.0,
                      "Two-grain collision: restitution error (contact onset 1/3 into a step)");
-  convergence_figure(v, dir, "convergence_in_contact", "in-contact", "velocity at t_c/2",  -1,
+  convergence_figure(v, dir, "convergence_in_contact", "in-contact", "velocity at t_c/2", -1,
                      "In-contact problem (contact active from t = 0): velocity error at t_c/2");
   convergence_figure(v, dir, "convergence_peak_overlap", "collision", "peak overlap", 1.0 / 3.0,
                      "Two-grain collision: peak overlap error (onset 1/3 into a step)");
@@ -224,10 +240,13 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
 
   // Recommendation, from the numbers of this run.
   r << "## Which integrator\n\n"
-    << "Restitution error of the two-grain collision (onset 1/3 into a step) at N = 80 steps per collision (the thesis's "
-    << "dt = 5e-6 s is N = 63), its fitted order, and the in-contact velocity error at N = 80; all schemes make one force "
+    << "Restitution error of the two-grain collision (onset 1/3 into a step) at N = 80 steps per collision (the "
+       "thesis's "
+    << "dt = 5e-6 s is N = 63), its fitted order, and the in-contact velocity error at N = 80; all schemes make one "
+       "force "
     << "evaluation per step, so this is accuracy at equal cost:\n\n"
-    << "| integrator | eps 0.9: error | order | eps 0.5: error | order | in-contact eps 0.5: error | order |\n|---|---|---|---|---|---|---|\n";
+    << "| integrator | eps 0.9: error | order | eps 0.5: error | order | in-contact eps 0.5: error | order "
+       "|\n|---|---|---|---|---|---|---|\n";
   std::string best;
   double best_error = 1e300;
   for (const auto& scheme : integrator_names()) {
@@ -247,8 +266,9 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
   r << "\nLowest summed error at N = 80 in this run: **" << best << "**. ";
   if (const Ladder* pl = find(v, "collision", "restitution", "position-leapfrog", 0.9, 1.0 / 3.0)) {
     if (const Ladder* plp = find(v, "collision", "restitution", "position-leapfrog-predicted", 0.9, 1.0 / 3.0))
-      r << "At the thesis's eps = 0.9 the thesis's position leapfrog misses the restitution by " << fmt(error_near(*pl, 80))
-        << " at N = 80 and converges at order " << fmt(pl->fit.order, "%.2f") << "; feeding the dashpot the predicted midpoint "
+      r << "At the thesis's eps = 0.9 the thesis's position leapfrog misses the restitution by "
+        << fmt(error_near(*pl, 80)) << " at N = 80 and converges at order " << fmt(pl->fit.order, "%.2f")
+        << "; feeding the dashpot the predicted midpoint "
         << "velocity (position-leapfrog-predicted, same single force evaluation) gives " << fmt(error_near(*plp, 80))
         << " and order " << fmt(plp->fit.order, "%.2f") << ". ";
   }
@@ -260,23 +280,29 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
   for (const auto& l : v.ladders) {
     const std::string key = l.scheme + l.problem + (l.restitution < 1 ? "d" : "e");
     if (!seen.insert(key).second) continue;
-    r << "| " << l.scheme << " | " << l.problem << " | " << (l.restitution < 1 ? "< 1" : "1") << " | " << l.expected_order
-      << " | " << l.why << " |\n";
+    r << "| " << l.scheme << " | " << l.problem << " | " << (l.restitution < 1 ? "< 1" : "1") << " | "
+      << l.expected_order << " | " << l.why << " |\n";
   }
-  r << "\nA ladder passes when its least-squares order over the fit window (the finest five levels, N = 320 to 5120) is at "
-    << "least the expected order minus 0.3. Orders well above the expectation are real (see the table): for the elastic "
+  r << "\nA ladder passes when its least-squares order over the fit window (the finest five levels, N = 320 to 5120) "
+       "is at "
+    << "least the expected order minus 0.3. Orders well above the expectation are real (see the table): for the "
+       "elastic "
     << "collision the leapfrogs' restitution converges at order 3 to 4 (their energy error is bounded and returns to "
     << "near zero after a symmetric contact), and the predicted variants reach order 2 in restitution although their "
-    << "trajectory (peak overlap, gap L-inf) is first order: the O(dt) errors made at the dashpot jumps at onset and end "
+    << "trajectory (peak overlap, gap L-inf) is first order: the O(dt) errors made at the dashpot jumps at onset and "
+       "end "
     << "cancel in the outgoing velocity.\n\n";
 
-  r << "## Orders that differ from the expectation by more than 0.5\n\n| problem | metric | integrator | eps | phase | order | expected | why |\n|---|---|---|---|---|---|---|---|\n";
+  r << "## Orders that differ from the expectation by more than 0.5\n\n| problem | metric | integrator | eps | phase | "
+       "order | expected | why |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& l : v.ladders)
     if (l.fit.valid() && std::abs(l.fit.order - l.expected_order) > 0.5)
-      r << "| " << l.problem << " | " << l.metric << " | " << l.scheme << " | " << l.restitution << " | " << phase_text(l.onset_phase)
-        << " | " << fmt(l.fit.order, "%.2f") << " | " << l.expected_order << " | " << explain_difference(l) << " |\n";
+      r << "| " << l.problem << " | " << l.metric << " | " << l.scheme << " | " << l.restitution << " | "
+        << phase_text(l.onset_phase) << " | " << fmt(l.fit.order, "%.2f") << " | " << l.expected_order << " | "
+        << explain_difference(l) << " |\n";
 
-  r << "\n## Convergence\n\n![restitution](convergence_restitution.png)\n\n![in-contact](convergence_in_contact.png)\n\n"
+  r << "\n## "
+       "Convergence\n\n![restitution](convergence_restitution.png)\n\n![in-contact](convergence_in_contact.png)\n\n"
     << "![peak overlap](convergence_peak_overlap.png)\n\n";
   int figure = 0;
   for (const auto& problem : reference_problems) {
@@ -287,18 +313,22 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
     << "ARKODE's Heun table is not compared bit for bit: no drumdem scheme is Heun's method (the thesis's trapezoid "
        "evaluates the force once, at x_n).\n\n";
 
-  r << "## Every ladder\n\nErrors: restitution absolute; duration, peak overlap relative; gap L-inf and gap at t_c/2 relative "
-       "to the analytic peak overlap; velocity relative to the approach speed. Onset phase: where contact begins within a "
-       "step.\n\n| problem | metric | integrator | eps | phase | error N=80 | error N=5120 | order (window) | last pairwise orders | expected | result |\n"
+  r << "## Every ladder\n\nErrors: restitution absolute; duration, peak overlap relative; gap L-inf and gap at t_c/2 "
+       "relative "
+       "to the analytic peak overlap; velocity relative to the approach speed. Onset phase: where contact begins "
+       "within a "
+       "step.\n\n| problem | metric | integrator | eps | phase | error N=80 | error N=5120 | order (window) | last "
+       "pairwise orders | expected | result |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& l : v.ladders) {
     std::string pairwise;
     for (std::size_t k = l.fit.pairwise.size() >= 3 ? l.fit.pairwise.size() - 3 : 0; k < l.fit.pairwise.size(); ++k)
       pairwise += fmt(l.fit.pairwise[k], "%.2f") + " ";
-    r << "| " << l.problem << " | " << l.metric << " | " << l.scheme << " | " << l.restitution << " | " << phase_text(l.onset_phase)
-      << " | " << fmt(error_near(l, 80)) << " | " << fmt(l.error.back()) << " | "
+    r << "| " << l.problem << " | " << l.metric << " | " << l.scheme << " | " << l.restitution << " | "
+      << phase_text(l.onset_phase) << " | " << fmt(error_near(l, 80)) << " | " << fmt(l.error.back()) << " | "
       << (l.fit.valid() ? fmt(l.fit.order, "%.2f") + " ± " + fmt(l.fit.order_stderr, "%.2f") + " (N " +
-                              fmt(l.steps_per_collision[l.fit.first], "%.0f") + "–" + fmt(l.steps_per_collision[l.fit.last], "%.0f") + ")"
+                              fmt(l.steps_per_collision[l.fit.first], "%.0f") + "–" +
+                              fmt(l.steps_per_collision[l.fit.last], "%.0f") + ")"
                         : std::string("at round-off"))
       << " | " << pairwise << " | " << l.expected_order << " | " << (l.pass ? "pass" : "**FAIL**") << " |\n";
   }
@@ -311,14 +341,19 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
                                                                 {"clipping", "Clipped dashpot"},
                                                                 {"cohesion", "Cohesion"}};
   for (const auto& [group, title] : titles) {
-    r << "\n## " << title << "\n\n| integrator | check | measured | reference | criterion | note | result |\n|---|---|---|---|---|---|---|\n";
+    r << "\n## " << title
+      << "\n\n| integrator | check | measured | reference | criterion | note | result "
+         "|\n|---|---|---|---|---|---|---|\n";
     for (const auto& c : v.checks)
       if (c.group == group)
-        r << "| " << c.scheme << " | " << c.name << " | " << fmt(c.measured, "%.6g") << " | " << fmt(c.reference, "%.6g") << " | "
-          << c.criterion << " | " << c.note << " | " << (c.pass ? "pass" : "**FAIL**") << " |\n";
+        r << "| " << c.scheme << " | " << c.name << " | " << fmt(c.measured, "%.6g") << " | "
+          << fmt(c.reference, "%.6g") << " | " << c.criterion << " | " << c.note << " | "
+          << (c.pass ? "pass" : "**FAIL**") << " |\n";
   }
-  r << "\nStability: the reference is the linear stability limit of each scheme *as implemented*: its own `step()` applied to "
-       "the damped oscillator a = -w0^2 x - 2 beta v, and the spectral radius of the resulting amplification matrix; the "
+  r << "\nStability: the reference is the linear stability limit of each scheme *as implemented*: its own `step()` "
+       "applied to "
+       "the damped oscillator a = -w0^2 x - 2 beta v, and the spectral radius of the resulting amplification matrix; "
+       "the "
        "measurement bisects on w0*dt with a grain pressed on the drum wall by gravity, through the force kernel.\n";
   write_file_atomically(dir / "report.md", r.str());
 }

@@ -1,7 +1,7 @@
 // The hostile-input catalogue: every file under tests/bad-input/ starts with the line
 // "# error: MESSAGE", the exact first line drumdem must print after "drumdem: error: " ({file}
-// stands for the file's path, {dir} for its folder, {root} for the repository). Each is checked through the command line
-// (exit status 2, bounded time and memory) and, for scenes, through the parser in-process.
+// stands for the file's path, {dir} for its folder, {root} for the repository). Each is checked through the command
+// line (exit status 2, bounded time and memory) and, for scenes, through the parser in-process.
 #include <boost/test/unit_test.hpp>
 
 #include "test_support.hpp"
@@ -26,7 +26,8 @@ std::vector<fs::path> files(const std::string& kind) {
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t at = 0; (at = s.find(from, at)) != std::string::npos; at += to.size()) s.replace(at, from.size(), to);
+  for (std::size_t at = 0; (at = s.find(from, at)) != std::string::npos; at += to.size())
+    s.replace(at, from.size(), to);
   return s;
 }
 
@@ -58,7 +59,8 @@ void check_command(const std::string& subcommand, const fs::path& file) {
 #else
   const std::string limit = "ulimit -v 2097152; ";
 #endif
-  const Result r = shell(limit + "timeout 30 \"$DRUMDEM\" " + subcommand + " '" + file.string() + "' --out '" + out.string() + "'");
+  const Result r =
+      shell(limit + "timeout 30 \"$DRUMDEM\" " + subcommand + " '" + file.string() + "' --out '" + out.string() + "'");
   BOOST_TEST(r.status == 2, file.filename() << ": exit status " << r.status << "\n" << r.output);
   BOOST_TEST(first_line_of(r.output) == "drumdem: error: " + expected, file.filename());
   BOOST_TEST(!fs::exists(out / "run.json"), file.filename() << " wrote a run before refusing");
@@ -94,7 +96,8 @@ BOOST_AUTO_TEST_CASE(the_scene_parser_refuses_each_in_process_without_allocating
     }
   }
   BOOST_TEST(refused_by_parser >= 30);
-  BOOST_TEST(max_rss_kb() - before < 200 * 1024, "the parser grew the process by " << (max_rss_kb() - before) / 1024 << " MiB");
+  BOOST_TEST(max_rss_kb() - before < 200 * 1024,
+             "the parser grew the process by " << (max_rss_kb() - before) / 1024 << " MiB");
 }
 
 BOOST_AUTO_TEST_CASE(the_study_parser_refuses_each_in_process) {

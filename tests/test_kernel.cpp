@@ -167,8 +167,8 @@ BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   });
 }
 
-using all_integrators = boost::mpl::list<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog, VelocityLeapfrogPredicted,
-                                         PositionLeapfrogPredicted>;
+using all_integrators = boost::mpl::list<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog,
+                                         VelocityLeapfrogPredicted, PositionLeapfrogPredicted>;
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all_integrators) {
   // An oblique, spinning, cohesive, frictional, damped collision of unequal grains.
@@ -201,8 +201,8 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(declared_force_evaluations_are_what_the_kernel_cou
     scheme.start(g, kernel, 0.0);
     BOOST_TEST(kernel.evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start));
     for (int step = 0; step < 250; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
-    BOOST_TEST(kernel.evaluations() ==
-               static_cast<std::uint64_t>(Scheme::force_evaluations_at_start + 250 * Scheme::force_evaluations_per_step));
+    BOOST_TEST(kernel.evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start +
+                                                                  250 * Scheme::force_evaluations_per_step));
     return 0;
   });
 }

@@ -30,7 +30,7 @@ constexpr double R = 0.05, r = 5e-4;
 Grains pile(const std::function<double(double)>& height) {
   Grains g;
   const double s = 2 * r, h = s * std::sqrt(3.0) / 2;
-  for (int row = 0; -R + r + row * h < R; ++row) {
+  for (int row = 0; - R + r + row * h < R; ++row) {
     const double y = -R + r + row * h;
     for (double x = -R + (row % 2 ? r : 0); x < R; x += s)
       if (x * x + y * y < (R - r) * (R - r) && y <= height(x)) g.add(x, y, 0, 0, 0, r, 4e-6, 0.5);
@@ -43,7 +43,8 @@ fs::path write_run(const std::string& name, const std::vector<Grains>& frames, b
   const fs::path dir = fs::temp_directory_path() / ("drumdem-measure-" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   FrameWriter writer(dir);
-  for (std::size_t k = 0; k < frames.size(); ++k) writer.write(frames[k], static_cast<int>(k), 0.25 * static_cast<double>(k));
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    writer.write(frames[k], static_cast<int>(k), 0.25 * static_cast<double>(k));
   writer.write_indexes();
   const double omega = rpm * 2 * std::numbers::pi / 60;
   std::ofstream manifest(dir / "run.json");
@@ -133,8 +134,9 @@ BOOST_AUTO_TEST_CASE(linear_shear_plus_rotation_profile_is_recovered) {
   const SurfaceAnalysis s = analyse_surface(run);
   const VelocityProfile p = velocity_profile(run, s);
   const double d = 2 * r;
-  for (std::size_t k = 0; k < p.depth.size(); ++k)
-    BOOST_TEST_CONTEXT("bin at depth " << p.depth[k]) { BOOST_TEST(std::abs(p.velocity[k] - shear(p.depth[k])) < V * d / h); }
+  for (std::size_t k = 0; k < p.depth.size(); ++k) BOOST_TEST_CONTEXT("bin at depth " << p.depth[k]) {
+      BOOST_TEST(std::abs(p.velocity[k] - shear(p.depth[k])) < V * d / h);
+    }
   BOOST_TEST(std::abs(p.surface_velocity - V) < V * d / h);
   // The lab-frame down-slope velocity V (1 - s/h) - omega s vanishes at s = h V / (V + omega h).
   BOOST_REQUIRE(p.flowing_layer_depth.has_value());
@@ -161,47 +163,58 @@ BOOST_AUTO_TEST_CASE(plug_flow_inflection_depth_is_recovered) {
 BOOST_AUTO_TEST_CASE(isoperimetric_ratio_of_known_shapes) {
   // Half disk: 4 pi (pi R^2 / 2) / (pi R + 2 R)^2 = 2 pi^2 / (pi + 2)^2.
   const SurfaceAnalysis half = analyse_surface(read_run(write_run("half", {pile([](double) { return 0.0; })}), 0));
-  BOOST_TEST(std::abs(isoperimetric_ratio(half, R) - 2 * std::pow(std::numbers::pi, 2) / std::pow(std::numbers::pi + 2, 2)) < 0.01);
+  BOOST_TEST(std::abs(isoperimetric_ratio(half, R) -
+                      2 * std::pow(std::numbers::pi, 2) / std::pow(std::numbers::pi + 2, 2)) < 0.01);
   // The segment below y = -R/2: area R^2 (pi/3 - sqrt(3)/4), perimeter R (2 pi / 3 + sqrt(3)).
   const SurfaceAnalysis low = analyse_surface(read_run(write_run("low", {pile([](double) { return -R / 2; })}), 0));
-  const double area = R * R * (std::numbers::pi / 3 - std::sqrt(3.0) / 4), length = R * (2 * std::numbers::pi / 3 + std::sqrt(3.0));
+  const double area = R * R * (std::numbers::pi / 3 - std::sqrt(3.0) / 4),
+               length = R * (2 * std::numbers::pi / 3 + std::sqrt(3.0));
   BOOST_TEST(std::abs(isoperimetric_ratio(low, R) - 4 * std::numbers::pi * area / (length * length)) < 0.01);
 }
 
 BOOST_AUTO_TEST_CASE(bad_inputs_are_clear_errors) {
   const auto no_drum = write_run("no-drum", {pile([](double x) { return 0.2 * x; })}, false);
-  BOOST_CHECK_EXCEPTION(analyse_surface(read_run(no_drum, 0)), std::runtime_error,
-                        [](const std::runtime_error& e) { return std::string(e.what()).find("needs a drum") != std::string::npos; });
+  BOOST_CHECK_EXCEPTION(analyse_surface(read_run(no_drum, 0)), std::runtime_error, [](const std::runtime_error& e) {
+    return std::string(e.what()).find("needs a drum") != std::string::npos;
+  });
   const auto some = write_run("some", {pile([](double x) { return 0.2 * x; })});
-  BOOST_CHECK_EXCEPTION(analyse_surface(read_run(some, 10.0)), std::runtime_error,
-                        [](const std::runtime_error& e) { return std::string(e.what()).find("no frames") != std::string::npos; });
-  BOOST_CHECK_EXCEPTION(read_run(fs::temp_directory_path() / "drumdem-no-such-run", 0), std::runtime_error,
-                        [](const std::runtime_error& e) { return std::string(e.what()).find("run.json") != std::string::npos; });
+  BOOST_CHECK_EXCEPTION(analyse_surface(read_run(some, 10.0)), std::runtime_error, [](const std::runtime_error& e) {
+    return std::string(e.what()).find("no frames") != std::string::npos;
+  });
+  BOOST_CHECK_EXCEPTION(
+      read_run(fs::temp_directory_path() / "drumdem-no-such-run", 0), std::runtime_error,
+      [](const std::runtime_error& e) { return std::string(e.what()).find("run.json") != std::string::npos; });
   // A frame listed in the index but missing on disk.
-  const auto missing = write_run("missing", {pile([](double x) { return 0.2 * x; }), pile([](double x) { return 0.2 * x; })});
+  const auto missing =
+      write_run("missing", {pile([](double x) { return 0.2 * x; }), pile([](double x) { return 0.2 * x; })});
   fs::remove(missing / "frames" / "frame_000001.csv");
-  BOOST_CHECK_EXCEPTION(read_run(missing, 0), std::runtime_error,
-                        [](const std::runtime_error& e) { return std::string(e.what()).find("frame_000001.csv") != std::string::npos; });
+  BOOST_CHECK_EXCEPTION(read_run(missing, 0), std::runtime_error, [](const std::runtime_error& e) {
+    return std::string(e.what()).find("frame_000001.csv") != std::string::npos;
+  });
   // Grains only deep in the drum, none near a surface band: a handful of grains.
   Grains few;
   few.add(0, -0.049, 0, 0, 0, r, 4e-6, 0.5);
   few.add(0.001, -0.049, 0, 0, 0, r, 4e-6, 0.5);
   const auto sparse = write_run("sparse", {few});
-  BOOST_CHECK_EXCEPTION(analyse_surface(read_run(sparse, 0)), std::runtime_error,
-                        [](const std::runtime_error& e) { return std::string(e.what()).find("surface") != std::string::npos; });
+  BOOST_CHECK_EXCEPTION(analyse_surface(read_run(sparse, 0)), std::runtime_error, [](const std::runtime_error& e) {
+    return std::string(e.what()).find("surface") != std::string::npos;
+  });
 }
 
 BOOST_AUTO_TEST_CASE(block_standard_error_of_correlated_frames) {
   // Constant blocks: no spread between blocks, no error; alternating blocks: the spread.
   BOOST_TEST(*block_standard_error(std::vector<double>(10, 2.0)) == 0.0);
   const std::vector<double> v{1, 1, 3, 3, 1, 1, 3, 3, 1, 1};
-  BOOST_TEST(*block_standard_error(v) == standard_deviation({1, 3, 1, 3, 1}) / std::sqrt(5.0), boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(*block_standard_error(v) == standard_deviation({1, 3, 1, 3, 1}) / std::sqrt(5.0),
+             boost::test_tools::tolerance(1e-12));
   BOOST_TEST(!block_standard_error({1.0}).has_value());
 }
 
 BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures) {
   std::vector<Grains> frames;
-  for (int k = 0; k < 6; ++k) frames.push_back(flowing_pile(28.0 + 0.5 * (k % 2), 3.14159, [](double s) { return s < 0.01 ? 0.3 * (1 - s / 0.01) : 0.0; }));
+  for (int k = 0; k < 6; ++k)
+    frames.push_back(
+        flowing_pile(28.0 + 0.5 * (k % 2), 3.14159, [](double s) { return s < 0.01 ? 0.3 * (1 - s / 0.01) : 0.0; }));
   const auto dir = write_run("command", frames);
   const std::string command = std::string(DRUMDEM_BINARY) + " analyse " + dir.string() + " > /dev/null";
   BOOST_TEST(std::system(command.c_str()) == 0);
@@ -214,11 +227,13 @@ BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures) {
   BOOST_TEST(m["frames_used"] == 6);
   BOOST_TEST(std::abs(m["angle_global_deg"].get<double>() - 28.25) < 0.5);
   BOOST_TEST(m["angle_global_deg_uncertainty"].get<double>() > 0.0);
-  for (const char* figure : {"snapshot.png", "surface.png", "profile.png", "theta_mid.png", "profile.csv", "surface.csv"})
+  for (const char* figure :
+       {"snapshot.png", "surface.png", "profile.png", "theta_mid.png", "profile.csv", "surface.csv"})
     BOOST_TEST(fs::exists(dir / "analysis" / figure), figure);
   // A drum-less run is a clear error, not a crash.
   const auto no_drum = write_run("command-no-drum", {pile([](double x) { return 0.2 * x; })}, false);
-  BOOST_TEST(WEXITSTATUS(std::system((std::string(DRUMDEM_BINARY) + " analyse " + no_drum.string() + " 2> /dev/null").c_str())) == 1);
+  BOOST_TEST(WEXITSTATUS(std::system(
+                 (std::string(DRUMDEM_BINARY) + " analyse " + no_drum.string() + " 2> /dev/null").c_str())) == 1);
 }
 
 BOOST_AUTO_TEST_CASE(dury_fit_recovers_a_known_c) {
@@ -238,11 +253,13 @@ BOOST_AUTO_TEST_CASE(dury_fit_recovers_a_known_c) {
   BOOST_TEST(fit.residual_rms_deg < 0.06);
   BOOST_TEST(fit.points == 15);
   // Without rotation the model gives the static angle; cohesion raises it (f(Bo) > 0).
-  BOOST_TEST(dury_angle_deg(c_true, {0, 0.05, 0, 0.6, 0}) == std::atan(0.6) * 180 / std::numbers::pi, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(dury_angle_deg(c_true, {0, 0.05, 0, 0.6, 0}) == std::atan(0.6) * 180 / std::numbers::pi,
+             boost::test_tools::tolerance(1e-9));
   BOOST_TEST(dury_static_tangent(10, 0.6) > dury_static_tangent(0, 0.6));
   // At high rotation tan(theta) grows like omega^(1/3): 8x omega, 2x slope.
   const DuryPoint slow{1e4, 0.05, 0, 0.6, 0}, fast{8e4, 0.05, 0, 0.6, 0};
-  const double ratio = std::tan(dury_angle_deg(c_true, fast) * std::numbers::pi / 180) / std::tan(dury_angle_deg(c_true, slow) * std::numbers::pi / 180);
+  const double ratio = std::tan(dury_angle_deg(c_true, fast) * std::numbers::pi / 180) /
+                       std::tan(dury_angle_deg(c_true, slow) * std::numbers::pi / 180);
   BOOST_TEST(std::abs(ratio - 2.0) < 0.05);
 }
 
@@ -250,8 +267,9 @@ BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model) {
   std::vector<fs::path> runs;
   for (double rpm : {20.0, 40.0, 60.0}) {
     const double angle = 32.0 + rpm / 10;  // above the static atan(0.6) = 31 deg, as the model has it
-    const auto dir = write_run("series-" + std::to_string(static_cast<int>(rpm)),
-                               {flowing_pile(angle, rpm * 0.1047, [](double s) { return s < 0.01 ? 0.3 * (1 - s / 0.01) : 0.0; })}, true, rpm);
+    const auto dir = write_run(
+        "series-" + std::to_string(static_cast<int>(rpm)),
+        {flowing_pile(angle, rpm * 0.1047, [](double s) { return s < 0.01 ? 0.3 * (1 - s / 0.01) : 0.0; })}, true, rpm);
     BOOST_TEST(std::system((std::string(DRUMDEM_BINARY) + " analyse " + dir.string() + " > /dev/null").c_str()) == 0);
     runs.push_back(dir);
   }
@@ -269,14 +287,15 @@ BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model) {
   const auto j = nlohmann::json::parse(in);
   BOOST_TEST(j["dury_fit"]["points"] == 3);
   BOOST_TEST(j["dury_fit"]["c"].get<double>() > 0.0);
-  for (const char* f : {"angles_vs_froude.png", "angles_vs_bond.png", "angles_vs_friction.png", "profiles.png", "plug_flow.png",
-                        "plug_flow_vs_bond.png", "isoperimetric.png", "isoperimetric_vs_bond.png", "fluctuations.png",
-                        "fluctuations_vs_bond.png", "dury_fit.png"})
+  for (const char* f : {"angles_vs_froude.png", "angles_vs_bond.png", "angles_vs_friction.png", "profiles.png",
+                        "plug_flow.png", "plug_flow_vs_bond.png", "isoperimetric.png", "isoperimetric_vs_bond.png",
+                        "fluctuations.png", "fluctuations_vs_bond.png", "dury_fit.png"})
     BOOST_TEST(fs::exists(out / f), f);
   // A run that was not analysed is named in the error.
   const auto raw = write_run("series-raw", {pile([](double x) { return 0.3 * x; })});
-  BOOST_TEST(WEXITSTATUS(std::system((std::string(DRUMDEM_BINARY) + " analyse --series --out " + out.string() + " " + raw.string() +
-                                      " 2> /dev/null").c_str())) == 1);
+  BOOST_TEST(WEXITSTATUS(std::system((std::string(DRUMDEM_BINARY) + " analyse --series --out " + out.string() + " " +
+                                      raw.string() + " 2> /dev/null")
+                                         .c_str())) == 1);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

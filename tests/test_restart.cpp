@@ -44,8 +44,9 @@ double random_delay(double straight_seconds) {
 // Starts `drumdem run scene --out dir`, sends it the signal after delay seconds, and reports
 // its exit status as "exit N" in the output.
 Result interrupt_run(const fs::path& scene, const fs::path& dir, const std::string& signal, double delay) {
-  return shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() + " --quiet --no-snapshot & pid=$!; sleep " +
-               std::to_string(delay) + "; kill -" + signal + " $pid; wait $pid; echo \"exit $?\"");
+  return shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() +
+               " --quiet --no-snapshot & pid=$!; sleep " + std::to_string(delay) + "; kill -" + signal +
+               " $pid; wait $pid; echo \"exit $?\"");
 }
 
 struct StraightRun {
@@ -115,12 +116,15 @@ BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identic
 BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_changed) {
   const fs::path scene = write_scene("short-drum", drum_scene);
   const fs::path run = scratch("short");
-  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + run.string() + " --quiet --no-snapshot --set run.duration=0.02").status == 0);
+  BOOST_TEST_REQUIRE(
+      run_drumdem("run " + scene.string() + " --out " + run.string() + " --quiet --no-snapshot --set run.duration=0.02")
+          .status == 0);
   const Result changed = run_drumdem("run " + scene.string() + " --resume " + run.string() +
-                                 " --set run.duration=0.04 --set contact.restitution=0.5 --set drum.rpm=20");
+                                     " --set run.duration=0.04 --set contact.restitution=0.5 --set drum.rpm=20");
   BOOST_TEST(changed.status == 2);
-  BOOST_TEST(contains(changed.output, "the scene differs from the checkpoint's: contact.restitution is 0.5 now, 0.9 in the "
-                                      "checkpoint; drum.rpm is 20.0 now, 40.0 in the checkpoint"),
+  BOOST_TEST(contains(changed.output,
+                      "the scene differs from the checkpoint's: contact.restitution is 0.5 now, 0.9 in the "
+                      "checkpoint; drum.rpm is 20.0 now, 40.0 in the checkpoint"),
              changed.output);
   // Extending the run is allowed, and continues from the last step.
   const Result longer = run_drumdem("run --resume " + run.string() + " --set run.duration=0.04 --quiet --no-snapshot");
@@ -128,19 +132,24 @@ BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_change
   BOOST_TEST(manifest(run)["steps"] == 8000);
   const Result shorter = run_drumdem("run --resume " + run.string() + " --set run.duration=0.01");
   BOOST_TEST(shorter.status == 2);
-  BOOST_TEST(contains(shorter.output, "run.duration = 0.01 s ends before the checkpoint (t = 0.04 s); allowed: >= 0.04"), shorter.output);
+  BOOST_TEST(
+      contains(shorter.output, "run.duration = 0.01 s ends before the checkpoint (t = 0.04 s); allowed: >= 0.04"),
+      shorter.output);
 }
 
 BOOST_AUTO_TEST_CASE(a_damaged_or_missing_checkpoint_is_named) {
   const fs::path scene = write_scene("tiny-drum", drum_scene);
   const fs::path run = scratch("tiny");
-  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + run.string() + " --quiet --no-snapshot --set run.duration=0.01").status == 0);
+  BOOST_TEST_REQUIRE(
+      run_drumdem("run " + scene.string() + " --out " + run.string() + " --quiet --no-snapshot --set run.duration=0.01")
+          .status == 0);
   std::string bytes = slurp(drumdem::checkpoint_path(run));
   bytes[bytes.size() / 2] ^= 0x10;
   std::ofstream(drumdem::checkpoint_path(run), std::ios::binary) << bytes;
   const Result damaged = run_drumdem("run --resume " + run.string());
   BOOST_TEST(damaged.status == 2);
-  BOOST_TEST(contains(damaged.output, "checkpoint " + drumdem::checkpoint_path(run).string() + " is damaged (checksum mismatch)"),
+  BOOST_TEST(contains(damaged.output,
+                      "checkpoint " + drumdem::checkpoint_path(run).string() + " is damaged (checksum mismatch)"),
              damaged.output);
   std::ofstream(drumdem::checkpoint_path(run), std::ios::binary) << bytes.substr(0, 100);
   BOOST_TEST(contains(run_drumdem("run --resume " + run.string()).output, "is damaged"));

@@ -63,7 +63,8 @@ BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
   const fs::path a = scratch("a"), b = scratch("b"), c = scratch("c");
   BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + a.string() + " --no-snapshot --quiet").status == 0);
   BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + b.string() + " --no-snapshot --quiet").status == 0);
-  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + c.string() + " --no-snapshot --quiet --set run.seed=8").status == 0);
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + c.string() + " --no-snapshot --quiet --set run.seed=8")
+                 .status == 0);
   for (int f = 0; f <= 5; ++f) {
     const std::string name = "frames/frame_00000" + std::to_string(f) + ".csv";
     BOOST_TEST(slurp(a / name) == slurp(b / name));
@@ -74,11 +75,15 @@ BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
 BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced) {
   const fs::path scene = write_scene("keep", small_drum);
   const fs::path out = scratch("keep");
-  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + out.string() + " --no-snapshot --quiet --set run.duration=0.01").status == 0);
+  BOOST_TEST(
+      run_drumdem("run " + scene.string() + " --out " + out.string() + " --no-snapshot --quiet --set run.duration=0.01")
+          .status == 0);
   const Result again = run_drumdem("run " + scene.string() + " --out " + out.string() + " --quiet");
   BOOST_TEST(again.status == 2);
   BOOST_TEST(contains(again.output, "already holds a run"));
-  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + out.string() + " --quiet --no-snapshot --force --set run.duration=0.01").status == 0);
+  BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + out.string() +
+                         " --quiet --no-snapshot --force --set run.duration=0.01")
+                 .status == 0);
 }
 
 BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
@@ -99,7 +104,7 @@ BOOST_AUTO_TEST_CASE(coarse_dt_is_refused_unless_allowed) {
   BOOST_TEST(contains(r.output, "--allow-coarse-dt"));
   BOOST_TEST(!fs::exists(out));
   const Result allowed = run_drumdem("run " + scene.string() + " --out " + out.string() +
-                                 " --quiet --no-snapshot --allow-coarse-dt --set integrator.dt=5e-5");
+                                     " --quiet --no-snapshot --allow-coarse-dt --set integrator.dt=5e-5");
   BOOST_TEST(allowed.status == 0);
 }
 

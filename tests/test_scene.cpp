@@ -74,7 +74,6 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
   return "";
 }
 
-
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(scene)
@@ -128,7 +127,7 @@ BOOST_AUTO_TEST_CASE(stiffness_from_delta_max_and_dt_from_factor) {
   soft.replace(soft.find("dt = 5e-6"), 9, "");
   const Scene s = load_scene_from_string(
       soft, {parse_override("contact.delta_max=5e-6"), parse_override("contact.characteristic_speed=0.5"),
-                   parse_override("integrator.dt_factor=0.05")});
+             parse_override("integrator.dt_factor=0.05")});
   BOOST_TEST(s.contact.stiffness == 4e-6 * 0.25 / (5e-6 * 5e-6), boost::test_tools::tolerance(1e-12));
   BOOST_TEST(s.integrator.dt == 0.05 * 3.141592653589793 * std::sqrt(4e-6 / s.contact.stiffness),
              boost::test_tools::tolerance(1e-12));
@@ -158,7 +157,9 @@ BOOST_AUTO_TEST_CASE(bad_values_name_key_value_and_range) {
       {{"run.duration=nan"}, {"run.duration = nan", "finite"}},
       {{"gravity=inf"}, {"gravity = inf", "finite"}},
       {{"contact.stiffness=\"soft\""}, {"contact.stiffness", "expected a number"}},
-      {{"integrator.scheme=rk4"}, {"integrator.scheme = \"rk4\"", "euler|trapezoid|velocity-leapfrog|position-leapfrog|velocity-leapfrog-predicted|position-leapfrog-predicted"}},
+      {{"integrator.scheme=rk4"},
+       {"integrator.scheme = \"rk4\"",
+        "euler|trapezoid|velocity-leapfrog|position-leapfrog|velocity-leapfrog-predicted|position-leapfrog-predicted"}},
       {{"contact.colour=3"}, {"unknown key 'contact.colour'"}},
       {{"speed=3"}, {"unknown key 'speed'"}},
       {{"contact.friction_model=\"cundall\""}, {"contact.friction_model", "allowed: \"coulomb\""}},
@@ -199,15 +200,18 @@ BOOST_AUTO_TEST_CASE(syntax_error_names_the_line) {
 
 BOOST_AUTO_TEST_CASE(explicit_grains_are_checked_against_the_drum_and_each_other) {
   const std::string drum = "[drum]\nradius = 0.01\n";
-  BOOST_TEST(contains(error_of(pair_scene + drum, {"grains=[{x=0.02, y=0, radius=5e-4, mass=4e-6}]"}),
-                      "outside the drum"));
+  BOOST_TEST(
+      contains(error_of(pair_scene + drum, {"grains=[{x=0.02, y=0, radius=5e-4, mass=4e-6}]"}), "outside the drum"));
   BOOST_TEST(contains(error_of(pair_scene + drum, {"grains=[{x=0.0099, y=0, radius=5e-4, mass=4e-6}]"}),
                       "grains[0] overlaps the drum wall by 80% of its radius; allowed: at most 20%"));
   // 10% overlap between grains: a valid saved pile; 30%: refused.
-  BOOST_TEST(error_of(pair_scene, {"grains=[{x=0, y=0, radius=5e-4, mass=4e-6}, {x=9.5e-4, y=0, radius=5e-4, mass=4e-6}]"}) == "");
-  BOOST_TEST(contains(error_of(pair_scene, {"grains=[{x=0, y=0, radius=5e-4, mass=4e-6}, {x=8.5e-4, y=0, radius=5e-4, mass=4e-6}]"}),
-                      "grains[0] and grains[1] overlap by 30% of the smaller radius; allowed: at most 20%"));
-  BOOST_TEST(contains(error_of(pair_scene, {"grains=[{x=0, y=0, radius=-5e-4, mass=4e-6}]"}), "grains[0].radius = -5e-04 is out of range; allowed: > 0"));
+  BOOST_TEST(error_of(pair_scene,
+                      {"grains=[{x=0, y=0, radius=5e-4, mass=4e-6}, {x=9.5e-4, y=0, radius=5e-4, mass=4e-6}]"}) == "");
+  BOOST_TEST(contains(
+      error_of(pair_scene, {"grains=[{x=0, y=0, radius=5e-4, mass=4e-6}, {x=8.5e-4, y=0, radius=5e-4, mass=4e-6}]"}),
+      "grains[0] and grains[1] overlap by 30% of the smaller radius; allowed: at most 20%"));
+  BOOST_TEST(contains(error_of(pair_scene, {"grains=[{x=0, y=0, radius=-5e-4, mass=4e-6}]"}),
+                      "grains[0].radius = -5e-04 is out of range; allowed: > 0"));
   BOOST_TEST(contains(error_of(pair_scene, {"grains=[{x=0, y=0, radius=5e-4, mass=0}]"}), "grains[0].mass = 0"));
   std::string fill_without_drum = drum_scene;
   fill_without_drum.replace(fill_without_drum.find("[drum]"), 30, "");

@@ -16,7 +16,8 @@ namespace {
 std::string small_study() {
   return std::string(R"(
 name = "test-study"
-scene = ")") + DRUMDEM_SOURCE_DIR + R"(/scenes/small-drum.toml"
+scene = ")") +
+         DRUMDEM_SOURCE_DIR + R"(/scenes/small-drum.toml"
 allow_coarse_dt = true
 seeds = [1]
 verification = "none"
@@ -87,12 +88,14 @@ BOOST_AUTO_TEST_SUITE(study)
 
 BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection) {
   UninterruptedStudy s;
-  for (const char* f : {"study.json", "points.csv", "report.md", "work_precision.png", "sensitivity.png", "profiles.png"})
+  for (const char* f :
+       {"study.json", "points.csv", "report.md", "work_precision.png", "sensitivity.png", "profiles.png"})
     BOOST_TEST(fs::exists(s.dir / f), f);
   const std::string csv = slurp(s.dir / "points.csv");
   BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 5);  // header + 4 runs
-  BOOST_TEST(contains(first_line(s.dir / "points.csv"), "integrator.dt,integrator.scheme,seed,status,angle_global_deg,"
-                                                          "angle_global_deg_uncertainty"));
+  BOOST_TEST(contains(first_line(s.dir / "points.csv"),
+                      "integrator.dt,integrator.scheme,seed,status,angle_global_deg,"
+                      "angle_global_deg_uncertainty"));
   BOOST_TEST(contains(first_line(s.dir / "points.csv"), ",wall_seconds,grain_steps_per_second,force_evaluations,"));
   const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
   BOOST_TEST(j["configurations"].size() == 4u);
@@ -145,8 +148,10 @@ BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one) {
 BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process) {
   UninterruptedStudy serial;
   const fs::path dir = scratch("study-mpi");
-  const Result mpi = shell("export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1; "
-                           "mpirun -np 2 \"$DRUMDEM\" study " + serial.file.string() + " --out " + dir.string() + " 2>&1");
+  const Result mpi = shell(
+      "export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1; "
+      "mpirun -np 2 \"$DRUMDEM\" study " +
+      serial.file.string() + " --out " + dir.string() + " 2>&1");
   BOOST_TEST_REQUIRE(mpi.status == 0, mpi.output);
   BOOST_TEST(contains(mpi.output, "on 2 rank(s)"), mpi.output);
   BOOST_TEST(contains(mpi.output, "[rank 1: "), mpi.output);

@@ -64,8 +64,6 @@ inline std::string first_line(const fs::path& p) {
   return line;
 }
 
-
-
 // The 200-grain drum the run and restart tests share: radius 0.012 m at 40 rpm, seed 7, with
 // the simulated duration and frame rate each test needs.
 inline std::string small_drum_scene(const std::string& duration, const std::string& fps) {
@@ -86,5 +84,6 @@ friction = 0.6
 [integrator]
 dt = 5e-6
 [run]
-duration = )" + duration + "\nfps = " + fps + "\nseed = 7\n";
+duration = )" +
+         duration + "\nfps = " + fps + "\nseed = 7\n";
 }

@@ -18,10 +18,11 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
   const Verification v = run_verification({false});
   for (const auto& l : v.ladders)
     BOOST_CHECK_MESSAGE(l.pass, l.problem << " " << l.metric << " " << l.scheme << " eps " << l.restitution << " phase "
-                                          << l.onset_phase << ": order " << l.fit.order << ", expected " << l.expected_order);
+                                          << l.onset_phase << ": order " << l.fit.order << ", expected "
+                                          << l.expected_order);
   for (const auto& c : v.checks)
-    BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured << ", reference "
-                                        << c.reference << " (" << c.criterion << ")");
+    BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
+                                        << ", reference " << c.reference << " (" << c.criterion << ")");
   // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
   BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u);  // and five CVODE-referenced ladders per scheme
 }
@@ -51,7 +52,8 @@ BOOST_AUTO_TEST_CASE(command_writes_report_json_and_figures) {
   fs::remove_all(out);
   const std::string command = std::string(DRUMDEM_BINARY) + " verify --quick --out " + out.string() + " > /dev/null";
   BOOST_TEST(std::system(command.c_str()) == 0);
-  for (const char* f : {"verify.json", "report.md", "convergence_restitution.png", "convergence_in_contact.png", "overlay_gap.png"})
+  for (const char* f :
+       {"verify.json", "report.md", "convergence_restitution.png", "convergence_in_contact.png", "overlay_gap.png"})
     BOOST_TEST(fs::exists(out / f), f);
   std::ifstream in(out / "verify.json");
   const auto j = nlohmann::json::parse(in);

@@ -52,8 +52,7 @@ Grains arkode_forward_euler(const Scene& scene, const Grains& start, long steps)
     check(ERKStepSetFixedStep(erk, scene.integrator.dt), "ERKStepSetFixedStep");
     check(ERKStepSetMaxNumSteps(erk, steps + 10), "ERKStepSetMaxNumSteps");
     double t = 0;
-    for (long k = 0; k < steps; ++k)
-      check(ERKStepEvolve(erk, 1e300, y, &t, ARK_ONE_STEP), "ERKStepEvolve");
+    for (long k = 0; k < steps; ++k) check(ERKStepEvolve(erk, 1e300, y, &t, ARK_ONE_STEP), "ERKStepEvolve");
     state_to_grains(N_VGetArrayPointer(y), out);
     ARKodeButcherTable_Free(euler);
     N_VDestroy(y);

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <numbers>
 
-
+#include "integrators/simulation.hpp"
+#include "integrators/stability.hpp"
 #include "physics/linear_contact.hpp"
 #include "scene/initial_state.hpp"
 #include "verification/arkode_comparison.hpp"
 #include "verification/cvode_reference.hpp"
-#include "integrators/simulation.hpp"
-#include "integrators/stability.hpp"
 #include "verification/drive.hpp"
 #include "verification/two_grain_collision.hpp"
 
@@ -48,8 +47,10 @@ void add_ladder(Verification& v, Ladder ladder, int skip_coarse) {
 }
 
 void collision_ladders(Verification& v, const VerificationOptions& o) {
-  const std::vector<double> restitutions = o.quick ? std::vector<double>{0.9, 0.5} : std::vector<double>{1.0, 0.9, 0.5, 0.1};
-  const std::vector<double> phases = o.quick ? std::vector<double>{1.0 / 3.0} : std::vector<double>{0.0, 1.0 / 3.0, 0.9};
+  const std::vector<double> restitutions =
+      o.quick ? std::vector<double>{0.9, 0.5} : std::vector<double>{1.0, 0.9, 0.5, 0.1};
+  const std::vector<double> phases =
+      o.quick ? std::vector<double>{1.0 / 3.0} : std::vector<double>{0.0, 1.0 / 3.0, 0.9};
   // N = 10 .. 5120; the order is fitted over the finest 5 levels (N = 320 .. 5120):
   // where an O(dt) onset error and an O(dt^2) error have opposite signs, the total passes
   // through zero at some coarse N, and a window that reaches back to it reads a false order.
@@ -175,7 +176,8 @@ double measured_limit(const std::string& scheme, double eps) {
 }
 
 void stability_checks(Verification& v, const VerificationOptions& o) {
-  const std::vector<double> restitutions = o.quick ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.1, 0.01};
+  const std::vector<double> restitutions =
+      o.quick ? std::vector<double>{1.0, 0.5} : std::vector<double>{1.0, 0.5, 0.1, 0.01};
   for (const auto& scheme : integrator_names())
     for (double eps : restitutions) {
       const LinearContact c = linear_contact(stiffness, eps, grain_mass);
@@ -193,8 +195,8 @@ void stability_checks(Verification& v, const VerificationOptions& o) {
       // damping ratio zeta, 2 (sqrt(1 + zeta^2) - zeta) (Belytschko).
       const double textbook = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta);
       k.criterion = "kernel bisection within 3% of the scheme's linear stability limit";
-      k.note = "zeta = " + std::to_string(zeta).substr(0, 6) + "; central-difference bound 2(sqrt(1+zeta^2)-zeta) = " +
-               std::to_string(textbook).substr(0, 6);
+      k.note = "zeta = " + std::to_string(zeta).substr(0, 6) +
+               "; central-difference bound 2(sqrt(1+zeta^2)-zeta) = " + std::to_string(textbook).substr(0, 6);
       k.pass = std::abs(measured - theory) <= 0.03 * theory;
       v.checks.push_back(k);
     }
@@ -221,8 +223,9 @@ void stability_checks(Verification& v, const VerificationOptions& o) {
     const double measured = std::pow(last / first, 1.0 / (periods - 1));
     const double det = scheme == "euler" ? 1 + w0_dt * w0_dt : 1 + 0.5 * w0_dt * w0_dt;
     const double theory = std::pow(det, 0.5 * static_cast<double>(steps_per_period));
-    v.checks.push_back({"stability", "amplitude growth per period, undamped contact, w0*dt = 0.1", scheme, measured, theory,
-                        "within 1% of det(M)^(N/2), N steps per period", "unstable at every dt", std::abs(measured - theory) < 0.01 * theory});
+    v.checks.push_back({"stability", "amplitude growth per period, undamped contact, w0*dt = 0.1", scheme, measured,
+                        theory, "within 1% of det(M)^(N/2), N steps per period", "unstable at every dt",
+                        std::abs(measured - theory) < 0.01 * theory});
   }
 }
 
@@ -314,15 +317,16 @@ void friction_checks(Verification& v, const VerificationOptions&) {
                           "relative difference < 1e-5 (the 1000 m wall turns the normal by ~5e-7 rad)",
                           "clipped dashpot, eps 0.5, mu 0.1, v_t 1, v_n 0.1 m/s, 200 steps per collision",
                           std::abs(out_t - expected_vt) < 1e-5 * std::abs(expected_vt)});
-      v.checks.push_back({"friction", "oblique sliding impact: omega' vs -2 (v_t - v_t') / R (= -2 mu (1+e) v_n / R)", scheme,
-                          g.omega[0], expected_spin, "relative difference < 1e-5", "",
+      v.checks.push_back({"friction", "oblique sliding impact: omega' vs -2 (v_t - v_t') / R (= -2 mu (1+e) v_n / R)",
+                          scheme, g.omega[0], expected_spin, "relative difference < 1e-5", "",
                           std::abs(g.omega[0] - expected_spin) < 1e-5 * std::abs(expected_spin)});
       if (is_leapfrog(scheme)) {
         const double clipped = wall.clipped_restitution();
-        v.checks.push_back({"clipping", "normal restitution with the attraction clipped vs closed form e*", scheme, e, clipped,
-                            "within 0.5% at 200 steps per collision",
-                            "unclipped eps = 0.5; e* = |d delta/dt (t*)| / v, t* = [pi - atan2(2 beta w, w^2 - beta^2)]/w",
-                            std::abs(e - clipped) < 0.005 * clipped});
+        v.checks.push_back(
+            {"clipping", "normal restitution with the attraction clipped vs closed form e*", scheme, e, clipped,
+             "within 0.5% at 200 steps per collision",
+             "unclipped eps = 0.5; e* = |d delta/dt (t*)| / v, t* = [pi - atan2(2 beta w, w^2 - beta^2)]/w",
+             std::abs(e - clipped) < 0.005 * clipped});
       }
     }
     // A disk launched sliding on the wall: sliding stops at u0 / (3 mu g), then it rolls at 2 u0 / 3.
@@ -339,18 +343,22 @@ void friction_checks(Verification& v, const VerificationOptions&) {
         if (measured_stop < 0 && slip < 3 * mu * gravity * 5e-6) measured_stop = static_cast<double>(step) * 5e-6;
         return true;
       });
-      v.checks.push_back({"friction", "sliding disk: time when sliding stops vs u0/(3 mu g)", scheme, measured_stop, stop_time,
-                          "within 1%", "u0 = 0.5 m/s, mu = 0.3", std::abs(measured_stop - stop_time) < 0.01 * stop_time});
-      v.checks.push_back({"friction", "sliding disk: rolling speed vs 2 u0 / 3", scheme, g.vx[0], 2 * u0 / 3, "within 0.1%",
-                          "slip-only Coulomb chatters around zero slip by ~mu g dt", std::abs(g.vx[0] - 2 * u0 / 3) < 1e-3 * 2 * u0 / 3});
+      v.checks.push_back({"friction", "sliding disk: time when sliding stops vs u0/(3 mu g)", scheme, measured_stop,
+                          stop_time, "within 1%", "u0 = 0.5 m/s, mu = 0.3",
+                          std::abs(measured_stop - stop_time) < 0.01 * stop_time});
+      v.checks.push_back({"friction", "sliding disk: rolling speed vs 2 u0 / 3", scheme, g.vx[0], 2 * u0 / 3,
+                          "within 0.1%", "slip-only Coulomb chatters around zero slip by ~mu g dt",
+                          std::abs(g.vx[0] - 2 * u0 / 3) < 1e-3 * 2 * u0 / 3});
     }
     // Energy never increases in an oblique impact, over a sweep of impact angles.
     {
       double worst = -1e300;
       for (int angle = 0; angle <= 85; angle += 5) {
         const double a = angle * std::numbers::pi / 180.0, speed = 0.2;
-        Scene s = wall_scene(scheme, flat, 0.0, 0.9, 0.3, linear_contact(stiffness, 0.9, grain_mass).collision_time() / 100.0);
-        s.grains = {{0.0, -(flat - grain_radius - 1e-6), speed * std::sin(a), -speed * std::cos(a), 0, grain_radius, grain_mass, 0.5}};
+        Scene s = wall_scene(scheme, flat, 0.0, 0.9, 0.3,
+                             linear_contact(stiffness, 0.9, grain_mass).collision_time() / 100.0);
+        s.grains = {{0.0, -(flat - grain_radius - 1e-6), speed * std::sin(a), -speed * std::cos(a), 0, grain_radius,
+                     grain_mass, 0.5}};
         Grains g = initial_grains(s);
         bool touched = false;
         drive(s, g, 100000, [&](long, const Grains& state) {
@@ -359,7 +367,8 @@ void friction_checks(Verification& v, const VerificationOptions&) {
           return !(touched && gap > 0);
         });
         const double before = 0.5 * grain_mass * speed * speed;
-        const double after = 0.5 * grain_mass * (g.vx[0] * g.vx[0] + g.vy[0] * g.vy[0]) + 0.5 * g.inertia[0] * g.omega[0] * g.omega[0];
+        const double after =
+            0.5 * grain_mass * (g.vx[0] * g.vx[0] + g.vy[0] * g.vy[0]) + 0.5 * g.inertia[0] * g.omega[0] * g.omega[0];
         worst = std::max(worst, after / before - 1.0);
       }
       v.checks.push_back({"energy", "oblique impacts 0..85 deg: largest relative energy change", scheme, worst, 0.0,
@@ -389,10 +398,13 @@ void friction_checks(Verification& v, const VerificationOptions&) {
       const double speed = std::hypot(g.vx[0], g.vy[0]);
       const double acceleration = speed / (steps * step_dt);
       const double rolling = 2.0 / 3.0 * gravity * std::sin(theta);
-      v.checks.push_back({"friction", "disk on a 15 deg slope (static friction would hold sliding): acceleration vs rolling (2/3) g sin", scheme,
-                          acceleration, rolling, "within 1%",
-                          "mean |slip| (the creep) = " + std::to_string(slip_sum / steps) + " m/s; mu g dt = " + std::to_string(mu * gravity * step_dt),
-                          std::abs(acceleration - rolling) < 0.01 * rolling});
+      v.checks.push_back(
+          {"friction",
+           "disk on a 15 deg slope (static friction would hold sliding): acceleration vs rolling (2/3) g sin", scheme,
+           acceleration, rolling, "within 1%",
+           "mean |slip| (the creep) = " + std::to_string(slip_sum / steps) +
+               " m/s; mu g dt = " + std::to_string(mu * gravity * step_dt),
+           std::abs(acceleration - rolling) < 0.01 * rolling});
     }
   }
 }
@@ -417,8 +429,9 @@ void cohesion_checks(Verification& v) {
       return 0;
     });
     const double fc = bond * grain_mass * 9.81;
-    v.checks.push_back({"cohesion", "pull-off force at gap p/2, Bo = " + std::to_string(static_cast<int>(bond)), "kernel", force, fc,
-                        "equals F_c = Bo m g to 1e-12", "pulls grain 0 towards +x", std::abs(force - fc) < 1e-12 * fc});
+    v.checks.push_back({"cohesion", "pull-off force at gap p/2, Bo = " + std::to_string(static_cast<int>(bond)),
+                        "kernel", force, fc, "equals F_c = Bo m g to 1e-12", "pulls grain 0 towards +x",
+                        std::abs(force - fc) < 1e-12 * fc});
   }
 }
 
@@ -454,8 +467,10 @@ void reference_checks(Verification& v) {
       if (tol == 1e-8) loose = error;
       if (tol == 1e-12) tight = error;
     }
-    v.checks.push_back({"reference", "CVODE two-grain restitution error at rtol 1e-12, eps = " + std::to_string(eps).substr(0, 3), "cvode-adams",
-                        tight, 1e-8, "below 1e-8, and 100x below its error at rtol 1e-8", sweep, tight < 1e-8 && tight < loose / 100});
+    v.checks.push_back({"reference",
+                        "CVODE two-grain restitution error at rtol 1e-12, eps = " + std::to_string(eps).substr(0, 3),
+                        "cvode-adams", tight, 1e-8, "below 1e-8, and 100x below its error at rtol 1e-8", sweep,
+                        tight < 1e-8 && tight < loose / 100});
   }
 
   const std::vector<std::string> names = integrator_names();
@@ -469,8 +484,10 @@ void reference_checks(Verification& v) {
     const Grains start = initial_grains(s);
     const ReferenceResult ref = cvode_reference(s, start, t_end, 1e-12);
     const ReferenceResult looser = cvode_reference(s, start, t_end, 1e-10);
-    const double reference_spread = std::max({std::abs(looser.grains.vx[0] - ref.grains.vx[0]), std::abs(looser.grains.vy[0] - ref.grains.vy[0]),
-                                              grain_radius * std::abs(looser.grains.omega[0] - ref.grains.omega[0])}) / 0.1;
+    const double reference_spread =
+        std::max({std::abs(looser.grains.vx[0] - ref.grains.vx[0]), std::abs(looser.grains.vy[0] - ref.grains.vy[0]),
+                  grain_radius * std::abs(looser.grains.omega[0] - ref.grains.omega[0])}) /
+        0.1;
     double finest = 1e300;
     for (const auto& scheme : names) {
       Ladder l = make_ladder("wall impact vs CVODE", "velocity and spin", scheme, 0.9, -1);
@@ -481,14 +498,16 @@ void reference_checks(Verification& v) {
         Grains g = start;
         drive(s, g, std::lround(2 * steps), [](long, const Grains&) { return true; });
         const double error = std::max({std::abs(g.vx[0] - ref.grains.vx[0]), std::abs(g.vy[0] - ref.grains.vy[0]),
-                                       grain_radius * std::abs(g.omega[0] - ref.grains.omega[0])}) / 0.1;
+                                       grain_radius * std::abs(g.omega[0] - ref.grains.omega[0])}) /
+                             0.1;
         l.record(steps, s.integrator.dt, error);
       }
       finest = std::min(finest, l.error.back());
       add_ladder(v, l, 5);
     }
-    v.checks.push_back({"reference", "oblique wall impact: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)", "cvode-adams",
-                        reference_spread, finest, "below 1/10 of the smallest integrator error it judges (the reference column)",
+    v.checks.push_back({"reference", "oblique wall impact: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)",
+                        "cvode-adams", reference_spread, finest,
+                        "below 1/10 of the smallest integrator error it judges (the reference column)",
                         std::to_string(ref.steps) + " CVODE steps, " + std::to_string(ref.events) + " events",
                         reference_spread < 0.1 * finest});
   }
@@ -521,13 +540,15 @@ void reference_checks(Verification& v) {
         Grains g = start;
         drive(s, g, std::lround(32 * steps), [](long, const Grains&) { return true; });
         const double gap = g.x[1] - g.x[0] - 2 * grain_radius, rate = g.vx[1] - g.vx[0];
-        l.record(steps, s.integrator.dt, std::max(std::abs(gap - ref_gap) / range, std::abs(rate - ref_rate) / speed_scale));
+        l.record(steps, s.integrator.dt,
+                 std::max(std::abs(gap - ref_gap) / range, std::abs(rate - ref_rate) / speed_scale));
       }
       finest = std::min(finest, l.error.back());
       add_ladder(v, l, 5);
     }
-    v.checks.push_back({"reference", "cohesive pair: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)", "cvode-adams",
-                        reference_spread, finest, "below 1/10 of the smallest integrator error it judges (the reference column)",
+    v.checks.push_back({"reference", "cohesive pair: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)",
+                        "cvode-adams", reference_spread, finest,
+                        "below 1/10 of the smallest integrator error it judges (the reference column)",
                         std::to_string(ref.steps) + " CVODE steps", reference_spread < 0.1 * finest});
     v.checks.push_back({"reference", "cohesive pair: contact-state changes located by CVODE over 32 t_c", "cvode-adams",
                         static_cast<double>(ref.events), 2.0, "at least 2 (captured: it bounces and stays in the well)",
@@ -555,7 +576,8 @@ void reference_checks(Verification& v) {
     // (c) A three-grain chain: the first grain hits the second, which then hits the third.
     Scene s = pair_scene(0.9);
     const double d = 2 * grain_radius + 1e-4;
-    s.grains = {{-d, 0, 0.2, 0, 0, grain_radius, grain_mass, 0.5}, {0, 0, 0, 0, 0, grain_radius, grain_mass, 0.5},
+    s.grains = {{-d, 0, 0.2, 0, 0, grain_radius, grain_mass, 0.5},
+                {0, 0, 0, 0, 0, grain_radius, grain_mass, 0.5},
                 {d, 0, 0, 0, 0, grain_radius, grain_mass, 0.5}};
     const double tc = linear_contact(stiffness, 0.9, grain_mass / 2).collision_time();
     cases.push_back({"three-grain chain", "collision", s, 12 * tc, tc, grain_radius, 0.2});
@@ -585,7 +607,9 @@ void reference_checks(Verification& v) {
     const double max_step = mc.time_unit / 50;
     double finest = 1e300, spread = 0;
     std::vector<Ladder> ladders;
-    for (const auto& scheme : names) ladders.push_back(make_ladder(mc.name + " vs CVODE", "positions and velocities", scheme, mc.scene.contact.restitution, -1));
+    for (const auto& scheme : names)
+      ladders.push_back(
+          make_ladder(mc.name + " vs CVODE", "positions and velocities", scheme, mc.scene.contact.restitution, -1));
     for (int k = 0; k < 8; ++k) {
       const double steps = 10 << k;
       const double dt = mc.time_unit / steps;
@@ -607,11 +631,13 @@ void reference_checks(Verification& v) {
           mc.scene.integrator.scheme = names[s_index];
           mc.scene.integrator.dt = dt;
           Grains g = start;
-          drive(mc.scene, g, full_steps, [](long, const Grains&) { return true; }, shift);
+          drive(
+              mc.scene, g, full_steps, [](long, const Grains&) { return true; }, shift);
           worst[s_index] = std::max(worst[s_index], error_of(g));
         }
       }
-      for (std::size_t s_index = 0; s_index < names.size(); ++s_index) ladders[s_index].record(steps, dt, worst[s_index]);
+      for (std::size_t s_index = 0; s_index < names.size(); ++s_index)
+        ladders[s_index].record(steps, dt, worst[s_index]);
     }
     for (auto& l : ladders) {
       finest = std::min(finest, l.error.back());
@@ -621,8 +647,9 @@ void reference_checks(Verification& v) {
       add_ladder(v, l, 4);
       v.ladders.back().problem = label;
     }
-    v.checks.push_back({"reference", mc.name + ": CVODE rtol 1e-11 vs 1e-12 without events (bounds the reference's own error)", "cvode-adams",
-                        spread, finest, "below 1/10 of the smallest integrator error it judges",
+    v.checks.push_back({"reference",
+                        mc.name + ": CVODE rtol 1e-11 vs 1e-12 without events (bounds the reference's own error)",
+                        "cvode-adams", spread, finest, "below 1/10 of the smallest integrator error it judges",
                         "max step t_c/50, no contact events located; with tolerance proportionality the rtol-1e-12 "
                         "reference errs ~10x less than this difference",
                         spread < 0.1 * finest});
@@ -643,10 +670,11 @@ void reference_checks(Verification& v) {
     drive(s, g, steps, [](long, const Grains&) { return true; });
     double worst = 0;
     for (std::size_t i = 0; i < 2; ++i)
-      worst = std::max({worst, std::abs(g.x[i] - reference.x[i]) / grain_radius, std::abs(g.vx[i] - reference.vx[i]) / 0.1,
-                        std::abs(g.vy[i] - reference.vy[i]) / 0.1});
-    v.checks.push_back({"reference", "drumdem euler vs ARKODE ERKStep forward Euler (fixed step), oblique collision", "euler", worst,
-                        0.0, "identical to round-off (<= 1e-13 of the scale)", "100 steps, 50 per collision", worst <= 1e-13});
+      worst = std::max({worst, std::abs(g.x[i] - reference.x[i]) / grain_radius,
+                        std::abs(g.vx[i] - reference.vx[i]) / 0.1, std::abs(g.vy[i] - reference.vy[i]) / 0.1});
+    v.checks.push_back({"reference", "drumdem euler vs ARKODE ERKStep forward Euler (fixed step), oblique collision",
+                        "euler", worst, 0.0, "identical to round-off (<= 1e-13 of the scale)",
+                        "100 steps, 50 per collision", worst <= 1e-13});
   }
 }
 
@@ -747,7 +775,8 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
   cases[3].scene.fill->settle = 0.2;
   for (auto& hc : cases) {
     const long steps = std::lround(hc.duration / hc.scene.integrator.dt);
-    for (const std::string scheme : {"velocity-leapfrog", "position-leapfrog", "velocity-leapfrog-predicted", "position-leapfrog-predicted"}) {
+    for (const std::string scheme :
+         {"velocity-leapfrog", "position-leapfrog", "velocity-leapfrog-predicted", "position-leapfrog-predicted"}) {
       hc.scene.integrator.scheme = scheme;
       Grains g = starting_grains(hc.scene);
       bool finite = true;
@@ -778,10 +807,13 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
       k.scheme = scheme;
       k.measured = worst_overlap;
       k.reference = 0.1;
-      k.criterion = std::string("finite, inside the drum, overlap <= 10% of a radius") +
-                    (hc.dissipative ? ", mechanical energy in the last fifth <= first fifth (+1% of peak kinetic)" : "");
+      k.criterion =
+          std::string("finite, inside the drum, overlap <= 10% of a radius") +
+          (hc.dissipative ? ", mechanical energy in the last fifth <= first fifth (+1% of peak kinetic)" : "");
       char note[256];
-      std::snprintf(note, sizeof note, "%d grains, %ld steps; mechanical energy first fifth %.4g J, last %.4g J; peak kinetic %.3g J; coordination at end %.2f",
+      std::snprintf(note, sizeof note,
+                    "%d grains, %ld steps; mechanical energy first fifth %.4g J, last %.4g J; peak kinetic %.3g J; "
+                    "coordination at end %.2f",
                     count, steps, early, late, peak_kinetic, coordination(g));
       k.note = note;
       k.pass = finite && worst_overlap <= 0.1 && energy_ok;
@@ -809,11 +841,12 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
       return true;
     });
     const double chatter = 0.5 * grain_mass * std::pow(mu * 9.81 * step_dt, 2);
-    v.checks.push_back({"hard cases", "friction at zero slip: largest kinetic energy in the last 0.1 s / chatter scale", scheme,
-                        late / chatter, 1.0, "no growth (last 0.1 s <= first 0.1 s) and below 4x the chatter scale 1/2 m (mu g dt)^2",
-                        "1 s at rest on the wall, nudged by 1e-6 m/s; first 0.1 s: " + std::to_string(early / chatter).substr(0, 6) +
-                            " x chatter scale",
-                        late <= early * (1 + 1e-9) && late <= 4 * chatter});
+    v.checks.push_back(
+        {"hard cases", "friction at zero slip: largest kinetic energy in the last 0.1 s / chatter scale", scheme,
+         late / chatter, 1.0, "no growth (last 0.1 s <= first 0.1 s) and below 4x the chatter scale 1/2 m (mu g dt)^2",
+         "1 s at rest on the wall, nudged by 1e-6 m/s; first 0.1 s: " + std::to_string(early / chatter).substr(0, 6) +
+             " x chatter scale",
+         late <= early * (1 + 1e-9) && late <= 4 * chatter});
   }
 }
 
@@ -835,11 +868,14 @@ double expected_order(const std::string& scheme, const std::string& problem, con
         } else if (!damped) {
           why = "leapfrog, no velocity-dependent force: second order; the elastic force is continuous at onset and end";
         } else if (problem == "in-contact") {
-          why = is_predicted(scheme) ? "the dashpot sees a velocity predicted to O(dt^2): second order on the smooth contact"
-                                     : "the dashpot sees a velocity half a step old: first order";
+          why = is_predicted(scheme)
+                    ? "the dashpot sees a velocity predicted to O(dt^2): second order on the smooth contact"
+                    : "the dashpot sees a velocity half a step old: first order";
         }
         if (!damped || problem == "in-contact") return smooth;
-        why = "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the scheme";
+        why =
+            "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the "
+            "scheme";
         return std::min(smooth, 1.0);
       },
       integrator);

@@ -10,8 +10,8 @@ OrderFit fit_order(const std::vector<double>& dt, const std::vector<double>& err
   OrderFit fit;
   const int n = static_cast<int>(dt.size());
   for (int k = 0; k + 1 < n; ++k)
-    fit.pairwise.push_back(error[k] > 0 && error[k + 1] > 0 ? std::log(error[k] / error[k + 1]) / std::log(dt[k] / dt[k + 1])
-                                                              : NAN);
+    fit.pairwise.push_back(
+        error[k] > 0 && error[k + 1] > 0 ? std::log(error[k] / error[k + 1]) / std::log(dt[k] / dt[k + 1]) : NAN);
   // The window: from skip_coarse to the last point above the floor.
   fit.first = std::min(skip_coarse, n - 1);
   fit.last = fit.first - 1;

@@ -8,9 +8,9 @@
 namespace drumdem {
 
 struct OrderFit {
-  double order = 0;           // least-squares slope over the window
-  double order_stderr = 0;    // its standard error
-  int first = 0, last = -1;   // fit window: indices into the ladder (inclusive)
+  double order = 0;              // least-squares slope over the window
+  double order_stderr = 0;       // its standard error
+  int first = 0, last = -1;      // fit window: indices into the ladder (inclusive)
   std::vector<double> pairwise;  // size n-1
   bool valid() const { return last - first >= 1; }
 };

@@ -27,9 +27,12 @@ struct SwitchedLaw {
   double reach() const { return 1e3; }
   ContactForce evaluate(const ContactGeometry& c) const {
     switch (*branch) {
-      case Branch::touching: return law.touching(c);
-      case Branch::well: return law.apart(c);
-      default: return {};
+      case Branch::touching:
+        return law.touching(c);
+      case Branch::well:
+        return law.apart(c);
+      default:
+        return {};
     }
   }
 };
@@ -37,7 +40,9 @@ struct SwitchedLaw {
 struct Wrap {
   const Branch* branch;
   template <class Law>
-  SwitchedLaw<Law> operator()(const Law& law) const { return {law, branch}; }
+  SwitchedLaw<Law> operator()(const Law& law) const {
+    return {law, branch};
+  }
 };
 
 constexpr int per_grain = ode_values_per_grain;
@@ -80,12 +85,11 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed with flag " + std::to_string(flag));
 }
 
-
 // Integrates the problem with CVODE; with_events: roots on the single contact's gap, and the
 // branch switched at each.
 template <class P>
-ReferenceResult integrate(P& problem, const Scene& scene, double t_end, double tolerance, Branch* branch, bool with_events,
-                          double max_step) {
+ReferenceResult integrate(P& problem, const Scene& scene, double t_end, double tolerance, Branch* branch,
+                          bool with_events, double max_step) {
   ReferenceResult result;
   const std::size_t grains = problem.grains.size();
   const bool cohesive = scene.cohesion.enabled() && !scene.drum;
@@ -146,7 +150,8 @@ ReferenceResult integrate(P& problem, const Scene& scene, double t_end, double t
 ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double t_end, double tolerance) {
   const bool pair = !scene.drum && start.size() == 2;
   const bool wall = scene.drum && start.size() == 1;
-  if (!pair && !wall) throw std::runtime_error("cvode_reference: needs two grains without a drum, or one grain in a drum");
+  if (!pair && !wall)
+    throw std::runtime_error("cvode_reference: needs two grains without a drum, or one grain in a drum");
   Branch branch = Branch::beyond;
   ReferenceResult result;
   with_force_kernel(

@@ -13,10 +13,10 @@
 namespace drumdem {
 
 struct ReferenceResult {
-  Grains grains;          // state at t_end
-  long steps = 0;         // CVODE internal steps
+  Grains grains;   // state at t_end
+  long steps = 0;  // CVODE internal steps
   long rhs_evaluations = 0;
-  int events = 0;         // contact-state changes located
+  int events = 0;  // contact-state changes located
 };
 
 // Throws std::runtime_error if CVODE fails or the scene has more than one possible contact.

@@ -15,14 +15,15 @@ double error_at(const Ladder& l, double steps) {
 
 std::string ladder_key(const Ladder& l) {
   char buffer[256];
-  std::snprintf(buffer, sizeof buffer, "%s/%s/%s/eps=%.2f/phase=%.2f", l.problem.c_str(), l.metric.c_str(), l.scheme.c_str(),
-                l.restitution, l.onset_phase);
+  std::snprintf(buffer, sizeof buffer, "%s/%s/%s/eps=%.2f/phase=%.2f", l.problem.c_str(), l.metric.c_str(),
+                l.scheme.c_str(), l.restitution, l.onset_phase);
   return buffer;
 }
 
 nlohmann::ordered_json golden_from(const Verification& v) {
   nlohmann::ordered_json j;
-  j["about"] = "drumdem accuracy regression: errors at fixed steps per collision and fitted orders of every verification ladder";
+  j["about"] =
+      "drumdem accuracy regression: errors at fixed steps per collision and fitted orders of every verification ladder";
   j["error_tolerance_relative"] = golden_error_tolerance;
   j["order_tolerance"] = golden_order_tolerance;
   auto& ladders = j["ladders"];
@@ -52,8 +53,8 @@ std::vector<std::string> regressions(const Verification& v, const nlohmann::json
       const std::string field = "error_N" + std::to_string(static_cast<int>(n));
       const double was = g.at(field).get<double>(), now = error_at(l, n);
       if (!(now <= was * (1.0 + error_tolerance) + 1e-15))
-        out.push_back(key + ": error at N = " + std::to_string(static_cast<int>(n)) + " grew from " + std::to_string(was) +
-                      " to " + std::to_string(now));
+        out.push_back(key + ": error at N = " + std::to_string(static_cast<int>(n)) + " grew from " +
+                      std::to_string(was) + " to " + std::to_string(now));
     }
     if (!g.at("order").is_null() && l.fit.valid() && l.fit.order < g.at("order").get<double>() - order_tolerance)
       out.push_back(key + ": fitted order fell from " + std::to_string(g.at("order").get<double>()) + " to " +

@@ -64,8 +64,7 @@ CollisionOutcome collide(const CollisionSetup& s) {
               out.trace_time.push_back(t - onset_time);
               out.trace_gap.push_back(gap);
             }
-            if (gap < 0 && previous_gap >= 0 && t_on < 0)
-              t_on = t - dt + dt * previous_gap / (previous_gap - gap);
+            if (gap < 0 && previous_gap >= 0 && t_on < 0) t_on = t - dt + dt * previous_gap / (previous_gap - gap);
             if (gap < 0) {
               const double exact = contact.gap(t - onset_time, s.approach_speed);
               out.gap_error_linf = std::max(out.gap_error_linf, std::abs(gap - exact) / peak);
@@ -97,8 +96,9 @@ CollisionOutcome collide(const CollisionSetup& s) {
             out.restitution = (g.vx[1] - g.vx[0]) / s.approach_speed;
             // Vertex of the parabola through the three step ends around the deepest one.
             const double denominator = before_best - 2.0 * best + after_best;
-            out.peak_overlap = denominator < 0 ? best - 0.125 * (after_best - before_best) * (after_best - before_best) / denominator
-                                               : best;
+            out.peak_overlap =
+                denominator < 0 ? best - 0.125 * (after_best - before_best) * (after_best - before_best) / denominator
+                                : best;
           }
           return 0;
         });

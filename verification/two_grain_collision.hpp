@@ -30,16 +30,16 @@ struct CollisionSetup {
 struct CollisionOutcome {
   double dt = 0;
   // Full collision.
-  double restitution = 0;             // outgoing / incoming relative normal speed
+  double restitution = 0;  // outgoing / incoming relative normal speed
   double expected_restitution = 0;
-  double contact_duration = 0;        // s, onset and end located by linear interpolation of the gap
-  double expected_duration = 0;       // t_c
-  double peak_overlap = 0;            // m, parabola through the three step ends around the maximum
+  double contact_duration = 0;   // s, onset and end located by linear interpolation of the gap
+  double expected_duration = 0;  // t_c
+  double peak_overlap = 0;       // m, parabola through the three step ends around the maximum
   double expected_peak_overlap = 0;
-  double gap_error_linf = 0;          // max |gap - analytic| over step ends in contact / peak overlap
+  double gap_error_linf = 0;  // max |gap - analytic| over step ends in contact / peak overlap
   // In-contact problem, at t = t_c/2 (the nearest step end).
-  double gap_error_end = 0;           // |gap - analytic| / peak overlap
-  double velocity_error_end = 0;      // |d gap/dt - analytic| / approach speed
+  double gap_error_end = 0;       // |gap - analytic| / peak overlap
+  double velocity_error_end = 0;  // |d gap/dt - analytic| / approach speed
   int steps = 0;
   std::vector<double> trace_time, trace_gap;  // step ends, time from contact onset (exact)
 };

@@ -23,8 +23,7 @@ struct Grains {
       a->assign(n, 0.0);
   }
 
-  void add(double px, double py, double pvx, double pvy, double spin, double r, double m,
-           double inertia_factor) {
+  void add(double px, double py, double pvx, double pvy, double spin, double r, double m, double inertia_factor) {
     x.push_back(px);
     y.push_back(py);
     vx.push_back(pvx);

@@ -13,8 +13,7 @@ namespace drumdem {
 void write_file_atomically(const std::filesystem::path& target, std::string_view contents) {
   const std::filesystem::path temporary = target.string() + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw std::runtime_error("cannot create " + temporary.string() + ": " + std::strerror(errno));
+  if (fd < 0) throw std::runtime_error("cannot create " + temporary.string() + ": " + std::strerror(errno));
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {

@@ -38,19 +38,27 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& run_directory
 
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   const std::size_t n = c.grains.size();
-  nlohmann::json header = {{"scene_toml", c.scene_toml},  {"overrides", c.overrides},
-                           {"scene_origin", c.scene_origin}, {"scheme", c.scheme},
-                           {"step", c.step},              {"time", c.time},
-                           {"frames_written", c.frames_written}, {"force_evaluations", c.force_evaluations},
-                           {"wall_seconds", c.wall_seconds}, {"energy_bound", c.energy_bound}, {"grains", n},
+  nlohmann::json header = {{"scene_toml", c.scene_toml},
+                           {"overrides", c.overrides},
+                           {"scene_origin", c.scene_origin},
+                           {"scheme", c.scheme},
+                           {"step", c.step},
+                           {"time", c.time},
+                           {"frames_written", c.frames_written},
+                           {"force_evaluations", c.force_evaluations},
+                           {"wall_seconds", c.wall_seconds},
+                           {"energy_bound", c.energy_bound},
+                           {"grains", n},
                            {"bytes", arrays * n * sizeof(double)}};
   std::string out(magic);
   out += header.dump();
   out += '\n';
   // A scheme that has not evaluated forces yet carries no acceleration: written as zeros.
   for_each_array(c.grains, c.carried, [&](const std::vector<double>& v) {
-    if (v.size() == n) out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
-    else out.append(n * sizeof(double), '\0');
+    if (v.size() == n)
+      out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
+    else
+      out.append(n * sizeof(double), '\0');
   });
   const std::uint64_t sum = fnv1a(out);
   out.append(reinterpret_cast<const char*>(&sum), sizeof sum);
@@ -59,10 +67,12 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
 
 Checkpoint read_checkpoint(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CheckpointError("no checkpoint at " + file.string() + " (was the run started by this version of drumdem?)");
+  if (!in)
+    throw CheckpointError("no checkpoint at " + file.string() + " (was the run started by this version of drumdem?)");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto bad = [&](const std::string& why) { return CheckpointError("checkpoint " + file.string() + " " + why); };
-  if (bytes.compare(0, magic.size(), magic) != 0) throw bad("is not a drumdem checkpoint (no 'drumdem-checkpoint 1' line)");
+  if (bytes.compare(0, magic.size(), magic) != 0)
+    throw bad("is not a drumdem checkpoint (no 'drumdem-checkpoint 1' line)");
   if (bytes.size() < magic.size() + sizeof(std::uint64_t)) throw bad("is truncated");
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
@@ -89,7 +99,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   } catch (const nlohmann::json::exception& e) {
     throw bad(std::string("has an unreadable header: ") + e.what());
   }
-  if (bytes.size() != eol + 1 + arrays * n * sizeof(double) + sizeof stored) throw bad("has the wrong size for its grain count");
+  if (bytes.size() != eol + 1 + arrays * n * sizeof(double) + sizeof stored)
+    throw bad("has the wrong size for its grain count");
   c.grains.resize(n);
   c.carried.resize(n);
   const char* p = bytes.data() + eol + 1;

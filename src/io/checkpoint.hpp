@@ -27,14 +27,14 @@ struct Checkpoint {
   std::vector<std::string> overrides;  // "section.key=value", applied to it
   std::string scene_origin;            // the scene file's name, for messages
   std::string scheme;
-  std::uint64_t step = 0;              // steps completed
-  double time = 0;                     // s, step * dt
+  std::uint64_t step = 0;  // steps completed
+  double time = 0;         // s, step * dt
   int frames_written = 0;
   std::uint64_t force_evaluations = 0;
-  double wall_seconds = 0;             // spent on the run so far, all sessions together
-  double energy_bound = 0;             // J/kg, the runaway-energy fault bound set at t = 0
+  double wall_seconds = 0;  // spent on the run so far, all sessions together
+  double energy_bound = 0;  // J/kg, the runaway-energy fault bound set at t = 0
   Grains grains;
-  Accelerations carried;               // the integrator's acceleration from the last step
+  Accelerations carried;  // the integrator's acceleration from the last step
 };
 
 struct CheckpointError : std::runtime_error {

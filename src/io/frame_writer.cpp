@@ -35,18 +35,31 @@ std::string frame_vtp(const Grains& g) {
          "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   out += "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
   out += "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) { append(out, g.radius[i]); out += '\n'; }
+  for (std::size_t i = 0; i < n; ++i) {
+    append(out, g.radius[i]);
+    out += '\n';
+  }
   out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) {
-    append(out, g.vx[i]); out += ' '; append(out, g.vy[i]); out += " 0\n";
+    append(out, g.vx[i]);
+    out += ' ';
+    append(out, g.vy[i]);
+    out += " 0\n";
   }
   out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"omega\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) { append(out, g.omega[i]); out += '\n'; }
+  for (std::size_t i = 0; i < n; ++i) {
+    append(out, g.omega[i]);
+    out += '\n';
+  }
   out += "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) out += std::to_string(i) + '\n';
-  out += "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  out +=
+      "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) {
-    append(out, g.x[i]); out += ' '; append(out, g.y[i]); out += " 0\n";
+    append(out, g.x[i]);
+    out += ' ';
+    append(out, g.y[i]);
+    out += " 0\n";
   }
   out += "</DataArray>\n</Points>\n</Piece>\n</PolyData>\n</VTKFile>\n";
   return out;
@@ -81,16 +94,19 @@ void FrameWriter::write(const Grains& grains, int frame, double time) {
 
 void FrameWriter::adopt(const std::vector<double>& times) {
   entries_.clear();
-  for (std::size_t k = 0; k < times.size(); ++k) entries_.push_back({static_cast<int>(k), times[k], frame_name(static_cast<int>(k))});
+  for (std::size_t k = 0; k < times.size(); ++k)
+    entries_.push_back({static_cast<int>(k), times[k], frame_name(static_cast<int>(k))});
 }
 
 void FrameWriter::write_indexes() const {
   std::string index = "frame,time,file\n";
   std::string pvd =
-      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\">\n<Collection>\n";
   for (const auto& e : entries_) {
     index += std::to_string(e.frame) + "," + exact_text(e.time) + "," + e.name + ".csv\n";
-    pvd += "<DataSet timestep=\"" + exact_text(e.time) + "\" group=\"\" part=\"0\" file=\"frames/" + e.name + ".vtp\"/>\n";
+    pvd +=
+        "<DataSet timestep=\"" + exact_text(e.time) + "\" group=\"\" part=\"0\" file=\"frames/" + e.name + ".vtp\"/>\n";
   }
   pvd += "</Collection>\n</VTKFile>\n";
   write_file_atomically(directory_ / "frames" / "index.csv", index);

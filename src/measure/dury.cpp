@@ -20,7 +20,8 @@ double dury_angle_deg(double c, const DuryPoint& p) {
   const double t0 = dury_static_tangent(p.bond, p.friction);
   // y^3 + a y^2 + b y + e = 0 with a = -t0, b = 1, e = -(c omega R^2 + t0).
   double roots[3];
-  const int n = gsl_poly_solve_cubic(-t0, 1.0, -(c * p.omega * p.radius * p.radius + t0), &roots[0], &roots[1], &roots[2]);
+  const int n =
+      gsl_poly_solve_cubic(-t0, 1.0, -(c * p.omega * p.radius * p.radius + t0), &roots[0], &roots[1], &roots[2]);
   const double slope = roots[n - 1];  // the largest real root (the only one while theta_0 < 60 deg)
   return std::atan(slope) * 180.0 / std::numbers::pi;
 }
@@ -33,7 +34,8 @@ struct Data {
 int residuals(const gsl_vector* x, void* data, gsl_vector* f) {
   const auto& points = *static_cast<Data*>(data)->points;
   const double c = gsl_vector_get(x, 0);
-  for (std::size_t i = 0; i < points.size(); ++i) gsl_vector_set(f, i, dury_angle_deg(c, points[i]) - points[i].angle_deg);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    gsl_vector_set(f, i, dury_angle_deg(c, points[i]) - points[i].angle_deg);
   return GSL_SUCCESS;
 }
 }  // namespace

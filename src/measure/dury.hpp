@@ -9,10 +9,10 @@
 namespace drumdem {
 
 struct DuryPoint {
-  double omega;   // drum angular velocity, rad/s
-  double radius;  // drum radius, m
-  double bond;    // Bo
-  double friction;  // mu
+  double omega;      // drum angular velocity, rad/s
+  double radius;     // drum radius, m
+  double bond;       // Bo
+  double friction;   // mu
   double angle_deg;  // measured dynamic angle
 };
 

@@ -47,7 +47,8 @@ VelocityProfile velocity_profile(const RunFrames& run, const SurfaceAnalysis& su
     }
     for (int k = 0; k < bins; ++k)
       if (frame_count[static_cast<std::size_t>(k)] > 0)
-        per_frame[static_cast<std::size_t>(k)].push_back(frame_sum[static_cast<std::size_t>(k)] / frame_count[static_cast<std::size_t>(k)]);
+        per_frame[static_cast<std::size_t>(k)].push_back(frame_sum[static_cast<std::size_t>(k)] /
+                                                         frame_count[static_cast<std::size_t>(k)]);
   }
   for (int k = 0; k < bins; ++k) {
     const auto count = samples[static_cast<std::size_t>(k)];
@@ -84,7 +85,8 @@ VelocityProfile velocity_profile(const RunFrames& run, const SurfaceAnalysis& su
       if (std::abs(p.derivative[k]) > std::abs(p.derivative[best])) best = k;
     // Noise in a linear profile must not read as an inflection: the deeper slope must beat
     // the surface one by 10%.
-    if (best > 0 && std::abs(p.derivative[best]) > 1.1 * std::abs(p.derivative[0])) p.plug_flow_depth = p.derivative_depth[best];
+    if (best > 0 && std::abs(p.derivative[best]) > 1.1 * std::abs(p.derivative[0]))
+      p.plug_flow_depth = p.derivative_depth[best];
   }
   return p;
 }
@@ -108,7 +110,8 @@ double isoperimetric_ratio(const SurfaceAnalysis& surface, double R) {
   for (const auto& [column, s] : columns) polygon.push_back({s.first / counts[column], s.second / counts[column]});
   polygon.push_back({x2, a * x2 + b});
   // The wall's arc from the right end, down through the bottom, back to the left end.
-  const double from = std::atan2(a * x2 + b, x2), to = std::atan2(a * x1 + b, x1) - 2 * std::numbers::pi * (std::atan2(a * x1 + b, x1) > from ? 1 : 0);
+  const double from = std::atan2(a * x2 + b, x2),
+               to = std::atan2(a * x1 + b, x1) - 2 * std::numbers::pi * (std::atan2(a * x1 + b, x1) > from ? 1 : 0);
   const int steps = 720;
   for (int k = 1; k < steps; ++k) {
     const double t = from + (to - from) * k / steps;

@@ -35,14 +35,14 @@
 namespace drumdem {
 
 struct VelocityProfile {
-  std::vector<double> depth;                 // mean depth of each bin's grains, m
-  std::vector<double> velocity;              // down-slope, rotating frame, m/s
-  std::vector<double> lab_velocity;          // down-slope, lab frame, m/s
+  std::vector<double> depth;                                // mean depth of each bin's grains, m
+  std::vector<double> velocity;                             // down-slope, rotating frame, m/s
+  std::vector<double> lab_velocity;                         // down-slope, lab frame, m/s
   std::vector<std::optional<double>> velocity_uncertainty;  // block standard error over frames
-  std::vector<int> samples;                  // grains counted per bin, all frames
-  std::vector<double> derivative_depth, derivative;  // of the smoothed profile, 1/s
-  double wall_depth = 0;                     // depth of the wall along the normal, m
-  double surface_velocity = 0;               // m/s
+  std::vector<int> samples;                                 // grains counted per bin, all frames
+  std::vector<double> derivative_depth, derivative;         // of the smoothed profile, 1/s
+  double wall_depth = 0;                                    // depth of the wall along the normal, m
+  double surface_velocity = 0;                              // m/s
   std::optional<double> surface_velocity_uncertainty;
   std::optional<double> flowing_layer_depth;  // m
   std::optional<double> plug_flow_depth;      // m

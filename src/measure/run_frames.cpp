@@ -47,7 +47,8 @@ Frame read_frame_csv(const std::filesystem::path& file) {
     ++number_of_line;
     if (line.empty()) continue;
     const auto cells = split(line);
-    if (cells.size() != 7) throw std::runtime_error(file.string() + ":" + std::to_string(number_of_line) + ": expected 7 columns");
+    if (cells.size() != 7)
+      throw std::runtime_error(file.string() + ":" + std::to_string(number_of_line) + ": expected 7 columns");
     f.x.push_back(number(cells[1], file, number_of_line));
     f.y.push_back(number(cells[2], file, number_of_line));
     f.vx.push_back(number(cells[3], file, number_of_line));
@@ -80,13 +81,16 @@ RunFrames read_run(const std::filesystem::path& dir, double skip) {
   if (!index) throw std::runtime_error("no frames/index.csv in " + dir.string());
   std::string line;
   std::getline(index, line);
-  if (line != "frame,time,file") throw std::runtime_error((dir / "frames/index.csv").string() + ":1: expected the header frame,time,file");
+  if (line != "frame,time,file")
+    throw std::runtime_error((dir / "frames/index.csv").string() + ":1: expected the header frame,time,file");
   int number_of_line = 1;
   while (std::getline(index, line)) {
     ++number_of_line;
     if (line.empty()) continue;
     const auto cells = split(line);
-    if (cells.size() != 3) throw std::runtime_error((dir / "frames/index.csv").string() + ":" + std::to_string(number_of_line) + ": expected 3 columns");
+    if (cells.size() != 3)
+      throw std::runtime_error((dir / "frames/index.csv").string() + ":" + std::to_string(number_of_line) +
+                               ": expected 3 columns");
     const double time = number(cells[1], dir / "frames/index.csv", number_of_line);
     if (time < skip) continue;
     Frame f = read_frame_csv(dir / "frames" / cells[2]);

@@ -25,7 +25,8 @@ std::optional<double> block_standard_error(const std::vector<double>& v, int blo
   std::vector<double> means;
   for (std::size_t b = 0; b < n; ++b) {
     const std::size_t begin = b * v.size() / n, end = (b + 1) * v.size() / n;
-    means.push_back(mean(std::vector<double>(v.begin() + static_cast<long>(begin), v.begin() + static_cast<long>(end))));
+    means.push_back(
+        mean(std::vector<double>(v.begin() + static_cast<long>(begin), v.begin() + static_cast<long>(end))));
   }
   return standard_deviation(means) / std::sqrt(static_cast<double>(n));
 }

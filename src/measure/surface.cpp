@@ -76,8 +76,10 @@ SurfaceAnalysis analyse_surface(const RunFrames& run) {
     out.points.clear();
     for (const auto& p : candidates)
       if (p.column >= out.first_column && p.column <= out.last_column) out.points.push_back(p);
-    if (out.points.size() < 8) throw std::runtime_error("no grains in the surface band: fewer than 8 surface points inside the span");
-    std::sort(out.points.begin(), out.points.end(), [](const SurfacePoint& a, const SurfacePoint& b) { return a.x < b.x; });
+    if (out.points.size() < 8)
+      throw std::runtime_error("no grains in the surface band: fewer than 8 surface points inside the span");
+    std::sort(out.points.begin(), out.points.end(),
+              [](const SurfacePoint& a, const SurfacePoint& b) { return a.x < b.x; });
     return fit_line(out.points, 0, out.points.size());
   };
   LineFit line = fit_line(candidates, 0, candidates.size());

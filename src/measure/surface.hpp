@@ -24,7 +24,7 @@ namespace drumdem {
 
 struct SurfacePoint {
   double x, y;
-  int frame;   // position in RunFrames::frames
+  int frame;  // position in RunFrames::frames
   int column;
 };
 
@@ -37,12 +37,13 @@ struct LineFit {
 LineFit fit_line(const std::vector<SurfacePoint>& points, std::size_t begin, std::size_t end);
 
 struct SurfaceAnalysis {
-  double column_width = 0;           // d, m
+  double column_width = 0;                 // d, m
   int first_column = 0, last_column = -1;  // kept span, inclusive
-  std::vector<SurfacePoint> points;  // kept points of all frames, sorted by x
+  std::vector<SurfacePoint> points;        // kept points of all frames, sorted by x
   LineFit global, bottom, mid, top;
-  std::vector<double> global_angle_per_frame, bottom_angle_per_frame, mid_angle_per_frame, top_angle_per_frame;  // degrees
-  double fluctuation_over_d = 0;     // spatio-temporal <sigma> / d
+  std::vector<double> global_angle_per_frame, bottom_angle_per_frame, mid_angle_per_frame,
+      top_angle_per_frame;        // degrees
+  double fluctuation_over_d = 0;  // spatio-temporal <sigma> / d
 };
 
 // Throws std::runtime_error for a drum-less run or frames without grains in the surface band.

@@ -24,8 +24,10 @@ struct ContactLaw {
 
   ContactForce evaluate(const ContactGeometry& c) const {
     // Without cohesion the kernel only hands over overlapping pairs (reach 0): no test at all.
-    if constexpr (!Cohesion::acts_apart) return touching(c);
-    else return c.gap < 0.0 ? touching(c) : apart(c);
+    if constexpr (!Cohesion::acts_apart)
+      return touching(c);
+    else
+      return c.gap < 0.0 ? touching(c) : apart(c);
   }
 
   // The two branches, also usable on their own (a reference solver extends each smoothly

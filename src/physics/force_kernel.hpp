@@ -13,10 +13,10 @@
 
 #include "core/grains.hpp"
 #include "physics/cell_grid.hpp"
-#include "physics/neighbour_list.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/effects/drum_wall.hpp"
 #include "physics/effects/gravity.hpp"
+#include "physics/neighbour_list.hpp"
 
 namespace drumdem {
 
@@ -32,9 +32,9 @@ struct ContactFault {
 struct KernelSettings {
   std::optional<DrumWall> wall;
   Gravity gravity{0.0};
-  double max_radius = 0;                 // m, sets the cell side
-  double overlap_fault_fraction = 0.2;   // an overlap above this fraction of a radius is a fault
-  double skin_fraction = 0.2;            // neighbour-list skin, as a fraction of max_radius
+  double max_radius = 0;                // m, sets the cell side
+  double overlap_fault_fraction = 0.2;  // an overlap above this fraction of a radius is a fault
+  double skin_fraction = 0.2;           // neighbour-list skin, as a fraction of max_radius
 };
 
 template <class GrainLaw, class WallLaw>
@@ -115,8 +115,7 @@ class ForceKernel {
         const ContactForce f = wall_law_.evaluate(c);
         fx[i] += f.normal * c.nx + f.tangential_x;
         fy[i] += f.normal * c.ny + f.tangential_y;
-        if constexpr (WallLaw::has_torque)
-          torque[i] -= radius[i] * (c.nx * f.tangential_y - c.ny * f.tangential_x);
+        if constexpr (WallLaw::has_torque) torque[i] -= radius[i] * (c.nx * f.tangential_y - c.ny * f.tangential_x);
       }
     }
 
@@ -144,8 +143,8 @@ class ForceKernel {
       return {-r, -r, r, r};
     }
     // No drum: the grid follows the grains. NaN compares false and is ignored here.
-    Box b{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-          std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest()};
+    Box b{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
+          std::numeric_limits<double>::lowest()};
     for (std::size_t i = 0; i < g.size(); ++i) {
       b.x_min = std::min(b.x_min, g.x[i]);
       b.x_max = std::max(b.x_max, g.x[i]);

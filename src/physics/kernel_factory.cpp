@@ -13,8 +13,7 @@ EffectChoice choose_effects(const Scene& scene) {
       choice.damping = dashpot;
   }
   if (c.friction > 0.0) choice.friction = CoulombSlipFriction{c.friction};
-  if (scene.cohesion.enabled())
-    choice.cohesion = QuadraticWellCohesion{scene.cohesion_force(), scene.cohesion.range};
+  if (scene.cohesion.enabled()) choice.cohesion = QuadraticWellCohesion{scene.cohesion_force(), scene.cohesion.range};
   return choice;
 }
 

@@ -33,7 +33,9 @@ std::vector<std::string> active_effects(const Scene& scene);
 // example to switch its branches at located events); the kernel is the same.
 struct UnwrappedLaw {
   template <class Law>
-  Law operator()(const Law& law) const { return law; }
+  Law operator()(const Law& law) const {
+    return law;
+  }
 };
 
 template <class Visitor, class Wrap = UnwrappedLaw>

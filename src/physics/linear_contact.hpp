@@ -44,9 +44,7 @@ struct LinearContact {
 };
 
 inline LinearContact linear_contact(double stiffness, double restitution, double effective_mass) {
-  const double eta = restitution < 1.0
-                         ? dashpot_coefficient(restitution, stiffness) * std::sqrt(effective_mass)
-                         : 0.0;
+  const double eta = restitution < 1.0 ? dashpot_coefficient(restitution, stiffness) * std::sqrt(effective_mass) : 0.0;
   return {effective_mass, stiffness, eta};
 }
 

@@ -5,8 +5,7 @@
 namespace drumdem {
 
 DerivedValues derive(const Scene& scene, const Grains& grains) {
-  double lightest = grains.size() ? *std::min_element(grains.mass.begin(), grains.mass.end())
-                                  : scene.reference_mass();
+  double lightest = grains.size() ? *std::min_element(grains.mass.begin(), grains.mass.end()) : scene.reference_mass();
   const auto& c = scene.contact;
   DerivedValues d{};
   d.grain_grain = linear_contact(c.stiffness, c.restitution, lightest / 2.0);

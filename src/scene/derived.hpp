@@ -15,7 +15,7 @@ struct DerivedValues {
   double steps_per_collision;  // shortest collision time / dt
   double froude;               // omega_d^2 R / g (0 without a drum)
   double bond;
-  double cohesion_force;       // F_c, N
+  double cohesion_force;  // F_c, N
 };
 
 DerivedValues derive(const Scene& scene, const Grains& grains);

@@ -84,9 +84,9 @@ void validate_explicit(const Scene& scene, const Grains& g, double max_fraction)
     const double smaller = std::min(g.radius[i], g.radius[j]);
     if (gap < -max_fraction * smaller) {
       const int a = std::min(i, j), b = std::max(i, j);
-      throw SceneError("grains[" + std::to_string(a) + "] and grains[" + std::to_string(b) +
-                       "] overlap by " + num(-gap / smaller * 100) +
-                       "% of the smaller radius; allowed: at most " + num(max_fraction * 100) + "%");
+      throw SceneError("grains[" + std::to_string(a) + "] and grains[" + std::to_string(b) + "] overlap by " +
+                       num(-gap / smaller * 100) + "% of the smaller radius; allowed: at most " +
+                       num(max_fraction * 100) + "%");
     }
   });
 }
@@ -101,10 +101,10 @@ Grains fill_drum(const FillSpec& fill, const DrumSpec& drum, std::uint64_t seed)
   const auto wanted = static_cast<std::size_t>(fill.count);
   const auto sites = lattice_sites(fill, drum, wanted);
   if (sites.size() < wanted)
-    throw SceneError("fill.count = " + std::to_string(fill.count) + ": the grains do not fit in the drum (drum.radius = " +
-                     num(drum.radius) + " m, fill.radius = " + num(fill.radius) + " m, spread " +
-                     num(fill.spread) + "); allowed: at most " + std::to_string(fill_capacity(fill, drum)) +
-                     " grains of this size");
+    throw SceneError("fill.count = " + std::to_string(fill.count) +
+                     ": the grains do not fit in the drum (drum.radius = " + num(drum.radius) +
+                     " m, fill.radius = " + num(fill.radius) + " m, spread " + num(fill.spread) +
+                     "); allowed: at most " + std::to_string(fill_capacity(fill, drum)) + " grains of this size");
   std::mt19937_64 rng(seed);
   const double r_max = fill.radius * (1.0 + fill.spread);
   const double spacing = 2.0 * r_max * (1.0 + 1e-6);

@@ -60,9 +60,7 @@ class TableReader {
   TableReader(const toml::value& table, std::string section, std::string origin)
       : table_(table), section_(std::move(section)), origin_(std::move(origin)) {}
 
-  std::string name(const std::string& key) const {
-    return section_.empty() ? key : section_ + "." + key;
-  }
+  std::string name(const std::string& key) const { return section_.empty() ? key : section_ + "." + key; }
 
   bool has(const std::string& key) {
     known_.insert(key);
@@ -78,7 +76,8 @@ class TableReader {
     const bool present = has(key);
     const toml::value& v = present ? raw(key) : table_;
     const bool is_value = !message.empty() && message[0] == '=';
-    throw SceneError(where(v, origin_) + name(key) + (is_value ? " " : ": ") + message + (present ? "" : typo_hint(key)));
+    throw SceneError(where(v, origin_) + name(key) + (is_value ? " " : ": ") + message +
+                     (present ? "" : typo_hint(key)));
   }
 
   // A missing key is often a misspelt one: name the table's key closest to it.
@@ -113,17 +112,13 @@ class TableReader {
     else if (v.is_floating())
       out = v.as_floating();
     else
-      throw SceneError(where(v, origin_) + name(key) + ": expected a number, got " +
-                       type_name(v));
+      throw SceneError(where(v, origin_) + name(key) + ": expected a number, got " + type_name(v));
     if (!std::isfinite(out))
-      throw SceneError(where(v, origin_) + name(key) + " = " + format_number(out) +
-                       ": must be a finite number");
+      throw SceneError(where(v, origin_) + name(key) + " = " + format_number(out) + ": must be a finite number");
     return out;
   }
 
-  double number_or(const std::string& key, double fallback) {
-    return has(key) ? number(key) : fallback;
-  }
+  double number_or(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
 
   std::optional<double> optional_number(const std::string& key) {
     if (!has(key)) return std::nullopt;
@@ -133,8 +128,7 @@ class TableReader {
   std::string string(const std::string& key, const std::string& fallback) {
     if (!has(key)) return fallback;
     const auto& v = raw(key);
-    if (!v.is_string())
-      throw SceneError(where(v, origin_) + name(key) + ": expected a string, got " + type_name(v));
+    if (!v.is_string()) throw SceneError(where(v, origin_) + name(key) + ": expected a string, got " + type_name(v));
     return v.as_string().str;
   }
 
@@ -142,8 +136,7 @@ class TableReader {
     if (!has(key)) return fallback;
     const auto& v = raw(key);
     if (!v.is_boolean())
-      throw SceneError(where(v, origin_) + name(key) + ": expected true or false, got " +
-                       type_name(v));
+      throw SceneError(where(v, origin_) + name(key) + ": expected true or false, got " + type_name(v));
     return v.as_boolean();
   }
 
@@ -166,16 +159,14 @@ class TableReader {
     return v;
   }
   double at_least(const std::string& key, double v, double low) {
-    if (!(v >= low))
-      fail(key, "= " + format_number(v) + " is out of range; allowed: >= " + format_number(low));
+    if (!(v >= low)) fail(key, "= " + format_number(v) + " is out of range; allowed: >= " + format_number(low));
     return v;
   }
-  double within(const std::string& key, double v, double low, double high, bool low_open,
-                bool high_open) {
+  double within(const std::string& key, double v, double low, double high, bool low_open, bool high_open) {
     const bool ok = (low_open ? v > low : v >= low) && (high_open ? v < high : v <= high);
     if (!ok)
-      fail(key, "= " + format_number(v) + " is out of range; allowed: " + (low_open ? "(" : "[") +
-                    format_number(low) + ", " + format_number(high) + (high_open ? ")" : "]"));
+      fail(key, "= " + format_number(v) + " is out of range; allowed: " + (low_open ? "(" : "[") + format_number(low) +
+                    ", " + format_number(high) + (high_open ? ")" : "]"));
     return v;
   }
 
@@ -235,8 +226,7 @@ void apply_override(toml::value& root, const Override& o) {
     auto& table = node->as_table();
     auto it = table.find(path[i]);
     if (it == table.end()) it = table.emplace(path[i], toml::table{}).first;
-    if (!it->second.is_table())
-      throw SceneError("--set " + o.key + ": '" + path[i] + "' is not a table in this scene");
+    if (!it->second.is_table()) throw SceneError("--set " + o.key + ": '" + path[i] + "' is not a table in this scene");
     node = &it->second;
   }
   node->as_table()[path.back()] = parsed;
@@ -273,8 +263,9 @@ Scene build(const toml::value& root, const std::string& origin) {
     if (model == "coulomb")
       c.friction_model = FrictionModel::coulomb_slip;
     else
-      r.fail("friction_model", "= \"" + model + "\" is not a known friction model; allowed: \"coulomb\" "
-                               "(thesis: slip-only Coulomb)");
+      r.fail("friction_model", "= \"" + model +
+                                   "\" is not a known friction model; allowed: \"coulomb\" "
+                                   "(thesis: slip-only Coulomb)");
     c.clip_attractive = r.boolean("clip_attractive", false);
     const bool has_k = r.has("stiffness");
     const bool has_dmax = r.has("delta_max");
@@ -333,13 +324,11 @@ Scene build(const toml::value& root, const std::string& origin) {
     scene.run.seed = static_cast<std::uint64_t>(seed);
     if (r.has("checkpoint_every")) scene.run.checkpoint_every = r.positive("checkpoint_every");
     if (scene.run.duration * scene.run.fps > max_frames)
-      r.fail("fps", "= " + format_number(scene.run.fps) + " with duration " +
-                        format_number(scene.run.duration) + " s asks for " +
-                        format_number(scene.run.duration * scene.run.fps) +
+      r.fail("fps", "= " + format_number(scene.run.fps) + " with duration " + format_number(scene.run.duration) +
+                        " s asks for " + format_number(scene.run.duration * scene.run.fps) +
                         " frames; allowed: at most " + format_number(max_frames));
     if (scene.run.transient >= scene.run.duration)
-      r.fail("transient", "= " + format_number(scene.run.transient) +
-                              " is out of range; allowed: < run.duration (" +
+      r.fail("transient", "= " + format_number(scene.run.transient) + " is out of range; allowed: < run.duration (" +
                               format_number(scene.run.duration) + ")");
     r.refuse_unknown_keys();
   }
@@ -351,8 +340,8 @@ Scene build(const toml::value& root, const std::string& origin) {
     const auto count = r.integer("count", 0);
     if (!r.has("count")) r.fail("count", "missing required key (number of grains)");
     if (count < 1 || count > max_grain_count)
-      r.fail("count", "= " + std::to_string(count) + " is out of range; allowed: [1, " +
-                          std::to_string(max_grain_count) + "]");
+      r.fail("count",
+             "= " + std::to_string(count) + " is out of range; allowed: [1, " + std::to_string(max_grain_count) + "]");
     f.count = static_cast<int>(count);
     f.radius = r.positive("radius");
     f.spread = r.number_or("spread", 0.0);
@@ -373,15 +362,13 @@ Scene build(const toml::value& root, const std::string& origin) {
 
   if (top.has("grains")) {
     const auto& list = top.raw("grains");
-    if (!list.is_array())
-      throw SceneError(where(list, origin) + "grains must be an array of tables ([[grains]])");
+    if (!list.is_array()) throw SceneError(where(list, origin) + "grains must be an array of tables ([[grains]])");
     if (list.as_array().size() > static_cast<std::size_t>(max_grain_count))
       throw SceneError(where(list, origin) + "grains: too many explicit grains; allowed: at most " +
                        std::to_string(max_grain_count));
     std::size_t index = 0;
     for (const auto& g : list.as_array()) {
-      if (!g.is_table())
-        throw SceneError(where(g, origin) + "grains[" + std::to_string(index) + "] must be a table");
+      if (!g.is_table()) throw SceneError(where(g, origin) + "grains[" + std::to_string(index) + "] must be a table");
       TableReader r(g, "grains[" + std::to_string(index) + "]", origin);
       ExplicitGrain e;
       e.x = r.number("x");
@@ -402,8 +389,7 @@ Scene build(const toml::value& root, const std::string& origin) {
 
   if (!scene.fill && scene.grains.empty())
     throw SceneError(origin + ": no grains: give a [fill] table or [[grains]] tables");
-  if (scene.fill && !scene.grains.empty())
-    throw SceneError(origin + ": give either [fill] or [[grains]], not both");
+  if (scene.fill && !scene.grains.empty()) throw SceneError(origin + ": give either [fill] or [[grains]], not both");
   if (scene.fill && !scene.drum)
     throw SceneError(origin + ": [fill] generates grains inside the drum and needs a [drum] table");
 
@@ -414,24 +400,20 @@ Scene build(const toml::value& root, const std::string& origin) {
     scene.contact.stiffness = m * v * v / (*scene.contact.delta_max * *scene.contact.delta_max);
   }
   if (scene.integrator.dt_factor)
-    scene.integrator.dt =
-        *scene.integrator.dt_factor * std::numbers::pi * std::sqrt(m / scene.contact.stiffness);
+    scene.integrator.dt = *scene.integrator.dt_factor * std::numbers::pi * std::sqrt(m / scene.contact.stiffness);
   if (scene.run.fps * scene.integrator.dt > 1.0)
     throw SceneError(origin + ": run.fps = " + format_number(scene.run.fps) +
                      " is out of range; allowed: at most one frame per step, 1/integrator.dt = " +
                      format_number(1.0 / scene.integrator.dt));
   if (scene.run.duration / scene.integrator.dt > 1e13)
     throw SceneError(origin + ": run.duration / integrator.dt = " +
-                     format_number(scene.run.duration / scene.integrator.dt) +
-                     " steps; allowed: at most 1e13");
+                     format_number(scene.run.duration / scene.integrator.dt) + " steps; allowed: at most 1e13");
   if (scene.fill && scene.drum->radius / scene.fill->radius > 1e5)
     throw SceneError(origin + ": drum.radius / fill.radius = " +
-                     format_number(scene.drum->radius / scene.fill->radius) +
-                     " is out of range; allowed: at most 1e5");
+                     format_number(scene.drum->radius / scene.fill->radius) + " is out of range; allowed: at most 1e5");
   if (scene.drum && scene.max_radius() >= scene.drum->radius)
     throw SceneError(origin + ": drum.radius = " + format_number(scene.drum->radius) +
-                     " m is not larger than the largest grain radius " +
-                     format_number(scene.max_radius()) + " m");
+                     " m is not larger than the largest grain radius " + format_number(scene.max_radius()) + " m");
   return scene;
 }
 
@@ -439,8 +421,7 @@ Scene build(const toml::value& root, const std::string& origin) {
 
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw SceneError("--set '" + text + "': expected section.key=value");
+  if (eq == std::string::npos || eq == 0) throw SceneError("--set '" + text + "': expected section.key=value");
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 

@@ -24,10 +24,10 @@ struct ExplicitGrain {
 // Generated polydisperse fill of the drum (needs a drum).
 struct FillSpec {
   int count = 0;
-  double radius = 0;        // mean radius, m
-  double spread = 0;        // relative half-width of the uniform radius distribution
-  double mass = 0;          // fixed mass per grain, kg (thesis), or 0 when density is used
-  double density = 0;       // areal density, kg/m^2 (mass = density * pi r^2), or 0
+  double radius = 0;            // mean radius, m
+  double spread = 0;            // relative half-width of the uniform radius distribution
+  double mass = 0;              // fixed mass per grain, kg (thesis), or 0 when density is used
+  double density = 0;           // areal density, kg/m^2 (mass = density * pi r^2), or 0
   double inertia_factor = 0.5;  // I = factor * m r^2 (1/2: disk, 2/5: sphere)
   // Seconds of settling before t = 0: the lattice fill falls into a pile in the stopped drum,
   // with the scene's contact law but without cohesion, so a cohesive scene starts from a
@@ -36,26 +36,26 @@ struct FillSpec {
 };
 
 struct DrumSpec {
-  double radius = 0;  // m
-  double rpm = 0;     // counter-clockwise positive
+  double radius = 0;                // m
+  double rpm = 0;                   // counter-clockwise positive
   double angular_velocity() const;  // rad/s
 };
 
 enum class FrictionModel { coulomb_slip };
 
 struct ContactSpec {
-  double stiffness = 0;             // k_n, N/m (given, or from delta_max)
-  std::optional<double> delta_max;  // m, when the stiffness comes from the allowed overlap
+  double stiffness = 0;                        // k_n, N/m (given, or from delta_max)
+  std::optional<double> delta_max;             // m, when the stiffness comes from the allowed overlap
   std::optional<double> characteristic_speed;  // m/s, with delta_max
-  double restitution = 1;           // epsilon in (0, 1]
-  double friction = 0;              // mu >= 0
+  double restitution = 1;                      // epsilon in (0, 1]
+  double friction = 0;                         // mu >= 0
   FrictionModel friction_model = FrictionModel::coulomb_slip;
-  bool clip_attractive = false;     // clip an attractive spring+dashpot force to 0 (off: thesis)
+  bool clip_attractive = false;  // clip an attractive spring+dashpot force to 0 (off: thesis)
 };
 
 struct CohesionSpec {
-  double bond = 0;      // Bo = F_c / (m g); 0 = off
-  double range = 0;     // p, surface-to-surface, m
+  double bond = 0;   // Bo = F_c / (m g); 0 = off
+  double range = 0;  // p, surface-to-surface, m
   bool enabled() const { return bond > 0; }
 };
 

@@ -25,8 +25,9 @@ nlohmann::ordered_json scene_to_json(const Scene& s) {
   j["run"] = {{"duration", s.run.duration}, {"fps", s.run.fps}, {"transient", s.run.transient}, {"seed", s.run.seed}};
   if (s.run.checkpoint_every) j["run"]["checkpoint_every"] = *s.run.checkpoint_every;
   if (s.fill)
-    j["fill"] = {{"count", s.fill->count},   {"radius", s.fill->radius},   {"spread", s.fill->spread},
-                 {"mass", s.fill->mass},     {"density", s.fill->density}, {"inertia_factor", s.fill->inertia_factor}, {"settle", s.fill->settle}};
+    j["fill"] = {{"count", s.fill->count},  {"radius", s.fill->radius},   {"spread", s.fill->spread},
+                 {"mass", s.fill->mass},    {"density", s.fill->density}, {"inertia_factor", s.fill->inertia_factor},
+                 {"settle", s.fill->settle}};
   else
     j["explicit_grains"] = s.grains.size();
   return j;

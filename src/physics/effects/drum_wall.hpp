@@ -20,8 +20,8 @@ struct DrumWall {
     return free_distance <= 0.0 || r2 > free_distance * free_distance;
   }
 
-  ContactGeometry geometry(double x, double y, double vx, double vy, double spin,
-                           double grain_radius, double mass) const {
+  ContactGeometry geometry(double x, double y, double vx, double vy, double spin, double grain_radius,
+                           double mass) const {
     const double d = std::sqrt(x * x + y * y);
     const double nx = -x / d, ny = -y / d;
     const double vn = vx * nx + vy * ny;

@@ -29,9 +29,7 @@ struct LinearDashpot {
   double coefficient;  // eta / sqrt(m*), from dashpot_coefficient()
 
   double eta(double effective_mass) const { return coefficient * std::sqrt(effective_mass); }
-  double normal_force(const ContactGeometry& c, double) const {
-    return -eta(c.effective_mass) * c.normal_velocity;
-  }
+  double normal_force(const ContactGeometry& c, double) const { return -eta(c.effective_mass) * c.normal_velocity; }
 };
 
 // Option (off by default, not the thesis's): the total normal force spring + dashpot is
