@@ -5,6 +5,7 @@
 // One force evaluation per step. First order; not symplectic: an elastic contact gains energy.
 #include "core/grains.hpp"
 #include "integrators/kick_drift.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -24,7 +25,7 @@ struct Euler {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, t, acc);
+    kernel.compute(g, Evaluation::step(t, dt), acc);
     drift(g, dt);
     kick(g, acc, dt);
   }

@@ -6,6 +6,7 @@
 // One force evaluation per step.
 #include "core/grains.hpp"
 #include "integrators/kick_drift.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -27,7 +28,7 @@ struct PositionLeapfrog {
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     drift(g, 0.5 * dt);
-    kernel.compute(g, t + 0.5 * dt, acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt), acc);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);
   }

@@ -10,6 +10,7 @@
 #include "core/grains.hpp"
 #include "integrators/kick_drift.hpp"
 #include "integrators/predicted_velocity.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -28,7 +29,7 @@ struct PositionLeapfrogPredicted {
 
   template <class Kernel>
   void start(Grains& g, Kernel& kernel, double t) {
-    kernel.compute(g, t, acc);
+    kernel.compute(g, Evaluation::trial(t), acc);
   }
 
   template <class Kernel>
@@ -36,7 +37,7 @@ struct PositionLeapfrogPredicted {
     drift(g, 0.5 * dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, t + 0.5 * dt, acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt), acc);
     predicted.swap_into(g);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "integrators/integrators.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -10,7 +11,7 @@ namespace {
 // The stand-in "force kernel" of the linear test problem.
 struct OscillatorKernel {
   double w0, beta;
-  void compute(const Grains& g, double, Accelerations& a) const {
+  void compute(const Grains& g, const Evaluation&, Accelerations& a) const {
     a.resize(g.size());
     for (std::size_t i = 0; i < g.size(); ++i) {
       a.ax[i] = -w0 * w0 * g.x[i] - 2.0 * beta * g.vx[i];

@@ -6,6 +6,7 @@
 // x_{n+1} = x_n + v_n dt + f dt^2/2: second order in x for one step, first order overall.
 #include "core/grains.hpp"
 #include "integrators/kick_drift.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -25,7 +26,7 @@ struct Trapezoid {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, t, acc);
+    kernel.compute(g, Evaluation::step(t, dt), acc);
     const double half_dt2 = 0.5 * dt * dt;
     for (std::size_t i = 0; i < g.size(); ++i) {
       g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;

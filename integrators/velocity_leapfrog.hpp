@@ -6,6 +6,7 @@
 // One force evaluation per step (f_{n+1} serves the next step's first kick), plus one at start.
 #include "core/grains.hpp"
 #include "integrators/kick_drift.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -23,14 +24,14 @@ struct VelocityLeapfrog {
 
   template <class Kernel>
   void start(Grains& g, Kernel& kernel, double t) {
-    kernel.compute(g, t, acc);
+    kernel.compute(g, Evaluation::trial(t), acc);
   }
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     kick(g, acc, 0.5 * dt);
     drift(g, dt);
-    kernel.compute(g, t + dt, acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt), acc);
     kick(g, acc, 0.5 * dt);
   }
 };

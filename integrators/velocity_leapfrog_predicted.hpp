@@ -9,6 +9,7 @@
 #include "core/grains.hpp"
 #include "integrators/kick_drift.hpp"
 #include "integrators/predicted_velocity.hpp"
+#include "physics/evaluation.hpp"
 
 namespace drumdem {
 
@@ -27,7 +28,7 @@ struct VelocityLeapfrogPredicted {
 
   template <class Kernel>
   void start(Grains& g, Kernel& kernel, double t) {
-    kernel.compute(g, t, acc);
+    kernel.compute(g, Evaluation::trial(t), acc);
   }
 
   template <class Kernel>
@@ -36,7 +37,7 @@ struct VelocityLeapfrogPredicted {
     drift(g, dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, t + dt, acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt), acc);
     predicted.swap_into(g);
     kick(g, acc, 0.5 * dt);
   }

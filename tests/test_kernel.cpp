@@ -1,6 +1,5 @@
 // The force kernel: contact detection against brute force, the third law and momentum for
 // every integrator, the friction torque, the drum wall, and the neighbour-list invariants.
-#include <boost/mpl/list.hpp>
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -10,6 +9,7 @@
 #include "integrators/integrators.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/initial_state.hpp"
+#include "test_support.hpp"
 
 using namespace drumdem;
 
@@ -83,7 +83,9 @@ BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
     list.update(g, reach, max_radius(g), skin, {0, 0, 0.02, 0.02});
     std::set<std::pair<int, int>> listed;
     int previous_i = -1, previous_j = -1;
-    list.for_each_pair([&](int i, int j) {
+    std::size_t next_slot = 0;
+    list.for_each_pair([&](int i, int j, std::size_t slot) {
+      BOOST_TEST(slot == next_slot++);  // slots number the list in the order it is visited
       BOOST_TEST(i < j);
       BOOST_TEST((i > previous_i || (i == previous_i && j > previous_j)));  // canonical order
       previous_i = i;
@@ -91,6 +93,7 @@ BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
       listed.insert({i, j});
     });
     BOOST_TEST((listed == brute_force_pairs(g, reach + skin)));
+    BOOST_TEST(next_slot == list.pairs());
     BOOST_TEST(list.grid().cell_side() >= 2 * max_radius(g) + reach + skin);
     // Not rebuilt until some grain has moved more than skin / 2.
     Grains moved = g;
@@ -108,7 +111,7 @@ BOOST_AUTO_TEST_CASE(cells_grow_with_the_cohesion_range_only_when_cohesion_is_on
   auto side = [&](const Scene& scene) {
     return with_force_kernel(scene, [&](auto& kernel) {
       Accelerations a;
-      kernel.compute(g, 0.0, a);
+      kernel.compute(g, Evaluation::trial(0.0), a);
       return kernel.neighbours().grid().cell_side();
     });
   };
@@ -130,7 +133,7 @@ BOOST_AUTO_TEST_CASE(third_law_holds_for_every_effect) {
         s.grains[0].mass = 4e-6;
         with_force_kernel(s, [&](auto& kernel) {
           Accelerations a;
-          kernel.compute(g, 0.0, a);
+          kernel.compute(g, Evaluation::trial(0.0), a);
           double px = 0, py = 0, scale = 0;
           for (std::size_t i = 0; i < g.size(); ++i) {
             px += g.mass[i] * a.ax[i];
@@ -155,7 +158,7 @@ BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   Grains g = initial_grains(s);
   with_force_kernel(s, [&](auto& kernel) {
     Accelerations a;
-    kernel.compute(g, 0.0, a);
+    kernel.compute(g, Evaluation::trial(0.0), a);
     const double fn = 200.0 * overlap;
     const double inertia = 0.5 * m * r * r;
     BOOST_TEST(a.ax[0] == fn / m, boost::test_tools::tolerance(1e-9));
@@ -167,8 +170,78 @@ BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   });
 }
 
-using all_integrators = boost::mpl::list<Euler, Trapezoid, VelocityLeapfrog, PositionLeapfrog,
-                                         VelocityLeapfrogPredicted, PositionLeapfrogPredicted>;
+// A torque of its own, for testing the kernel's couple path: no effect of the thesis has one.
+struct ConstantCouple {
+  static constexpr const char* name = "test couple";
+  static constexpr bool sets_couple = true;
+  double couple;  // N m on grain i
+  void add_tangential(const ContactGeometry&, ContactForce& f) const { f.couple = couple; }
+};
+
+static_assert(!ContactLaw<LinearDashpot, Frictionless, QuadraticWellCohesion>::has_torque,
+              "a law without tangential force or couple must skip the torque accumulation");
+static_assert(ContactLaw<NoDamping, CoulombSlipFriction, NoCohesion>::has_tangential_force);
+static_assert(!ContactLaw<NoDamping, CoulombSlipFriction, NoCohesion>::has_couple);
+static_assert(ContactLaw<NoDamping, ConstantCouple, NoCohesion>::has_torque);
+static_assert(!ContactLaw<NoDamping, ConstantCouple, NoCohesion>::has_tangential_force);
+
+BOOST_AUTO_TEST_CASE(an_effects_couple_turns_the_pair_oppositely_and_a_wall_grain_alone) {
+  const double r = 5e-4, m = 4e-6, overlap = 1e-5, couple = 3e-9;
+  Grains g;
+  g.add(0.0, -0.01 + r - overlap, 0, 0, 0, r, m, 0.5);  // on the wall, and overlapping the next
+  g.add(0.0, -0.01 + 3 * r - 2 * overlap, 0, 0, 0, 1.5 * r, 2 * m, 0.5);
+  using Law = ContactLaw<NoDamping, ConstantCouple, NoCohesion>;
+  KernelSettings settings;
+  settings.wall = DrumWall{0.01, 0.0};
+  settings.max_radius = 1.5 * r;
+  ForceKernel<Law, Law> kernel(Law{{200.0}, {}, {couple}, {}}, Law{{200.0}, {}, {2 * couple}, {}}, settings);
+  Accelerations a;
+  kernel.compute(g, Evaluation::trial(0.0), a);
+  // Grain 0 is i of the pair (+couple) and touches the wall (+2 couple); grain 1 gets -couple.
+  BOOST_TEST(a.alpha[0] == 3 * couple * g.inverse_inertia[0], boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(a.alpha[1] == -couple * g.inverse_inertia[1], boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(a.ax[0] == 0.0);  // a couple exerts no force
+  BOOST_TEST(a.ax[1] == 0.0);
+}
+
+// Forwards to the real kernel and keeps every evaluation it was asked for.
+template <class Kernel>
+struct RecordingKernel {
+  Kernel& kernel;
+  std::vector<Evaluation> evaluations;
+  void compute(const Grains& g, const Evaluation& e, Accelerations& a) {
+    evaluations.push_back(e);
+    kernel.compute(g, e, a);
+  }
+};
+
+using all_integrators = alternatives_of<AnyIntegrator>::type;
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(start_up_evaluations_are_trials_and_each_step_commits_its_own, Scheme, all_integrators) {
+  Scene s = pair_scene(0.7, 0.4, 0.0);
+  s.grains = {{-6e-4, 0, 0.1, 0, 0, 5e-4, 4e-6, 0.5}, {6e-4, 0, -0.1, 0, 0, 5e-4, 4e-6, 0.5}};
+  Grains g = initial_grains(s);
+  const double dt = s.integrator.dt;
+  with_force_kernel(s, [&](auto& kernel) {
+    RecordingKernel<std::decay_t<decltype(kernel)>> recorder{kernel, {}};
+    Scheme scheme;
+    scheme.start(g, recorder, 0.0);
+    BOOST_TEST(recorder.evaluations.size() == static_cast<std::size_t>(Scheme::force_evaluations_at_start));
+    for (const Evaluation& e : recorder.evaluations) BOOST_TEST(!e.committed);
+    for (int step = 0; step < 5; ++step) {
+      recorder.evaluations.clear();
+      const double t = step * dt;
+      scheme.step(g, recorder, t, dt);
+      BOOST_TEST(recorder.evaluations.size() == static_cast<std::size_t>(Scheme::force_evaluations_per_step));
+      for (const Evaluation& e : recorder.evaluations) {
+        BOOST_TEST(e.committed);
+        BOOST_TEST(e.dt == dt);
+        BOOST_TEST((e.time >= t && e.time <= t + dt));
+      }
+    }
+    return 0;
+  });
+}
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all_integrators) {
   // An oblique, spinning, cohesive, frictional, damped collision of unequal grains.

@@ -8,12 +8,23 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <variant>
 
 inline bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
 }
 
 namespace fs = std::filesystem;
+
+// The alternatives of a std::variant as a std::tuple: Boost.Test's templated cases take their
+// type list from it, so a scheme added to AnyIntegrator is tested without editing a test.
+template <class Variant>
+struct alternatives_of;
+template <class... Alternatives>
+struct alternatives_of<std::variant<Alternatives...>> {
+  using type = std::tuple<Alternatives...>;
+};
 
 // What a drumdem command (or a shell script) printed, and its exit status.
 struct Result {

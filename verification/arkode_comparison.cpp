@@ -22,7 +22,7 @@ struct System {
   static int right_hand_side(realtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* s = static_cast<System*>(data);
     state_to_grains(N_VGetArrayPointer(y), s->grains);
-    s->kernel->compute(s->grains, t, s->acc);
+    s->kernel->compute(s->grains, Evaluation::trial(t), s->acc);
     state_derivative(s->grains, s->acc, N_VGetArrayPointer(ydot));
     return 0;
   }

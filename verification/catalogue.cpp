@@ -424,7 +424,7 @@ void cohesion_checks(Verification& v) {
     double force = 0;
     with_force_kernel(s, [&](auto& kernel) {
       Accelerations a;
-      kernel.compute(g, 0.0, a);
+      kernel.compute(g, Evaluation::trial(0.0), a);
       force = grain_mass * a.ax[0];  // gravity acts along y only
       return 0;
     });

@@ -20,6 +20,8 @@ enum class Branch { touching, well, beyond };
 // A contact law whose branch is chosen by the driver, not by the sign of the gap.
 template <class Law>
 struct SwitchedLaw {
+  static constexpr bool has_tangential_force = Law::has_tangential_force;
+  static constexpr bool has_couple = Law::has_couple;
   static constexpr bool has_torque = Law::has_torque;
   Law law;
   const Branch* branch;
@@ -65,7 +67,7 @@ struct Problem {
   static int right_hand_side(realtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* p = static_cast<Problem*>(data);
     p->load(y);
-    p->kernel->compute(p->grains, t, p->acc);
+    p->kernel->compute(p->grains, Evaluation::trial(t), p->acc);
     ++p->rhs;
     state_derivative(p->grains, p->acc, N_VGetArrayPointer(ydot));
     return 0;

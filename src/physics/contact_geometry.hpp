@@ -13,11 +13,15 @@ struct ContactGeometry {
 };
 
 // What a contact law returns: the force on grain i, split along the normal (positive =
-// repulsive, pushes i along +n) and in the tangent plane. The partner gets the opposite.
+// repulsive, pushes i along +n) and in the tangent plane; the partner gets the opposite. The
+// tangential force acts at the contact point, so it also turns both grains by -R (n x F_t). An
+// effect may add a torque of its own, a couple that needs no force (rolling resistance):
+// +couple on i and -couple on the partner grain (a wall takes it without turning).
 struct ContactForce {
   double normal = 0;        // N
   double tangential_x = 0;  // N
   double tangential_y = 0;  // N
+  double couple = 0;        // N m, counter-clockwise positive, on grain i
 };
 
 }  // namespace drumdem

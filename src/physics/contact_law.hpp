@@ -3,6 +3,7 @@
 // before the time loop. An effect the scene does not call for is an empty type whose force
 // folds away at compile time: no branch per contact, no field loaded for it.
 #include "physics/contact_geometry.hpp"
+#include "physics/effect_traits.hpp"
 #include "physics/effects/normal_spring.hpp"
 
 namespace drumdem {
@@ -12,7 +13,11 @@ struct ContactLaw {
   using damping_type = Damping;
   using friction_type = Friction;
   using cohesion_type = Cohesion;
-  static constexpr bool has_torque = Friction::has_torque;
+  // Which torques the kernel must accumulate: derived from every effect kind, so a new kind (or
+  // a new effect of an old kind) that turns the grains only has to say so in its own type.
+  static constexpr bool has_tangential_force = any_sets_tangential_force<NormalSpring, Damping, Friction, Cohesion>;
+  static constexpr bool has_couple = any_sets_couple<NormalSpring, Damping, Friction, Cohesion>;
+  static constexpr bool has_torque = has_tangential_force || has_couple;
 
   NormalSpring spring;
   Damping damping;

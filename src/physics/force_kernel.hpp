@@ -1,6 +1,6 @@
 #pragma once
 // The one force kernel. Every integrator, every verification case and every production run
-// calls compute(grains, t, accelerations): it finds the interacting pairs with the cell grid,
+// calls compute(grains, evaluation, accelerations): it finds the interacting pairs with the cell grid,
 // builds each contact's geometry once, evaluates the scene's contact law on it, adds the drum
 // wall through the same law, and gravity. Pairs come from a neighbour list built with the
 // linked-cell grid (physics/neighbour_list.hpp). Types of the law are fixed at compile time, so an
@@ -16,6 +16,7 @@
 #include "physics/contact_law.hpp"
 #include "physics/effects/drum_wall.hpp"
 #include "physics/effects/gravity.hpp"
+#include "physics/evaluation.hpp"
 #include "physics/neighbour_list.hpp"
 
 namespace drumdem {
@@ -46,8 +47,11 @@ class ForceKernel {
   ForceKernel(GrainLaw grain_law, WallLaw wall_law, KernelSettings settings)
       : grain_law_(grain_law), wall_law_(wall_law), settings_(settings) {}
 
-  // accelerations <- forces(grains, t) / mass, torques / inertia.
-  void compute(const Grains& g, double /*t*/, Accelerations& acc) {
+  // accelerations <- forces(grains, t) / mass, torques / inertia. No effect keeps per-contact
+  // state yet, so the evaluation's kind does not change the result; the slot each pair is
+  // visited with (its index in the neighbour list, the grain's own index for the wall) is where
+  // such state will live.
+  void compute(const Grains& g, const Evaluation& /*evaluation*/, Accelerations& acc) {
     const std::size_t n = g.size();
     acc.resize(n);
     ++evaluations_;
@@ -66,7 +70,7 @@ class ForceKernel {
     const double fault_fraction = settings_.overlap_fault_fraction;
 
     neighbours_.update(g, reach, settings_.max_radius, settings_.skin_fraction * settings_.max_radius, bounds(g));
-    neighbours_.for_each_pair([&](int i, int j) {
+    neighbours_.for_each_pair([&](int i, int j, std::size_t /*slot*/) {
       const double dx = x[i] - x[j], dy = y[i] - y[j];
       const double d2 = dx * dx + dy * dy;
       const double radii = radius[i] + radius[j];
@@ -84,10 +88,11 @@ class ForceKernel {
         record_fault(i, j, gap, std::min(radius[i], radius[j]));
       const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
       const double vn = dvx * nx + dvy * ny;
-      const double rolling = radius[i] * omega[i] + radius[j] * omega[j];
+      // The spin part of the contact point's relative velocity, (R_i w_i + R_j w_j) t.
+      const double spin_speed = radius[i] * omega[i] + radius[j] * omega[j];
       // Slip of the contact point (MODEL.md §2) minus its normal part (which is vn).
-      const double ux = dvx + rolling * ny - vn * nx;
-      const double uy = dvy - rolling * nx - vn * ny;
+      const double ux = dvx + spin_speed * ny - vn * nx;
+      const double uy = dvy - spin_speed * nx - vn * ny;
       const ContactGeometry c{gap, nx, ny, vn, ux, uy, mass[i] * mass[j] / (mass[i] + mass[j])};
       const ContactForce f = grain_law_.evaluate(c);
       const double force_x = f.normal * nx + f.tangential_x;
@@ -96,11 +101,15 @@ class ForceKernel {
       fy[i] += force_y;
       fx[j] -= force_x;
       fy[j] -= force_y;
-      if constexpr (GrainLaw::has_torque) {
+      if constexpr (GrainLaw::has_tangential_force) {
         // Both grains get -R (n x F_t): the contact point is at -n R_i from i and +n R_j from j.
         const double cross = nx * f.tangential_y - ny * f.tangential_x;
         torque[i] -= radius[i] * cross;
         torque[j] -= radius[j] * cross;
+      }
+      if constexpr (GrainLaw::has_couple) {
+        torque[i] += f.couple;
+        torque[j] -= f.couple;
       }
     });
 
@@ -115,7 +124,9 @@ class ForceKernel {
         const ContactForce f = wall_law_.evaluate(c);
         fx[i] += f.normal * c.nx + f.tangential_x;
         fy[i] += f.normal * c.ny + f.tangential_y;
-        if constexpr (WallLaw::has_torque) torque[i] -= radius[i] * (c.nx * f.tangential_y - c.ny * f.tangential_x);
+        if constexpr (WallLaw::has_tangential_force)
+          torque[i] -= radius[i] * (c.nx * f.tangential_y - c.ny * f.tangential_x);
+        if constexpr (WallLaw::has_couple) torque[i] += f.couple;
       }
     }
 

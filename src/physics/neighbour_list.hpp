@@ -21,11 +21,14 @@ class NeighbourList {
   // Rebuilds when needed; returns true when it did.
   bool update(const Grains& g, double reach, double max_radius, double skin, Box box);
 
+  // Calls visit(i, j, slot) for every listed pair, i < j, in canonical order; slot is the pair's
+  // index in the list (0 .. pairs() - 1), stable until the next build: per-contact state kept in
+  // an array beside the list is indexed by it.
   template <class Visit>
   void for_each_pair(Visit&& visit) const {
     const int n = static_cast<int>(start_.size()) - 1;
     for (int i = 0; i < n; ++i)
-      for (int k = start_[i]; k < start_[i + 1]; ++k) visit(i, partner_[k]);
+      for (int k = start_[i]; k < start_[i + 1]; ++k) visit(i, partner_[k], static_cast<std::size_t>(k));
   }
 
   std::uint64_t builds() const { return builds_; }

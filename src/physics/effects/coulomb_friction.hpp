@@ -12,13 +12,12 @@ namespace drumdem {
 // mu = 0: no tangential force, no torque.
 struct Frictionless {
   static constexpr const char* name = "none";
-  static constexpr bool has_torque = false;
   void add_tangential(const ContactGeometry&, ContactForce&) const {}
 };
 
 struct CoulombSlipFriction {
   static constexpr const char* name = "coulomb (slip-only, thesis)";
-  static constexpr bool has_torque = true;
+  static constexpr bool sets_tangential_force = true;
   double coefficient;  // mu, dimensionless
 
   void add_tangential(const ContactGeometry& c, ContactForce& f) const {

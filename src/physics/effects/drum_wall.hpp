@@ -25,9 +25,10 @@ struct DrumWall {
     const double d = std::sqrt(x * x + y * y);
     const double nx = -x / d, ny = -y / d;
     const double vn = vx * nx + vy * ny;
-    const double rolling = grain_radius * spin - radius * angular_velocity;
-    const double sx = vx + rolling * ny;
-    const double sy = vy - rolling * nx;
+    // The spin part of the contact point's velocity relative to the wall, along t.
+    const double spin_speed = grain_radius * spin - radius * angular_velocity;
+    const double sx = vx + spin_speed * ny;
+    const double sy = vy - spin_speed * nx;
     return {radius - d - grain_radius, nx, ny, vn, sx - vn * nx, sy - vn * ny, mass};
   }
 };
