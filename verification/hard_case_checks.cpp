@@ -1,0 +1,144 @@
+// The hard cases: dense, stiff, nearly critically damped, cohesive and fast-turning drums of
+// many grains, and a grain at rest on a wall with friction. Why: the other groups use one to
+// twenty grains, and the failures that matter in a production run (blow-up, overlap, energy
+// gained in a pile that can only lose it) show only with many lasting contacts.
+//
+// Each must stay numerically stable (no NaN, no overlap above 10% of a radius, no
+// grain leaving the drum) and its kinetic energy must not grow where the system only loses
+// energy. Run with the four leapfrog schemes; Euler and the trapezoid are unstable on an
+// undamped contact at every dt (the growth checks in stability_checks.cpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "integrators/integrators.hpp"
+#include "integrators/simulation.hpp"
+#include "physics/linear_contact.hpp"
+#include "scene/initial_state.hpp"
+#include "verification/catalogue_groups.hpp"
+#include "verification/drive.hpp"
+#include "verification/energy.hpp"
+
+namespace drumdem::catalogue {
+
+namespace {
+
+struct HardCase {
+  std::string name;
+  Scene scene;
+  bool dissipative;  // energy can only be lost: the late kinetic energy must not exceed the early one
+  double duration;   // s
+};
+
+}  // namespace
+
+void hard_case_checks(Verification& v, const VerificationOptions& o) {
+  const int count = o.quick ? 80 : 250;
+  const double duration = o.quick ? 0.1 : 0.4;
+  auto drum_scene = [&](double rpm, double eps, double mu, double k, double bond) {
+    Scene s;
+    s.gravity = 9.81;
+    s.drum = DrumSpec{0.012, rpm};
+    s.fill = FillSpec{count, 5e-4, 0.1, 4e-6, 0, 0.5, 0};
+    s.contact.stiffness = k;
+    s.contact.restitution = eps;
+    s.contact.friction = mu;
+    if (bond > 0) s.cohesion = {bond, 5e-4};
+    // 50 steps per (grain-grain) collision, whatever the stiffness.
+    s.integrator.dt = linear_contact(k, eps, 2e-6).collision_time() / 50;
+    return s;
+  };
+  std::vector<HardCase> cases = {
+      {"dense resting pile, stopped drum", drum_scene(0, 0.9, 0.6, 200, 0), true, duration},
+      {"near-critical damping eps = 0.01", drum_scene(0, 0.01, 0.6, 200, 0), true, duration},
+      // dt is sqrt(1000) times smaller: the same number of collision times would cost 30x.
+      {"very stiff contacts, k = 2e5 N/m (1000x)", drum_scene(0, 0.9, 0.6, 2e5, 0), true, duration / 20},
+      // The lattice fill first settles without cohesion (fill.settle), as a cohesive run does.
+      // With the thesis's k = 200 N/m the pile comes to rest with overlaps of 13% of a radius:
+      // cohesion pulls each grain into its contacts with up to F_c = 100 m g per neighbour
+      // in range, and F_c / k = 2e-5 m = 4% of R per neighbour. That is the model, not the
+      // integrator: the case uses k = 2000 N/m, which keeps the same criterion meaningful.
+      {"strong cohesion Bo = 100 (k = 2000 N/m), stopped drum", drum_scene(0, 0.5, 0.6, 2000, 100), true, duration},
+      {"drum at 100 rpm", drum_scene(100, 0.9, 0.6, 200, 0), false, duration},
+  };
+  cases[3].scene.fill->settle = 0.2;
+  for (auto& hc : cases) {
+    const long steps = std::lround(hc.duration / hc.scene.integrator.dt);
+    for (const std::string scheme :
+         {"velocity-leapfrog", "position-leapfrog", "velocity-leapfrog-predicted", "position-leapfrog-predicted"}) {
+      hc.scene.integrator.scheme = scheme;
+      Grains g = starting_grains(hc.scene);
+      bool finite = true;
+      double worst_overlap = 0, early = -1e300, late = -1e300, peak_kinetic = 0;
+      const long probe = std::max(1L, steps / 200);
+      drive(hc.scene, g, steps, [&](long step, const Grains& state) {
+        if (step % probe) return true;
+        double kinetic = 0;
+        for (std::size_t i = 0; i < state.size(); ++i) {
+          kinetic += 0.5 * state.mass[i] * (state.vx[i] * state.vx[i] + state.vy[i] * state.vy[i]) +
+                     0.5 * state.inertia[i] * state.omega[i] * state.omega[i];
+          finite = finite && std::isfinite(state.x[i] + state.vx[i] + state.omega[i]) &&
+                   std::hypot(state.x[i], state.y[i]) < hc.scene.drum->radius;
+        }
+        worst_overlap = std::max(worst_overlap, max_overlap_fraction(state, hc.scene));
+        peak_kinetic = std::max(peak_kinetic, kinetic);
+        const double energy = mechanical_energy(state, hc.scene);
+        if (step <= steps / 5) early = std::max(early, energy);
+        if (step > steps - steps / 5) late = std::max(late, energy);
+        return finite;
+      });
+      // The discrete energy of a leapfrog fluctuates by O(dt^2) around the true one: allow 1% of
+      // the peak kinetic energy.
+      const bool energy_ok = !hc.dissipative || late <= early + 0.01 * peak_kinetic;
+      Check k;
+      k.group = "hard cases";
+      k.name = hc.name + ": largest overlap / radius";
+      k.scheme = scheme;
+      k.measured = worst_overlap;
+      k.reference = 0.1;
+      k.criterion =
+          std::string("finite, inside the drum, overlap <= 10% of a radius") +
+          (hc.dissipative ? ", mechanical energy in the last fifth <= first fifth (+1% of peak kinetic)" : "");
+      char note[256];
+      std::snprintf(note, sizeof note,
+                    "%d grains, %ld steps; mechanical energy first fifth %.4g J, last %.4g J; peak kinetic %.3g J; "
+                    "coordination at end %.2f",
+                    count, steps, early, late, peak_kinetic, coordination(g));
+      k.note = note;
+      k.pass = finite && worst_overlap <= 0.1 && energy_ok;
+      v.checks.push_back(k);
+    }
+  }
+  // A resting grain must not gain energy from the friction sign flipping: a grain on the
+  // bottom of a stopped drum with a 1e-6 m/s nudge. With slip-only Coulomb friction the slip
+  // chatters around zero: each step the friction flips sign, and the velocity jumps by up to
+  // mu g dt. The kinetic energy may rise to that chatter scale, 1/2 m (mu g dt)^2, but must not
+  // grow with time.
+  for (const auto& scheme : integrator_names()) {
+    const double mu = 0.6, step_dt = 5e-6;
+    Scene s = wall_scene(scheme, 0.05, 9.81, 0.5, mu, step_dt);
+    const double rest = grain_mass * 9.81 / stiffness;
+    s.grains = {{0.0, -(0.05 - grain_radius + rest), 1e-6, 0, 0, grain_radius, grain_mass, 0.5}};
+    Grains g = initial_grains(s);
+    const long steps = 200000;
+    double early = 0, late = 0;
+    drive(s, g, steps, [&](long step, const Grains& state) {
+      const double kinetic = 0.5 * grain_mass * (state.vx[0] * state.vx[0] + state.vy[0] * state.vy[0]) +
+                             0.5 * state.inertia[0] * state.omega[0] * state.omega[0];
+      if (step <= steps / 10) early = std::max(early, kinetic);
+      if (step > steps - steps / 10) late = std::max(late, kinetic);
+      return true;
+    });
+    const double chatter = 0.5 * grain_mass * std::pow(mu * 9.81 * step_dt, 2);
+    v.checks.push_back(
+        {"hard cases", "friction at zero slip: largest kinetic energy in the last 0.1 s / chatter scale", scheme,
+         late / chatter, 1.0, "no growth (last 0.1 s <= first 0.1 s) and below 4x the chatter scale 1/2 m (mu g dt)^2",
+         "1 s at rest on the wall, nudged by 1e-6 m/s; first 0.1 s: " + std::to_string(early / chatter).substr(0, 6) +
+             " x chatter scale",
+         late <= early * (1 + 1e-9) && late <= 4 * chatter});
+  }
+}
+
+}  // namespace drumdem::catalogue
