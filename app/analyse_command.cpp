@@ -7,6 +7,7 @@
 
 #include "drumdem/version.hpp"
 #include "io/atomic_file.hpp"
+#include "io/run_status.hpp"
 #include "measure/profile.hpp"
 #include "measure/run_frames.hpp"
 #include "measure/statistics.hpp"
@@ -37,7 +38,7 @@ RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_se
   const double skip = skip_seconds >= 0 ? skip_seconds : transient_of(run_dir);
   const RunFrames run = read_run(run_dir, skip);
   const SurfaceAnalysis surface = analyse_surface(run);
-  if (run.status != "completed" && !quiet)
+  if (run.status != to_string(RunStatus::completed) && !quiet)
     std::fprintf(stderr,
                  "drumdem analyse: warning: the run's status is '%s': analysing the %zu frames written so far\n",
                  run.status.c_str(), run.frames.size());

@@ -1,21 +1,8 @@
 #pragma once
-#include <filesystem>
-#include <string>
-#include <vector>
+// `drumdem run`: the command line over run_scene (app/run_scene.hpp).
+#include "app/run_scene.hpp"
 
 namespace drumdem {
-
-struct RunOptions {
-  std::filesystem::path scene;  // optional with resume: the scene is then the checkpoint's
-  std::filesystem::path out;
-  std::vector<std::string> overrides;
-  bool force = false;
-  bool allow_coarse_dt = false;
-  bool snapshot = true;
-  bool paraview = true;  // .vtp frames and frames.pvd beside the CSV frames
-  bool quiet = false;
-  std::filesystem::path resume;  // a run directory to continue from its checkpoint
-};
 
 // Exit statuses of `drumdem run` (and of every command that runs scenes).
 enum ExitStatus : int { exit_ok = 0, exit_failure = 1, exit_refused = 2, exit_fault = 3, exit_interrupted = 4 };
@@ -23,7 +10,11 @@ enum ExitStatus : int { exit_ok = 0, exit_failure = 1, exit_refused = 2, exit_fa
 // SIGINT and SIGTERM ask the running loops to stop after their current step (request_stop).
 void install_stop_handlers();
 
-// `drumdem run`: returns the process exit status. Throws SceneError for refused input.
+// The exit status that reports a run's end: 0 completed, 3 numerical fault, 4 interrupted.
+int exit_status(RunStatus status);
+
+// `drumdem run`: runs the scene, says how it ended on stderr, returns the process exit status.
+// Throws SceneError for refused input.
 int run_command(const RunOptions& options);
 
 }  // namespace drumdem

@@ -16,11 +16,14 @@
 
 #include "app/analyse_command.hpp"
 #include "app/run_command.hpp"
+#include "app/run_scene.hpp"
 #include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"
+#include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "io/atomic_file.hpp"
 #include "scene/scene.hpp"
+#include "studies/point_status.hpp"
 #include "studies/study_file.hpp"
 #include "studies/study_report.hpp"
 #include "verification/catalogue.hpp"
@@ -204,47 +207,51 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   const auto manifest = read_json(run_dir / "run.json");
   const bool same_run = manifest && (*manifest)["overrides"] == identity["overrides"] &&
                         (*manifest)["scene_file"] == study.scene.string() && (*manifest)["drumdem_version"] == version;
-  const bool completed = same_run && (*manifest)["status"] == "completed";
-  const bool resumable = same_run && !completed && (*manifest)["status"] != "failed" &&
+  const std::optional<RunResult> earlier = same_run ? recorded_run(run_dir) : std::nullopt;
+  const bool completed = earlier && earlier->status == RunStatus::completed;
+  const bool resumable = earlier && !completed && earlier->status != RunStatus::failed &&
                          std::filesystem::exists(run_dir / "checkpoint.bin");
-  int status = exit_failure;
+  std::optional<RunResult> ran;
   try {
     if (completed) {
-      status = exit_ok;  // interrupted during its analysis: only that is redone
+      ran = earlier;  // interrupted during its analysis: only that is redone
       line = "run already done; ";
     } else if (resumable) {
       RunOptions again = run;
       again.out.clear();
       again.resume = run_dir;
       try {
-        status = run_command(again);
+        ran = run_scene(again);
         line = "resumed; ";
       } catch (const SceneError&) {
-        status = run_command(run);  // the checkpoint is not this point's: start over
+        ran = run_scene(run);  // the checkpoint is not this point's: start over
       }
     } else {
-      status = run_command(run);
+      ran = run_scene(run);
     }
   } catch (const SceneError& e) {
-    result["status"] = "refused";
+    result["status"] = to_string(PointStatus::refused);
     result["diagnostic"] = e.what();
   }
-  if (status == exit_interrupted) return std::nullopt;
-  const auto after = read_json(run_dir / "run.json");
-  if (after) {
-    for (const char* key :
-         {"steps", "simulated_time", "force_evaluations", "wall_seconds", "grain_steps_per_second", "grains"})
-      if (after->contains(key)) result[key] = (*after)[key];
-    result["dt"] = (*after)["scene"]["integrator"]["dt"];
-    result["scheme"] = (*after)["scene"]["integrator"]["scheme"];
+  if (ran && ran->status == RunStatus::interrupted) return std::nullopt;
+  if (ran) {
+    const SimulationReport& report = ran->report;
+    result["steps"] = report.steps;
+    result["simulated_time"] = ran->simulated_time();
+    result["force_evaluations"] = report.force_evaluations;
+    result["wall_seconds"] = report.wall_seconds;
+    result["grain_steps_per_second"] = report.grain_steps_per_second;
+    result["grains"] = ran->grains;
+    result["dt"] = ran->dt;
+    result["scheme"] = ran->scheme;
   }
-  if (status == exit_fault) {
-    result["status"] = "failed";
-    result["diagnostic"] = after ? (*after)["fault"]["diagnostic"] : nlohmann::json("numerical fault");
-  } else if (status == exit_ok) {
+  if (ran && ran->status == RunStatus::failed) {
+    result["status"] = to_string(PointStatus::failed);
+    result["diagnostic"] = ran->report.fault ? ran->report.fault->what : std::string("numerical fault");
+  } else if (ran && ran->status == RunStatus::completed) {
     try {
       const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
-      result["status"] = "completed";
+      result["status"] = to_string(PointStatus::completed);
       for (const auto& name : study_observables()) {
         if (name == "velocity_profile") continue;
         result["observables"][name] = m.measurements.value(name, nlohmann::ordered_json(nullptr));
@@ -253,12 +260,12 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
       result["profile"] = profile_json(m);
     } catch (const std::exception& e) {
       if (stop_requested()) return std::nullopt;  // gnuplot was interrupted with us: not a failure
-      result["status"] = "analysis_failed";
+      result["status"] = to_string(PointStatus::analysis_failed);
       result["diagnostic"] = e.what();
     }
   } else if (!result.contains("status")) {
-    result["status"] = "failed";
-    result["diagnostic"] = "drumdem run exited with status " + std::to_string(status);
+    result["status"] = to_string(PointStatus::failed);
+    result["diagnostic"] = "drumdem run ended with status " + std::string(to_string(ran->status));
   }
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "point.json", result.dump(1) + "\n");

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "integrators/integrators.hpp"
+#include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/initial_state.hpp"

@@ -260,30 +260,3 @@ SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver
 }
 
 }  // namespace drumdem
-
-namespace drumdem {
-
-Grains starting_grains(const Scene& scene) {
-  Grains grains = initial_grains(scene);
-  if (!scene.fill || scene.fill->settle <= 0) return grains;
-  // The settling stage depends only on the fill, the contact law and the seed: it always uses
-  // position leapfrog at settle_steps_per_collision steps per collision, whatever the run's own
-  // scheme and dt, so that every point of a dt or scheme sweep starts from the same pile.
-  Scene settling = scene;
-  settling.cohesion = {};
-  settling.drum->rpm = 0;
-  settling.integrator.scheme = "position-leapfrog";
-  settling.integrator.dt = derive(scene, grains).grain_grain.collision_time() / settle_steps_per_collision;
-  settling.run.duration = scene.fill->settle;
-  settling.run.fps = 1.0 / scene.fill->settle;
-  settling.run.transient = 0;
-  settling.run.checkpoint_every.reset();
-  struct Discard : SimulationObserver {
-    void frame(const Grains&, int, double) override {}
-  } discard;
-  const SimulationReport report = simulate(settling, grains, discard);
-  if (report.fault) throw SceneError("fill.settle: the settling stage failed: " + report.fault->what);
-  return grains;
-}
-
-}  // namespace drumdem

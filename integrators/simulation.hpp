@@ -91,11 +91,4 @@ SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver
 inline constexpr double runaway_energy_factor = 20.0;
 double runaway_energy_bound(const Scene& scene, const Grains& grains);
 
-// The grains a run starts from: initial_grains(scene), then, for a fill with settle > 0, that
-// many seconds in the stopped drum without cohesion (same contact law; position leapfrog at
-// t_c / settle_steps_per_collision, independent of the run's scheme and dt), velocities kept.
-// Throws SceneError if the settling itself faults.
-inline constexpr double settle_steps_per_collision = 64.0;
-Grains starting_grains(const Scene& scene);
-
 }  // namespace drumdem

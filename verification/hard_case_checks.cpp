@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "integrators/integrators.hpp"
+#include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/linear_contact.hpp"
 #include "scene/initial_state.hpp"

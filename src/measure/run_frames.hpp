@@ -19,7 +19,7 @@ struct RunFrames {
   std::optional<double> drum_radius;  // m; none for a drum-less run
   double drum_angular_velocity = 0;   // rad/s
   double froude = 0, bond = 0;
-  std::string status;  // run.json's: running, completed, failed
+  std::string status;  // run.json's status (io/run_status.hpp), kept as text: an unknown one is reported as written
   std::vector<Frame> frames;
   double mean_diameter() const;  // over the first frame's grains, m
 };

@@ -1,0 +1,15 @@
+#pragma once
+// Reading what a run is given: the scene file's text and the --set overrides.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace drumdem {
+
+// The file's bytes; throws SceneError naming the file when it cannot be opened.
+std::string read_scene_text(const std::filesystem::path& file);
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
+
+}  // namespace drumdem

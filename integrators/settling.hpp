@@ -1,0 +1,15 @@
+#pragma once
+// The settling stage that a generated fill goes through before t = 0 (fill.settle).
+#include "core/grains.hpp"
+#include "scene/scene.hpp"
+
+namespace drumdem {
+
+// The grains a run starts from: initial_grains(scene), then, for a fill with settle > 0, that
+// many seconds in the stopped drum without cohesion (same contact law; position leapfrog at
+// t_c / settle_steps_per_collision, independent of the run's scheme and dt), velocities kept.
+// Throws SceneError if the settling itself faults.
+inline constexpr double settle_steps_per_collision = 64.0;
+Grains starting_grains(const Scene& scene);
+
+}  // namespace drumdem
