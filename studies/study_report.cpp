@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <set>
 #include <sstream>
 
@@ -17,281 +18,10 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-struct Measured {
-  std::optional<double> value, uncertainty;
-};
-
-struct Configuration {
-  int index = 0;
-  std::vector<std::pair<std::string, std::string>> settings;  // swept key -> label
-  std::vector<const nlohmann::json*> runs;
-  std::string status = "completed", diagnostic;
-  std::map<std::string, Measured> observables;
-  double dt = 0, wall_seconds = 0, simulated_time = 0, force_evaluations = 0, grain_steps_per_second = 0, steps = 0;
-  std::vector<double> profile_depth, profile_velocity, profile_uncertainty;
-  std::string family;  // the settings other than integrator.dt
-  // Against the reference:
-  std::map<std::string, Measured> error;
-  std::map<std::string, bool> within, resolved, conclusive;
-  bool all_within = false;
-};
-
-std::string text(double v, int digits = 4) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-std::string text(const std::optional<double>& v, int digits = 4) { return v ? text(*v, digits) : "n/a"; }
-
-double number(const nlohmann::json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
-}
-
-std::optional<double> optional_number(const nlohmann::json& j, const std::string& key) {
-  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
-  return j[key].get<double>();
-}
-
-std::vector<Configuration> configurations(const Study& study, const std::vector<nlohmann::json>& points) {
-  std::vector<Configuration> out(static_cast<std::size_t>(study.configurations));
-  for (const auto& p : study.points) {
-    Configuration& c = out[static_cast<std::size_t>(p.configuration)];
-    c.index = p.configuration;
-    if (c.settings.empty()) {
-      for (const auto& [key, value] : p.settings) {
-        c.settings.emplace_back(key, value.label);
-        if (key == "integrator.dt")
-          c.dt = value.number;
-        else
-          c.family += (c.family.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + value.label;
-      }
-      if (c.family.empty()) c.family = "all";
-    }
-    c.runs.push_back(&points[static_cast<std::size_t>(p.index)]);
-  }
-  for (auto& c : out) {
-    const double n = static_cast<double>(c.runs.size());
-    for (const auto* r : c.runs) {
-      const std::string status = r->value("status", "missing");
-      if (status != "completed" && c.status == "completed") {
-        c.status = status;
-        c.diagnostic = r->value("diagnostic", "");
-      }
-      c.wall_seconds += number(*r, "wall_seconds") / n;
-      c.simulated_time += number(*r, "simulated_time") / n;
-      c.force_evaluations += number(*r, "force_evaluations") / n;
-      c.grain_steps_per_second += number(*r, "grain_steps_per_second") / n;
-      c.steps += number(*r, "steps") / n;
-      if (c.dt == 0) c.dt = number(*r, "dt");
-    }
-    if (c.status != "completed") continue;
-    for (const auto& name : study_observables()) {
-      if (name == "velocity_profile") continue;
-      std::vector<double> values, uncertainties;
-      bool every_run_has_one = true;  // flowing-layer and plug depths, the isoperimetric ratio: none
-      for (const auto* r : c.runs) {
-        const auto v = optional_number((*r)["observables"], name);
-        if (!v) break;
-        values.push_back(*v);
-        const auto u = optional_number((*r)["uncertainties"], name);
-        every_run_has_one = every_run_has_one && u.has_value();
-        uncertainties.push_back(u.value_or(0.0));
-      }
-      if (values.size() != c.runs.size()) continue;
-      double mean = 0, u2 = 0, s2 = 0;
-      for (double v : values) mean += v / n;
-      for (double u : uncertainties) u2 += u * u / (n * n);
-      for (double v : values) s2 += (v - mean) * (v - mean) / std::max(1.0, n - 1.0);
-      // Without a per-run uncertainty, the scatter between seeds is all there is (none for one seed).
-      std::optional<double> u;
-      if (every_run_has_one)
-        u = std::sqrt(u2 + (n > 1 ? s2 / n : 0.0));
-      else if (n > 1)
-        u = std::sqrt(s2 / n);
-      c.observables[name] = {mean, u};
-    }
-    // The profile: bins share one grid (one grain diameter wide from the surface), so seeds
-    // are averaged bin by bin over the bins they all have.
-    std::size_t bins = SIZE_MAX;
-    for (const auto* r : c.runs) bins = std::min(bins, (*r)["profile"]["velocity"].size());
-    c.profile_depth.assign(bins, 0.0);
-    c.profile_velocity.assign(bins, 0.0);
-    c.profile_uncertainty.assign(bins, 0.0);
-    for (const auto* r : c.runs)
-      for (std::size_t k = 0; k < bins; ++k) {
-        const auto& p = (*r)["profile"];
-        // NaN is written as null in JSON: an empty bin.
-        auto at = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
-        c.profile_depth[k] += at(p["depth_over_R"][k]) / n;
-        c.profile_velocity[k] += at(p["velocity"][k]) / n;
-        const double u = p["velocity_uncertainty"][k].is_number() ? p["velocity_uncertainty"][k].get<double>() : 0.0;
-        c.profile_uncertainty[k] += u * u / (n * n);
-      }
-    for (double& u : c.profile_uncertainty) u = std::sqrt(u);
-  }
-  return out;
-}
-
-const Configuration* find_reference(const Study& study, const std::vector<Configuration>& configs) {
-  const Configuration* best = nullptr;
-  for (const auto& c : configs) {
-    bool matches = true;
-    for (const auto& [key, label] : c.settings)
-      if (study.reference.count(key) && study.reference.at(key) != label) matches = false;
-    if (!matches || c.status != "completed") continue;
-    if (!best || (study.sweeps("integrator.dt") && c.dt < best->dt)) best = &c;
-  }
-  return best;
-}
-
-void compare(const Study& study, std::vector<Configuration>& configs, const Configuration& ref) {
-  for (auto& c : configs) {
-    if (c.status != "completed") continue;
-    c.all_within = true;
-    for (const auto& [name, tolerance] : study.tolerances) {
-      Measured e;
-      if (name == "velocity_profile") {
-        const std::size_t bins = std::min(c.profile_velocity.size(), ref.profile_velocity.size());
-        if (bins > 0) {
-          double d2 = 0, u2 = 0;
-          std::size_t used = 0;
-          for (std::size_t k = 0; k < bins; ++k)
-            used += std::isfinite(c.profile_velocity[k]) && std::isfinite(ref.profile_velocity[k]);
-          for (std::size_t k = 0; k < bins; ++k) {
-            if (!std::isfinite(c.profile_velocity[k]) || !std::isfinite(ref.profile_velocity[k])) continue;
-            d2 += std::pow(c.profile_velocity[k] - ref.profile_velocity[k], 2) / static_cast<double>(used);
-            u2 +=
-                (std::pow(c.profile_uncertainty[k], 2) + (&c == &ref ? 0.0 : std::pow(ref.profile_uncertainty[k], 2))) /
-                static_cast<double>(used);
-          }
-          if (used) e = {std::sqrt(d2), std::sqrt(u2)};
-        }
-      } else if (c.observables.count(name) && ref.observables.count(name)) {
-        const Measured& a = c.observables.at(name);
-        const Measured& b = ref.observables.at(name);
-        e.value = *a.value - *b.value;
-        if (&c == &ref)
-          e.uncertainty = 0.0;
-        else if (a.uncertainty && b.uncertainty)
-          e.uncertainty = std::hypot(*a.uncertainty, *b.uncertainty);
-      }
-      c.error[name] = e;
-      // Not shown to exceed the tolerance: |error| <= tolerance + 2 u. Where 2 u > tolerance the
-      // comparison cannot tell, and says so (conclusive = false). An observable without an
-      // uncertainty is compared with the tolerance alone and never counts as resolved.
-      const double slack = 2.0 * e.uncertainty.value_or(0);
-      c.within[name] = e.value && std::abs(*e.value) <= tolerance + slack;
-      c.conclusive[name] = e.value && slack <= tolerance;
-      c.resolved[name] = e.value && e.uncertainty && std::abs(*e.value) > slack;
-      c.all_within = c.all_within && c.within[name];
-    }
-  }
-}
-
-json selection_of(const Study& study, const std::vector<Configuration>& configs) {
-  json selection = json::array();
-  if (!study.sweeps("integrator.dt")) return selection;
-  std::map<std::string, std::vector<const Configuration*>> families;
-  for (const auto& c : configs) families[c.family].push_back(&c);
-  for (auto& [family, members] : families) {
-    std::sort(members.begin(), members.end(), [](auto* a, auto* b) { return a->dt < b->dt; });
-    const Configuration* chosen = nullptr;
-    std::string stopped_by;
-    std::set<std::string> noisy;
-    for (const auto* c : members) {
-      if (c->status != "completed") {
-        stopped_by = "dt = " + text(c->dt) + " s " + c->status;
-        break;
-      }
-      if (!c->all_within) {
-        for (const auto& [name, tol] : study.tolerances)
-          if (!c->within.at(name)) {
-            stopped_by = "dt = " + text(c->dt) + " s: " + name + " off by " + text(c->error.at(name).value) +
-                         " (tolerance " + text(tol) + ")";
-            break;
-          }
-        break;
-      }
-      chosen = c;
-      for (const auto& [name, tol] : study.tolerances)
-        if (!c->conclusive.at(name)) noisy.insert(name);
-    }
-    json f = {{"family", family}};
-    if (!noisy.empty()) {
-      std::string list;
-      for (const auto& n : noisy) list += (list.empty() ? "" : ", ") + n;
-      f["noise_limited"] = list;
-    }
-    if (!stopped_by.empty()) f["limited_by"] = stopped_by;
-    const Configuration* finest = members.front();
-    if (!chosen) {
-      f["recommended_dt"] = nullptr;
-      f["why"] = "no dt of this family stays within the tolerances (" + stopped_by + ")";
-      selection.push_back(f);
-      continue;
-    }
-    const double cost = chosen->wall_seconds / chosen->simulated_time * thesis_duration;
-    const Configuration* at_thesis = nullptr;
-    for (const auto* c : members)
-      if (std::abs(c->dt - thesis_dt) < 1e-12 && c->status == "completed") at_thesis = c;
-    double thesis_cost;
-    std::string how;
-    if (at_thesis) {
-      thesis_cost = at_thesis->wall_seconds / at_thesis->simulated_time * thesis_duration;
-      how = "measured at dt = 5e-6 s";
-    } else {
-      thesis_cost = finest->wall_seconds / finest->steps * (thesis_duration / thesis_dt);
-      how = "scaled from dt = " + text(finest->dt) + " s by the number of steps";
-    }
-    f["recommended_dt"] = chosen->dt;
-    f["steps_per_second_simulated"] = 1.0 / chosen->dt;
-    f["wall_seconds_for_50_s"] = cost;
-    f["wall_seconds_for_50_s_at_thesis_dt"] = thesis_cost;
-    f["thesis_cost_how"] = how;
-    f["saving_factor"] = thesis_cost / cost;
-    f["coarsest_tried"] = members.back()->dt;
-    selection.push_back(f);
-  }
-  return selection;
-}
-
 std::string settings_text(const Configuration& c) {
   std::string s;
   for (const auto& [key, label] : c.settings) s += (s.empty() ? "" : ", ") + key + " = " + label;
   return s;
-}
-
-// The first numeric swept key (integrator.dt when swept): the x axis of the sensitivity figures.
-std::string axis_key(const Study& study) {
-  if (study.sweeps("integrator.dt")) return "integrator.dt";
-  for (const auto& [key, values] : study.sweep)
-    if (std::isfinite(values.front().number)) return key;
-  return "";
-}
-
-double axis_value(const Configuration& c, const std::string& key) {
-  for (const auto& [k, label] : c.settings)
-    if (k == key) return std::strtod(label.c_str(), nullptr);
-  return NAN;
-}
-
-// Families for figures: configurations that differ only in the axis key.
-std::map<std::string, std::vector<const Configuration*>> curves(const std::vector<Configuration>& configs,
-                                                                const std::string& axis) {
-  std::map<std::string, std::vector<const Configuration*>> out;
-  for (const auto& c : configs) {
-    std::string name;
-    for (const auto& [key, label] : c.settings)
-      if (key != axis) name += (name.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + label;
-    out[name.empty() ? "all" : name].push_back(&c);
-  }
-  for (auto& [name, members] : out)
-    std::sort(members.begin(), members.end(),
-              [&](auto* a, auto* b) { return axis_value(*a, axis) < axis_value(*b, axis); });
-  return out;
 }
 
 // Figures use non-enhanced text, so names with underscores print as they are.
@@ -503,62 +233,37 @@ json measured_json(const Measured& m) {
           {"uncertainty", m.uncertainty ? json(*m.uncertainty) : json(nullptr)}};
 }
 
-}  // namespace
-
-std::string selection_summary(const json& selection) {
-  std::ostringstream s;
-  for (const auto& f : selection) {
-    s << "  " << f["family"].get<std::string>() << ": ";
-    if (f["recommended_dt"].is_null()) {
-      s << f["why"].get<std::string>() << "\n";
-      continue;
+void write_points_csv(const Study& study, const std::vector<nlohmann::json>& points, const std::filesystem::path& out) {
+  std::ostringstream csv;
+  csv << "index,id";
+  for (const auto& [key, values] : study.sweep) csv << "," << key;
+  csv << ",seed,status";
+  for (const auto& name : study_observables())
+    if (name != "velocity_profile") csv << "," << name << "," << name << "_uncertainty";
+  csv << ",wall_seconds,grain_steps_per_second,force_evaluations,steps,simulated_time\n";
+  for (const auto& p : study.points) {
+    const auto& r = points[static_cast<std::size_t>(p.index)];
+    csv << p.index << "," << p.id;
+    for (const auto& [key, value] : p.settings) csv << "," << value.label;
+    csv << "," << p.seed << "," << r.value("status", "missing");
+    for (const auto& name : study_observables()) {
+      if (name == "velocity_profile") continue;
+      const auto v = r.contains("observables") ? json_optional_number(r["observables"], name) : std::nullopt;
+      const auto u = r.contains("uncertainties") ? json_optional_number(r["uncertainties"], name) : std::nullopt;
+      csv << "," << (v ? format_significant(*v, 17) : "") << "," << (u ? format_significant(*u, 17) : "");
     }
-    s << "largest dt within tolerance " << text(f["recommended_dt"].get<double>()) << " s; a 50-s run "
-      << text(f["wall_seconds_for_50_s"].get<double>(), 3) << " s wall vs "
-      << text(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>(), 3) << " s at dt = 5e-6 s ("
-      << text(f["saving_factor"].get<double>(), 3) << "x cheaper)";
-    if (f.contains("limited_by")) s << "; next coarser: " << f["limited_by"].get<std::string>();
-    if (f.contains("noise_limited")) s << "; noise-limited: " << f["noise_limited"].get<std::string>();
-    s << "\n";
+    csv << "," << format_significant(json_number(r, "wall_seconds"), 6) << ","
+        << format_significant(json_number(r, "grain_steps_per_second"), 6) << ","
+        << format_significant(json_number(r, "force_evaluations"), 17) << ","
+        << format_significant(json_number(r, "steps"), 17) << ","
+        << format_significant(json_number(r, "simulated_time"), 17) << "\n";
   }
-  return s.str();
+  write_file_atomically(out / "points.csv", csv.str());
 }
 
-json write_study_report(const Study& study, const std::vector<nlohmann::json>& points, const Verification* verification,
-                        const std::filesystem::path& out, const StudyReportSettings& settings) {
-  std::vector<Configuration> configs = configurations(study, points);
-  const Configuration* ref = find_reference(study, configs);
-  if (ref) compare(study, configs, *ref);
-  const json selection = ref ? selection_of(study, configs) : json::array();
-
-  // points.csv: one row per run.
-  {
-    std::ostringstream csv;
-    csv << "index,id";
-    for (const auto& [key, values] : study.sweep) csv << "," << key;
-    csv << ",seed,status";
-    for (const auto& name : study_observables())
-      if (name != "velocity_profile") csv << "," << name << "," << name << "_uncertainty";
-    csv << ",wall_seconds,grain_steps_per_second,force_evaluations,steps,simulated_time\n";
-    for (const auto& p : study.points) {
-      const auto& r = points[static_cast<std::size_t>(p.index)];
-      csv << p.index << "," << p.id;
-      for (const auto& [key, value] : p.settings) csv << "," << value.label;
-      csv << "," << p.seed << "," << r.value("status", "missing");
-      for (const auto& name : study_observables()) {
-        if (name == "velocity_profile") continue;
-        const auto v = r.contains("observables") ? optional_number(r["observables"], name) : std::nullopt;
-        const auto u = r.contains("uncertainties") ? optional_number(r["uncertainties"], name) : std::nullopt;
-        csv << "," << (v ? text(*v, 17) : "") << "," << (u ? text(*u, 17) : "");
-      }
-      csv << "," << text(number(r, "wall_seconds"), 6) << "," << text(number(r, "grain_steps_per_second"), 6) << ","
-          << text(number(r, "force_evaluations"), 17) << "," << text(number(r, "steps"), 17) << ","
-          << text(number(r, "simulated_time"), 17) << "\n";
-    }
-    write_file_atomically(out / "points.csv", csv.str());
-  }
-
-  // study.json
+void write_study_json(const Study& study, const std::vector<nlohmann::json>& points, const StudyAnalysis& analysis,
+                      const StudyReportSettings& settings, const std::filesystem::path& out) {
+  const Configuration* ref = analysis.reference();
   json j;
   j["study"] = {{"name", study.name},
                 {"file", study.file.string()},
@@ -577,7 +282,7 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
   for (const auto& [name, tol] : study.tolerances) j["study"]["tolerance"][name] = tol;
   j["reference"] = ref ? json{{"configuration", ref->index}, {"settings", settings_text(*ref)}} : json(nullptr);
   json cs = json::array();
-  for (const auto& c : configs) {
+  for (const auto& c : analysis.configurations) {
     json e = {{"index", c.index}, {"settings", settings_text(c)}, {"status", c.status}};
     if (!c.diagnostic.empty()) e["diagnostic"] = c.diagnostic;
     e["dt"] = c.dt;
@@ -594,188 +299,226 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
     cs.push_back(e);
   }
   j["configurations"] = cs;
-  j["dt_selection"] = selection;
+  j["dt_selection"] = analysis.selection;
   j["points"] = points;
   write_file_atomically(out / "study.json", j.dump(1) + "\n");
+}
 
-  // Figures.
-  if (ref) {
-    if (study.sweeps("integrator.dt")) work_precision_figure(study, configs, *ref, out);
-    sensitivity_figure(study, configs, *ref, out);
-    profiles_figure(study, configs, *ref, out);
+void write_figures(const Study& study, const StudyAnalysis& analysis, const Verification* verification,
+                   const std::filesystem::path& out) {
+  if (const Configuration* ref = analysis.reference()) {
+    if (study.sweeps("integrator.dt")) work_precision_figure(study, analysis.configurations, *ref, out);
+    sensitivity_figure(study, analysis.configurations, *ref, out);
+    profiles_figure(study, analysis.configurations, *ref, out);
   }
   if (verification) verification_work_precision_figure(*verification, out);
+}
 
-  // report.md
+void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis,
+                      const StudyReportSettings& settings) {
+  md << "## Recommended timestep\n\n"
+     << "Largest dt whose every observable stays within its tolerance of the reference ("
+     << settings_text(*analysis.reference())
+     << "), at that dt and at every finer one, and what a thesis-length run (50 s simulated) then costs here:\n\n"
+     << "| family | recommended dt (s) | 50-s run at it | 50-s run at dt = 5e-6 s | saving | next coarser dt "
+        "|\n|---|---|---|---|---|---|\n";
+  for (const auto& f : analysis.selection) {
+    md << "| " << f["family"].get<std::string>() << " | ";
+    if (f["recommended_dt"].is_null()) {
+      md << "none | | | | " << f["why"].get<std::string>() << " |\n";
+      continue;
+    }
+    md << format_significant(f["recommended_dt"].get<double>()) << " | "
+       << format_significant(f["wall_seconds_for_50_s"].get<double>() / 60.0, 3) << " min | "
+       << format_significant(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>() / 60.0, 3) << " min ("
+       << f["thesis_cost_how"].get<std::string>() << ") | " << format_significant(f["saving_factor"].get<double>(), 3)
+       << "x | " << (f.contains("limited_by") ? f["limited_by"].get<std::string>() : "all tried dts pass") << " |\n";
+  }
+  for (const auto& f : analysis.selection)
+    if (f.contains("noise_limited"))
+      md << "\n*" << f["family"].get<std::string>() << "*: the comparison of " << f["noise_limited"].get<std::string>()
+         << " is noise-limited (twice its uncertainty exceeds the tolerance): the selection says only that no error "
+            "beyond the tolerance was shown; longer runs or more seeds would sharpen it.";
+  md << "\nTolerances: ";
+  for (const auto& [name, tol] : study.tolerances) md << "`" << name << "` " << format_significant(tol) << "; ";
+  md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs
+     << " concurrent run(s) per rank (concurrent runs share the memory bus: single-run timings are a little "
+        "lower).\n\n";
+}
+
+void verification_section(std::ostream& md, const Study& study, const Verification& verification) {
+  int total = 0, failed = 0;
+  std::map<std::string, std::pair<int, int>> groups;
+  for (const auto& l : verification.ladders) {
+    ++total, failed += !l.pass;
+    auto& g = groups["convergence ladders"];
+    ++g.first, g.second += l.pass;
+  }
+  for (const auto& c : verification.checks) {
+    ++total, failed += !c.pass;
+    auto& g = groups[c.group];
+    ++g.first, g.second += c.pass;
+  }
+  md << "## Verification summary (" << study.verification << " catalogue)\n\n"
+     << total - failed << " of " << total << " checks passed";
+  if (failed) md << " (**" << failed << " failed**)";
+  md << "; the full report with every figure comes from `drumdem verify --out DIR`.\n\n| group | passed "
+        "|\n|---|---|\n";
+  for (const auto& [name, g] : groups) md << "| " << name << " | " << g.second << " / " << g.first << " |\n";
+  md << "\n![work-precision on the references](verification_work_precision.png)\n\n"
+     << "Error against the analytic two-grain collision and against a CVODE reference (rtol 1e-12) on a small "
+        "scene, per force evaluation: the cost of accuracy where the exact answer is known.\n\n";
+}
+
+void work_precision_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis) {
+  const std::string& obs = study.work_precision_observable;
+  double tol = 0;
+  for (const auto& [k, t] : study.tolerances)
+    if (k == obs) tol = t;
+  md << "## Work-precision on the drum\n\n![work-precision](work_precision.png)\n\n"
+     << "Error of `" << obs << "` against the reference, with its uncertainty (block averaging";
+  if (study.seeds.size() > 1) md << " and " << study.seeds.size() << " seeds";
+  md << "), against wall time and against force evaluations. The drum is chaotic: statistics are compared, never "
+        "trajectories; an error below its error bar is noise, not accuracy.\n\n";
+  if (const Configuration* cheapest = cheapest_within_tolerance(analysis.configurations, obs))
+    md << "Cheapest run with |error of `" << obs << "`| <= " << format_significant(tol) << ": **"
+       << settings_text(*cheapest) << "**, " << format_significant(cheapest->wall_seconds, 3) << " s wall for "
+       << format_significant(cheapest->simulated_time, 3) << " s simulated ("
+       << format_significant(cheapest->force_evaluations, 3) << " force evaluations).\n\n";
+  md << "| family | cheapest within tolerance | wall (s) | force evaluations |\n|---|---|---|---|\n";
+  for (const auto& [family, c] : cheapest_within_tolerance_per_family(analysis.configurations, obs))
+    if (c)
+      md << "| " << family << " | dt = " << format_significant(c->dt) << " s | "
+         << format_significant(c->wall_seconds, 3) << " | " << format_significant(c->force_evaluations, 3) << " |\n";
+  md << "\n";
+}
+
+void sensitivity_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis) {
+  const Configuration* ref = analysis.reference();
+  md << "## Sensitivity\n\n![sensitivity](sensitivity.png)\n\n"
+     << "Each observable against " << axis_key(study) << "; grey band: reference +- tolerance. In the table, "
+     << "an error is **bold** when it is resolved (beyond twice its uncertainty, the observable still changes), "
+     << "marked with a cross when it is shown to exceed the tolerance (|error| > tolerance + 2 u), and with ? when "
+        "the "
+     << "comparison is noise-limited (2 u > tolerance).\n\n| configuration | status | wall (s) |";
+  for (const auto& [name, tol] : study.tolerances) md << " " << name << " | error |";
+  md << "\n|---|---|---|";
+  for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|---|";
+  md << "\n";
+  for (const auto& c : analysis.configurations) {
+    md << "| " << settings_text(c) << (&c == ref ? " (reference)" : "") << " | " << c.status << " | "
+       << format_significant(c.wall_seconds, 3) << " |";
+    for (const auto& [name, tol] : study.tolerances) {
+      if (c.status != "completed") {
+        md << " | |";
+        continue;
+      }
+      if (name == "velocity_profile")
+        md << " (profile) |";
+      else if (c.observables.count(name))
+        md << " " << format_significant(c.observables.at(name).value) << " +- "
+           << format_significant(c.observables.at(name).uncertainty, 2) << " |";
+      else
+        md << " n/a |";
+      const Measured& e = c.error.at(name);
+      const std::string v = format_significant(e.value, 3) + " +- " + format_significant(e.uncertainty, 2);
+      md << " " << (c.resolved.at(name) ? "**" + v + "**" : v) << (c.within.at(name) ? "" : " x")
+         << (c.conclusive.at(name) ? "" : " ?") << " |";
+    }
+    md << "\n";
+  }
+  md << "\n";
+  for (const auto& c : analysis.configurations)
+    if (c.status != "completed") md << "- " << settings_text(c) << ": " << c.status << ": " << c.diagnostic << "\n";
+}
+
+void stops_changing_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis) {
+  md << "\n### Where each observable stops changing\n\nThe coarsest dt up to which (from the finest) "
+        "the error against the reference stays within twice its uncertainty:\n\n| family |";
+  for (const auto& [name, tol] : study.tolerances) md << " " << name << " |";
+  md << "\n|---|";
+  for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|";
+  md << "\n";
+  for (const auto& [family, row] : where_observables_stop_changing(study, analysis)) {
+    md << "| " << family << " |";
+    for (const auto& s : row) {
+      switch (s.kind) {
+        case StopsChanging::Kind::no_uncertainty:
+          md << " no uncertainty |";
+          break;
+        case StopsChanging::Kind::still_changing:
+          md << " still changing at dt = " << format_significant(s.dt) << " s |";
+          break;
+        case StopsChanging::Kind::up_to_dt:
+          md << " dt <= " << format_significant(s.dt) << " s |";
+          break;
+      }
+    }
+    md << "\n";
+  }
+}
+
+void reference_run_section(std::ostream& md, const Study& study, const Configuration& ref) {
+  const std::string ref_id = study
+                                 .points[static_cast<std::size_t>(
+                                     std::find_if(study.points.begin(), study.points.end(),
+                                                  [&](const StudyPoint& p) { return p.configuration == ref.index; }) -
+                                     study.points.begin())]
+                                 .id;
+  md << "\n## Reference run\n\n![snapshot](points/" << ref_id << "/run/snapshot.png)\n\n"
+     << "![velocity profiles](profiles.png)\n\nAll runs, analyses and figures: `points/<id>/run/` "
+        "(run.json, frames, analysis/measurements.json); one row per run in points.csv.\n";
+}
+
+void write_report_md(const Study& study, const StudyAnalysis& analysis, const Verification* verification,
+                     const StudyReportSettings& settings, const std::filesystem::path& out) {
+  const Configuration* ref = analysis.reference();
   std::ostringstream md;
   md << "# Study: " << study.name << "\n\n";
   if (!study.description.empty()) md << study.description << "\n\n";
-  if (!ref) {
+  if (!ref)
     md << "**No reference**: no configuration matching [reference] completed; errors cannot be computed.\n\n";
-  } else if (!selection.empty()) {
-    md << "## Recommended timestep\n\n"
-       << "Largest dt whose every observable stays within its tolerance of the reference (" << settings_text(*ref)
-       << "), at that dt and at every finer one, and what a thesis-length run (50 s simulated) then costs here:\n\n"
-       << "| family | recommended dt (s) | 50-s run at it | 50-s run at dt = 5e-6 s | saving | next coarser dt "
-          "|\n|---|---|---|---|---|---|\n";
-    for (const auto& f : selection) {
-      md << "| " << f["family"].get<std::string>() << " | ";
-      if (f["recommended_dt"].is_null()) {
-        md << "none | | | | " << f["why"].get<std::string>() << " |\n";
-        continue;
-      }
-      md << text(f["recommended_dt"].get<double>()) << " | " << text(f["wall_seconds_for_50_s"].get<double>() / 60.0, 3)
-         << " min | " << text(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>() / 60.0, 3) << " min ("
-         << f["thesis_cost_how"].get<std::string>() << ") | " << text(f["saving_factor"].get<double>(), 3) << "x | "
-         << (f.contains("limited_by") ? f["limited_by"].get<std::string>() : "all tried dts pass") << " |\n";
-    }
-    for (const auto& f : selection)
-      if (f.contains("noise_limited"))
-        md << "\n*" << f["family"].get<std::string>() << "*: the comparison of "
-           << f["noise_limited"].get<std::string>()
-           << " is noise-limited (twice its uncertainty exceeds the tolerance): the selection says only that no error "
-              "beyond the tolerance was shown; longer runs or more seeds would sharpen it.";
-    md << "\nTolerances: ";
-    for (const auto& [name, tol] : study.tolerances) md << "`" << name << "` " << text(tol) << "; ";
-    md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs
-       << " concurrent run(s) per rank (concurrent runs share the memory bus: single-run timings are a little "
-          "lower).\n\n";
-  }
-  if (verification) {
-    int total = 0, failed = 0;
-    std::map<std::string, std::pair<int, int>> groups;
-    for (const auto& l : verification->ladders) {
-      ++total, failed += !l.pass;
-      auto& g = groups["convergence ladders"];
-      ++g.first, g.second += l.pass;
-    }
-    for (const auto& c : verification->checks) {
-      ++total, failed += !c.pass;
-      auto& g = groups[c.group];
-      ++g.first, g.second += c.pass;
-    }
-    md << "## Verification summary (" << study.verification << " catalogue)\n\n"
-       << total - failed << " of " << total << " checks passed";
-    if (failed) md << " (**" << failed << " failed**)";
-    md << "; the full report with every figure comes from `drumdem verify --out DIR`.\n\n| group | passed "
-          "|\n|---|---|\n";
-    for (const auto& [name, g] : groups) md << "| " << name << " | " << g.second << " / " << g.first << " |\n";
-    md << "\n![work-precision on the references](verification_work_precision.png)\n\n"
-       << "Error against the analytic two-grain collision and against a CVODE reference (rtol 1e-12) on a small "
-          "scene, per force evaluation: the cost of accuracy where the exact answer is known.\n\n";
-  }
-  if (ref && study.sweeps("integrator.dt")) {
-    const std::string& obs = study.work_precision_observable;
-    double tol = 0;
-    for (const auto& [k, t] : study.tolerances)
-      if (k == obs) tol = t;
-    md << "## Work-precision on the drum\n\n![work-precision](work_precision.png)\n\n"
-       << "Error of `" << obs << "` against the reference, with its uncertainty (block averaging";
-    if (study.seeds.size() > 1) md << " and " << study.seeds.size() << " seeds";
-    md << "), against wall time and against force evaluations. The drum is chaotic: statistics are compared, never "
-          "trajectories; an error below its error bar is noise, not accuracy.\n\n";
-    const Configuration* cheapest = nullptr;
-    for (const auto& c : configs)
-      if (c.status == "completed" && c.within.count(obs) && c.within.at(obs) &&
-          (!cheapest || c.wall_seconds < cheapest->wall_seconds))
-        cheapest = &c;
-    if (cheapest)
-      md << "Cheapest run with |error of `" << obs << "`| <= " << text(tol) << ": **" << settings_text(*cheapest)
-         << "**, " << text(cheapest->wall_seconds, 3) << " s wall for " << text(cheapest->simulated_time, 3)
-         << " s simulated (" << text(cheapest->force_evaluations, 3) << " force evaluations).\n\n";
-    std::map<std::string, const Configuration*> per_family;
-    for (const auto& c : configs)
-      if (c.status == "completed" && c.within.count(obs) && c.within.at(obs) &&
-          (!per_family[c.family] || c.wall_seconds < per_family[c.family]->wall_seconds))
-        per_family[c.family] = &c;
-    md << "| family | cheapest within tolerance | wall (s) | force evaluations |\n|---|---|---|---|\n";
-    for (const auto& [family, c] : per_family)
-      if (c)
-        md << "| " << family << " | dt = " << text(c->dt) << " s | " << text(c->wall_seconds, 3) << " | "
-           << text(c->force_evaluations, 3) << " |\n";
-    md << "\n";
-  }
+  else if (!analysis.selection.empty())
+    timestep_section(md, study, analysis, settings);
+  if (verification) verification_section(md, study, *verification);
+  if (ref && study.sweeps("integrator.dt")) work_precision_section(md, study, analysis);
   if (ref) {
-    md << "## Sensitivity\n\n![sensitivity](sensitivity.png)\n\n"
-       << "Each observable against " << axis_key(study) << "; grey band: reference +- tolerance. In the table, "
-       << "an error is **bold** when it is resolved (beyond twice its uncertainty, the observable still changes), "
-       << "marked with a cross when it is shown to exceed the tolerance (|error| > tolerance + 2 u), and with ? when "
-          "the "
-       << "comparison is noise-limited (2 u > tolerance).\n\n| configuration | status | wall (s) |";
-    for (const auto& [name, tol] : study.tolerances) md << " " << name << " | error |";
-    md << "\n|---|---|---|";
-    for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|---|";
-    md << "\n";
-    for (const auto& c : configs) {
-      md << "| " << settings_text(c) << (&c == ref ? " (reference)" : "") << " | " << c.status << " | "
-         << text(c.wall_seconds, 3) << " |";
-      for (const auto& [name, tol] : study.tolerances) {
-        if (c.status != "completed") {
-          md << " | |";
-          continue;
-        }
-        if (name == "velocity_profile")
-          md << " (profile) |";
-        else if (c.observables.count(name))
-          md << " " << text(c.observables.at(name).value) << " +- " << text(c.observables.at(name).uncertainty, 2)
-             << " |";
-        else
-          md << " n/a |";
-        const Measured& e = c.error.at(name);
-        const std::string v = text(e.value, 3) + " +- " + text(e.uncertainty, 2);
-        md << " " << (c.resolved.at(name) ? "**" + v + "**" : v) << (c.within.at(name) ? "" : " x")
-           << (c.conclusive.at(name) ? "" : " ?") << " |";
-      }
-      md << "\n";
-    }
-    md << "\n";
-    for (const auto& c : configs)
-      if (c.status != "completed") md << "- " << settings_text(c) << ": " << c.status << ": " << c.diagnostic << "\n";
-    if (study.sweeps("integrator.dt")) {
-      // Per family and observable: the coarsest dt up to which (from the finest) no error is
-      // resolved, i.e. where the observable stops changing beyond its uncertainty.
-      std::map<std::string, std::vector<const Configuration*>> families;
-      for (const auto& c : configs) families[c.family].push_back(&c);
-      md << "\n### Where each observable stops changing\n\nThe coarsest dt up to which (from the finest) "
-            "the error against the reference stays within twice its uncertainty:\n\n| family |";
-      for (const auto& [name, tol] : study.tolerances) md << " " << name << " |";
-      md << "\n|---|";
-      for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|";
-      md << "\n";
-      for (auto& [family, members] : families) {
-        std::sort(members.begin(), members.end(), [](auto* a, auto* b) { return a->dt < b->dt; });
-        md << "| " << family << " |";
-        for (const auto& [name, tol] : study.tolerances) {
-          const Configuration* last = nullptr;
-          bool any_uncertainty = false;
-          for (const auto* c : members) {
-            if (c->status != "completed" || c->resolved.at(name)) break;
-            any_uncertainty = any_uncertainty || (c->error.at(name).uncertainty && c != ref);
-            last = c;
-          }
-          if (!any_uncertainty && last && last != ref)
-            md << " no uncertainty |";
-          else if (!last)
-            md << " still changing at dt = " << text(members.front()->dt) << " s |";
-          else
-            md << " dt <= " << text(last->dt) << " s |";
-        }
-        md << "\n";
-      }
-    }
-    const std::string ref_id =
-        study
-            .points[static_cast<std::size_t>(
-                std::find_if(study.points.begin(), study.points.end(),
-                             [&](const StudyPoint& p) { return p.configuration == ref->index; }) -
-                study.points.begin())]
-            .id;
-    md << "\n## Reference run\n\n![snapshot](points/" << ref_id << "/run/snapshot.png)\n\n"
-       << "![velocity profiles](profiles.png)\n\nAll runs, analyses and figures: `points/<id>/run/` "
-          "(run.json, frames, analysis/measurements.json); one row per run in points.csv.\n";
+    sensitivity_section(md, study, analysis);
+    if (study.sweeps("integrator.dt")) stops_changing_section(md, study, analysis);
+    reference_run_section(md, study, *ref);
   }
   write_file_atomically(out / "report.md", md.str());
-  return selection;
+}
+
+}  // namespace
+
+std::string selection_summary(const json& selection) {
+  std::ostringstream s;
+  for (const auto& f : selection) {
+    s << "  " << f["family"].get<std::string>() << ": ";
+    if (f["recommended_dt"].is_null()) {
+      s << f["why"].get<std::string>() << "\n";
+      continue;
+    }
+    s << "largest dt within tolerance " << format_significant(f["recommended_dt"].get<double>()) << " s; a 50-s run "
+      << format_significant(f["wall_seconds_for_50_s"].get<double>(), 3) << " s wall vs "
+      << format_significant(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>(), 3) << " s at dt = 5e-6 s ("
+      << format_significant(f["saving_factor"].get<double>(), 3) << "x cheaper)";
+    if (f.contains("limited_by")) s << "; next coarser: " << f["limited_by"].get<std::string>();
+    if (f.contains("noise_limited")) s << "; noise-limited: " << f["noise_limited"].get<std::string>();
+    s << "\n";
+  }
+  return s.str();
+}
+
+json write_study_report(const Study& study, const std::vector<nlohmann::json>& points, const Verification* verification,
+                        const std::filesystem::path& out, const StudyReportSettings& settings) {
+  const StudyAnalysis analysis = analyse_study(study, points);
+  write_points_csv(study, points, out);
+  write_study_json(study, points, analysis, settings, out);
+  write_figures(study, analysis, verification, out);
+  write_report_md(study, analysis, verification, settings, out);
+  return analysis.selection;
 }
 
 }  // namespace drumdem

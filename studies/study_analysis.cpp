@@ -1,0 +1,331 @@
+#include "studies/study_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+namespace drumdem {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+std::vector<Configuration> configurations(const Study& study, const std::vector<nlohmann::json>& points) {
+  std::vector<Configuration> out(static_cast<std::size_t>(study.configurations));
+  for (const auto& p : study.points) {
+    Configuration& c = out[static_cast<std::size_t>(p.configuration)];
+    c.index = p.configuration;
+    if (c.settings.empty()) {
+      for (const auto& [key, value] : p.settings) {
+        c.settings.emplace_back(key, value.label);
+        if (key == "integrator.dt")
+          c.dt = value.number;
+        else
+          c.family += (c.family.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + value.label;
+      }
+      if (c.family.empty()) c.family = "all";
+    }
+    c.runs.push_back(&points[static_cast<std::size_t>(p.index)]);
+  }
+  for (auto& c : out) {
+    const double n = static_cast<double>(c.runs.size());
+    for (const auto* r : c.runs) {
+      const std::string status = r->value("status", "missing");
+      if (status != "completed" && c.status == "completed") {
+        c.status = status;
+        c.diagnostic = r->value("diagnostic", "");
+      }
+      c.wall_seconds += json_number(*r, "wall_seconds") / n;
+      c.simulated_time += json_number(*r, "simulated_time") / n;
+      c.force_evaluations += json_number(*r, "force_evaluations") / n;
+      c.grain_steps_per_second += json_number(*r, "grain_steps_per_second") / n;
+      c.steps += json_number(*r, "steps") / n;
+      if (c.dt == 0) c.dt = json_number(*r, "dt");
+    }
+    if (c.status != "completed") continue;
+    for (const auto& name : study_observables()) {
+      if (name == "velocity_profile") continue;
+      std::vector<double> values, uncertainties;
+      bool every_run_has_one = true;  // flowing-layer and plug depths, the isoperimetric ratio: none
+      for (const auto* r : c.runs) {
+        const auto v = json_optional_number((*r)["observables"], name);
+        if (!v) break;
+        values.push_back(*v);
+        const auto u = json_optional_number((*r)["uncertainties"], name);
+        every_run_has_one = every_run_has_one && u.has_value();
+        uncertainties.push_back(u.value_or(0.0));
+      }
+      if (values.size() != c.runs.size()) continue;
+      double mean = 0, u2 = 0, s2 = 0;
+      for (double v : values) mean += v / n;
+      for (double u : uncertainties) u2 += u * u / (n * n);
+      for (double v : values) s2 += (v - mean) * (v - mean) / std::max(1.0, n - 1.0);
+      // Without a per-run uncertainty, the scatter between seeds is all there is (none for one seed).
+      std::optional<double> u;
+      if (every_run_has_one)
+        u = std::sqrt(u2 + (n > 1 ? s2 / n : 0.0));
+      else if (n > 1)
+        u = std::sqrt(s2 / n);
+      c.observables[name] = {mean, u};
+    }
+    // The profile: bins share one grid (one grain diameter wide from the surface), so seeds
+    // are averaged bin by bin over the bins they all have.
+    std::size_t bins = SIZE_MAX;
+    for (const auto* r : c.runs) bins = std::min(bins, (*r)["profile"]["velocity"].size());
+    c.profile_depth.assign(bins, 0.0);
+    c.profile_velocity.assign(bins, 0.0);
+    c.profile_uncertainty.assign(bins, 0.0);
+    for (const auto* r : c.runs)
+      for (std::size_t k = 0; k < bins; ++k) {
+        const auto& p = (*r)["profile"];
+        // NaN is written as null in JSON: an empty bin.
+        auto at = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+        c.profile_depth[k] += at(p["depth_over_R"][k]) / n;
+        c.profile_velocity[k] += at(p["velocity"][k]) / n;
+        const double u = p["velocity_uncertainty"][k].is_number() ? p["velocity_uncertainty"][k].get<double>() : 0.0;
+        c.profile_uncertainty[k] += u * u / (n * n);
+      }
+    for (double& u : c.profile_uncertainty) u = std::sqrt(u);
+  }
+  return out;
+}
+
+const Configuration* find_reference(const Study& study, const std::vector<Configuration>& configs) {
+  const Configuration* best = nullptr;
+  for (const auto& c : configs) {
+    bool matches = true;
+    for (const auto& [key, label] : c.settings)
+      if (study.reference.count(key) && study.reference.at(key) != label) matches = false;
+    if (!matches || c.status != "completed") continue;
+    if (!best || (study.sweeps("integrator.dt") && c.dt < best->dt)) best = &c;
+  }
+  return best;
+}
+
+void compare(const Study& study, std::vector<Configuration>& configs, const Configuration& ref) {
+  for (auto& c : configs) {
+    if (c.status != "completed") continue;
+    c.all_within = true;
+    for (const auto& [name, tolerance] : study.tolerances) {
+      Measured e;
+      if (name == "velocity_profile") {
+        const std::size_t bins = std::min(c.profile_velocity.size(), ref.profile_velocity.size());
+        if (bins > 0) {
+          double d2 = 0, u2 = 0;
+          std::size_t used = 0;
+          for (std::size_t k = 0; k < bins; ++k)
+            used += std::isfinite(c.profile_velocity[k]) && std::isfinite(ref.profile_velocity[k]);
+          for (std::size_t k = 0; k < bins; ++k) {
+            if (!std::isfinite(c.profile_velocity[k]) || !std::isfinite(ref.profile_velocity[k])) continue;
+            d2 += std::pow(c.profile_velocity[k] - ref.profile_velocity[k], 2) / static_cast<double>(used);
+            u2 +=
+                (std::pow(c.profile_uncertainty[k], 2) + (&c == &ref ? 0.0 : std::pow(ref.profile_uncertainty[k], 2))) /
+                static_cast<double>(used);
+          }
+          if (used) e = {std::sqrt(d2), std::sqrt(u2)};
+        }
+      } else if (c.observables.count(name) && ref.observables.count(name)) {
+        const Measured& a = c.observables.at(name);
+        const Measured& b = ref.observables.at(name);
+        e.value = *a.value - *b.value;
+        if (&c == &ref)
+          e.uncertainty = 0.0;
+        else if (a.uncertainty && b.uncertainty)
+          e.uncertainty = std::hypot(*a.uncertainty, *b.uncertainty);
+      }
+      c.error[name] = e;
+      // Not shown to exceed the tolerance: |error| <= tolerance + 2 u. Where 2 u > tolerance the
+      // comparison cannot tell, and says so (conclusive = false). An observable without an
+      // uncertainty is compared with the tolerance alone and never counts as resolved.
+      const double slack = 2.0 * e.uncertainty.value_or(0);
+      c.within[name] = e.value && std::abs(*e.value) <= tolerance + slack;
+      c.conclusive[name] = e.value && slack <= tolerance;
+      c.resolved[name] = e.value && e.uncertainty && std::abs(*e.value) > slack;
+      c.all_within = c.all_within && c.within[name];
+    }
+  }
+}
+
+std::map<std::string, std::vector<const Configuration*>> dt_families(const std::vector<Configuration>& configs) {
+  std::map<std::string, std::vector<const Configuration*>> families;
+  for (const auto& c : configs) families[c.family].push_back(&c);
+  for (auto& [family, members] : families)
+    std::sort(members.begin(), members.end(), [](auto* a, auto* b) { return a->dt < b->dt; });
+  return families;
+}
+
+json selection_of(const Study& study, const std::vector<Configuration>& configs) {
+  json selection = json::array();
+  if (!study.sweeps("integrator.dt")) return selection;
+  for (const auto& [family, members] : dt_families(configs)) {
+    const Configuration* chosen = nullptr;
+    std::string stopped_by;
+    std::set<std::string> noisy;
+    for (const auto* c : members) {
+      if (c->status != "completed") {
+        stopped_by = "dt = " + format_significant(c->dt) + " s " + c->status;
+        break;
+      }
+      if (!c->all_within) {
+        for (const auto& [name, tol] : study.tolerances)
+          if (!c->within.at(name)) {
+            stopped_by = "dt = " + format_significant(c->dt) + " s: " + name + " off by " +
+                         format_significant(c->error.at(name).value) + " (tolerance " + format_significant(tol) + ")";
+            break;
+          }
+        break;
+      }
+      chosen = c;
+      for (const auto& [name, tol] : study.tolerances)
+        if (!c->conclusive.at(name)) noisy.insert(name);
+    }
+    json f = {{"family", family}};
+    if (!noisy.empty()) {
+      std::string list;
+      for (const auto& n : noisy) list += (list.empty() ? "" : ", ") + n;
+      f["noise_limited"] = list;
+    }
+    if (!stopped_by.empty()) f["limited_by"] = stopped_by;
+    const Configuration* finest = members.front();
+    if (!chosen) {
+      f["recommended_dt"] = nullptr;
+      f["why"] = "no dt of this family stays within the tolerances (" + stopped_by + ")";
+      selection.push_back(f);
+      continue;
+    }
+    const double cost = chosen->wall_seconds / chosen->simulated_time * thesis_duration;
+    const Configuration* at_thesis = nullptr;
+    for (const auto* c : members)
+      if (std::abs(c->dt - thesis_dt) < 1e-12 && c->status == "completed") at_thesis = c;
+    double thesis_cost;
+    std::string how;
+    if (at_thesis) {
+      thesis_cost = at_thesis->wall_seconds / at_thesis->simulated_time * thesis_duration;
+      how = "measured at dt = 5e-6 s";
+    } else {
+      thesis_cost = finest->wall_seconds / finest->steps * (thesis_duration / thesis_dt);
+      how = "scaled from dt = " + format_significant(finest->dt) + " s by the number of steps";
+    }
+    f["recommended_dt"] = chosen->dt;
+    f["steps_per_second_simulated"] = 1.0 / chosen->dt;
+    f["wall_seconds_for_50_s"] = cost;
+    f["wall_seconds_for_50_s_at_thesis_dt"] = thesis_cost;
+    f["thesis_cost_how"] = how;
+    f["saving_factor"] = thesis_cost / cost;
+    f["coarsest_tried"] = members.back()->dt;
+    selection.push_back(f);
+  }
+  return selection;
+}
+
+}  // namespace
+
+StudyAnalysis analyse_study(const Study& study, const std::vector<nlohmann::json>& points) {
+  StudyAnalysis a;
+  a.configurations = configurations(study, points);
+  const Configuration* ref = find_reference(study, a.configurations);
+  if (!ref) return a;
+  a.reference_index = static_cast<std::size_t>(ref - a.configurations.data());
+  compare(study, a.configurations, *ref);
+  a.selection = selection_of(study, a.configurations);
+  return a;
+}
+
+std::map<std::string, std::vector<StopsChanging>> where_observables_stop_changing(const Study& study,
+                                                                                  const StudyAnalysis& analysis) {
+  const Configuration* ref = analysis.reference();
+  std::map<std::string, std::vector<StopsChanging>> out;
+  for (const auto& [family, members] : dt_families(analysis.configurations)) {
+    auto& row = out[family];
+    for (const auto& [name, tol] : study.tolerances) {
+      const Configuration* last = nullptr;
+      bool any_uncertainty = false;
+      for (const auto* c : members) {
+        if (c->status != "completed" || c->resolved.at(name)) break;
+        any_uncertainty = any_uncertainty || (c->error.at(name).uncertainty && c != ref);
+        last = c;
+      }
+      if (!any_uncertainty && last && last != ref)
+        row.push_back({StopsChanging::Kind::no_uncertainty, 0.0});
+      else if (!last)
+        row.push_back({StopsChanging::Kind::still_changing, members.front()->dt});
+      else
+        row.push_back({StopsChanging::Kind::up_to_dt, last->dt});
+    }
+  }
+  return out;
+}
+
+const Configuration* cheapest_within_tolerance(const std::vector<Configuration>& configs,
+                                               const std::string& observable) {
+  const Configuration* cheapest = nullptr;
+  for (const auto& c : configs)
+    if (c.status == "completed" && c.within.count(observable) && c.within.at(observable) &&
+        (!cheapest || c.wall_seconds < cheapest->wall_seconds))
+      cheapest = &c;
+  return cheapest;
+}
+
+std::map<std::string, const Configuration*> cheapest_within_tolerance_per_family(
+    const std::vector<Configuration>& configs, const std::string& observable) {
+  std::map<std::string, const Configuration*> per_family;
+  for (const auto& c : configs)
+    if (c.status == "completed" && c.within.count(observable) && c.within.at(observable) &&
+        (!per_family[c.family] || c.wall_seconds < per_family[c.family]->wall_seconds))
+      per_family[c.family] = &c;
+  return per_family;
+}
+
+std::string axis_key(const Study& study) {
+  if (study.sweeps("integrator.dt")) return "integrator.dt";
+  for (const auto& [key, values] : study.sweep)
+    if (std::isfinite(values.front().number)) return key;
+  return "";
+}
+
+double axis_value(const Configuration& c, const std::string& key) {
+  for (const auto& [k, label] : c.settings)
+    if (k == key) return std::strtod(label.c_str(), nullptr);
+  return NAN;
+}
+
+std::map<std::string, std::vector<const Configuration*>> curves(const std::vector<Configuration>& configs,
+                                                                const std::string& axis) {
+  std::map<std::string, std::vector<const Configuration*>> out;
+  for (const auto& c : configs) {
+    std::string name;
+    for (const auto& [key, label] : c.settings)
+      if (key != axis) name += (name.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + label;
+    out[name.empty() ? "all" : name].push_back(&c);
+  }
+  for (auto& [name, members] : out)
+    std::sort(members.begin(), members.end(),
+              [&](auto* a, auto* b) { return axis_value(*a, axis) < axis_value(*b, axis); });
+  return out;
+}
+
+std::string format_significant(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::string format_significant(const std::optional<double>& v, int digits) {
+  return v ? format_significant(*v, digits) : "n/a";
+}
+
+double json_number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
+
+std::optional<double> json_optional_number(const nlohmann::json& j, const std::string& key) {
+  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
+  return j[key].get<double>();
+}
+
+}  // namespace drumdem
