@@ -230,7 +230,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
       ran = run_scene(run);
     }
   } catch (const SceneError& e) {
-    result["status"] = to_string(PointStatus::refused);
+    result["status"] = std::string(to_string(PointStatus::refused));
     result["diagnostic"] = e.what();
   }
   if (ran && ran->status == RunStatus::interrupted) return std::nullopt;
@@ -246,12 +246,12 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
     result["scheme"] = ran->scheme;
   }
   if (ran && ran->status == RunStatus::failed) {
-    result["status"] = to_string(PointStatus::failed);
+    result["status"] = std::string(to_string(PointStatus::failed));
     result["diagnostic"] = ran->report.fault ? ran->report.fault->what : std::string("numerical fault");
   } else if (ran && ran->status == RunStatus::completed) {
     try {
       const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
-      result["status"] = to_string(PointStatus::completed);
+      result["status"] = std::string(to_string(PointStatus::completed));
       for (const auto& name : study_observables()) {
         if (name == "velocity_profile") continue;
         result["observables"][name] = m.measurements.value(name, nlohmann::ordered_json(nullptr));
@@ -260,11 +260,11 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
       result["profile"] = profile_json(m);
     } catch (const std::exception& e) {
       if (stop_requested()) return std::nullopt;  // gnuplot was interrupted with us: not a failure
-      result["status"] = to_string(PointStatus::analysis_failed);
+      result["status"] = std::string(to_string(PointStatus::analysis_failed));
       result["diagnostic"] = e.what();
     }
   } else if (!result.contains("status")) {
-    result["status"] = to_string(PointStatus::failed);
+    result["status"] = std::string(to_string(PointStatus::failed));
     result["diagnostic"] = "drumdem run ended with status " + std::string(to_string(ran->status));
   }
   std::filesystem::create_directories(dir);

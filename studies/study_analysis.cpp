@@ -33,10 +33,10 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
   for (auto& c : out) {
     const double n = static_cast<double>(c.runs.size());
     for (const auto* r : c.runs) {
-      const std::string status = r->value("status", "missing");
-      if (status != "completed" && c.status == "completed") {
-        c.status = status;
-        c.diagnostic = r->value("diagnostic", "");
+      const auto status = parse_point_status(r->value("status", ""));
+      if (status != PointStatus::completed && c.completed()) {
+        c.status = status.value_or(PointStatus::failed);
+        c.diagnostic = status ? r->value("diagnostic", "") : "its point.json names no known status";
       }
       c.wall_seconds += json_number(*r, "wall_seconds") / n;
       c.simulated_time += json_number(*r, "simulated_time") / n;
@@ -45,7 +45,7 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
       c.steps += json_number(*r, "steps") / n;
       if (c.dt == 0) c.dt = json_number(*r, "dt");
     }
-    if (c.status != "completed") continue;
+    if (!c.completed()) continue;
     for (const auto& name : study_observables()) {
       if (name == "velocity_profile") continue;
       std::vector<double> values, uncertainties;
@@ -99,7 +99,7 @@ const Configuration* find_reference(const Study& study, const std::vector<Config
     bool matches = true;
     for (const auto& [key, label] : c.settings)
       if (study.reference.count(key) && study.reference.at(key) != label) matches = false;
-    if (!matches || c.status != "completed") continue;
+    if (!matches || !c.completed()) continue;
     if (!best || (study.sweeps("integrator.dt") && c.dt < best->dt)) best = &c;
   }
   return best;
@@ -107,7 +107,7 @@ const Configuration* find_reference(const Study& study, const std::vector<Config
 
 void compare(const Study& study, std::vector<Configuration>& configs, const Configuration& ref) {
   for (auto& c : configs) {
-    if (c.status != "completed") continue;
+    if (!c.completed()) continue;
     c.all_within = true;
     for (const auto& [name, tolerance] : study.tolerances) {
       Measured e;
@@ -165,8 +165,8 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
     std::string stopped_by;
     std::set<std::string> noisy;
     for (const auto* c : members) {
-      if (c->status != "completed") {
-        stopped_by = "dt = " + format_significant(c->dt) + " s " + c->status;
+      if (!c->completed()) {
+        stopped_by = "dt = " + format_significant(c->dt) + " s " + std::string(to_string(c->status));
         break;
       }
       if (!c->all_within) {
@@ -199,7 +199,7 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
     const double cost = chosen->wall_seconds / chosen->simulated_time * thesis_duration;
     const Configuration* at_thesis = nullptr;
     for (const auto* c : members)
-      if (std::abs(c->dt - thesis_dt) < 1e-12 && c->status == "completed") at_thesis = c;
+      if (std::abs(c->dt - thesis_dt) < 1e-12 && c->completed()) at_thesis = c;
     double thesis_cost;
     std::string how;
     if (at_thesis) {
@@ -244,7 +244,7 @@ std::map<std::string, std::vector<StopsChanging>> where_observables_stop_changin
       const Configuration* last = nullptr;
       bool any_uncertainty = false;
       for (const auto* c : members) {
-        if (c->status != "completed" || c->resolved.at(name)) break;
+        if (!c->completed() || c->resolved.at(name)) break;
         any_uncertainty = any_uncertainty || (c->error.at(name).uncertainty && c != ref);
         last = c;
       }
@@ -263,7 +263,7 @@ const Configuration* cheapest_within_tolerance(const std::vector<Configuration>&
                                                const std::string& observable) {
   const Configuration* cheapest = nullptr;
   for (const auto& c : configs)
-    if (c.status == "completed" && c.within.count(observable) && c.within.at(observable) &&
+    if (c.completed() && c.within.count(observable) && c.within.at(observable) &&
         (!cheapest || c.wall_seconds < cheapest->wall_seconds))
       cheapest = &c;
   return cheapest;
@@ -273,7 +273,7 @@ std::map<std::string, const Configuration*> cheapest_within_tolerance_per_family
     const std::vector<Configuration>& configs, const std::string& observable) {
   std::map<std::string, const Configuration*> per_family;
   for (const auto& c : configs)
-    if (c.status == "completed" && c.within.count(observable) && c.within.at(observable) &&
+    if (c.completed() && c.within.count(observable) && c.within.at(observable) &&
         (!per_family[c.family] || c.wall_seconds < per_family[c.family]->wall_seconds))
       per_family[c.family] = &c;
   return per_family;

@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "studies/point_status.hpp"
 #include "studies/study_file.hpp"
 
 namespace drumdem {
@@ -43,7 +44,9 @@ struct Configuration {
   int index = 0;
   std::vector<std::pair<std::string, std::string>> settings;  // swept key -> label
   std::vector<const nlohmann::json*> runs;                    // into the points given to analyse_study
-  std::string status = "completed", diagnostic;
+  PointStatus status = PointStatus::completed;                // the first seed's that did not complete, if any
+  std::string diagnostic;
+  bool completed() const { return status == PointStatus::completed; }
   std::map<std::string, Measured> observables;
   double dt = 0, wall_seconds = 0, simulated_time = 0, force_evaluations = 0, grain_steps_per_second = 0, steps = 0;
   std::vector<double> profile_depth, profile_velocity, profile_uncertainty;

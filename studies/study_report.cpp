@@ -59,7 +59,7 @@ void work_precision_figure(const Study& study, const std::vector<Configuration>&
     data << "# " << name << "\n";
     int rows = 0;
     for (const auto* c : members) {
-      if (c == &ref || c->status != "completed" || !c->error.count(obs) || !c->error.at(obs).value) continue;
+      if (c == &ref || !c->completed() || !c->error.count(obs) || !c->error.at(obs).value) continue;
       data << c->wall_seconds << " " << c->force_evaluations << " " << std::abs(*c->error.at(obs).value) << " "
            << c->error.at(obs).uncertainty.value_or(0) << " " << c->dt << "\n";
       ++rows;
@@ -106,7 +106,7 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
   for (const auto& [name, members] : families) {
     data << "# " << name << "\n";
     for (const auto* c : members) {
-      if (c->status != "completed") continue;
+      if (!c->completed()) continue;
       data << axis_value(*c, axis);
       for (const auto& o : observables) {
         const Measured m =
@@ -157,7 +157,7 @@ void profiles_figure(const Study& study, const std::vector<Configuration>& confi
   std::ostringstream plot;
   int block = 0;
   for (const auto& c : configs) {
-    if (c.status != "completed") continue;
+    if (!c.completed()) continue;
     data << "# " << settings_text(c) << "\n";
     for (std::size_t k = 0; k < c.profile_velocity.size(); ++k)
       data << c.profile_depth[k] << " " << c.profile_velocity[k] << " " << c.profile_uncertainty[k] << "\n";
@@ -283,7 +283,7 @@ void write_study_json(const Study& study, const std::vector<nlohmann::json>& poi
   j["reference"] = ref ? json{{"configuration", ref->index}, {"settings", settings_text(*ref)}} : json(nullptr);
   json cs = json::array();
   for (const auto& c : analysis.configurations) {
-    json e = {{"index", c.index}, {"settings", settings_text(c)}, {"status", c.status}};
+    json e = {{"index", c.index}, {"settings", settings_text(c)}, {"status", std::string(to_string(c.status))}};
     if (!c.diagnostic.empty()) e["diagnostic"] = c.diagnostic;
     e["dt"] = c.dt;
     e["wall_seconds"] = c.wall_seconds;
@@ -406,10 +406,10 @@ void sensitivity_section(std::ostream& md, const Study& study, const StudyAnalys
   for (std::size_t k = 0; k < study.tolerances.size(); ++k) md << "---|---|";
   md << "\n";
   for (const auto& c : analysis.configurations) {
-    md << "| " << settings_text(c) << (&c == ref ? " (reference)" : "") << " | " << c.status << " | "
+    md << "| " << settings_text(c) << (&c == ref ? " (reference)" : "") << " | " << to_string(c.status) << " | "
        << format_significant(c.wall_seconds, 3) << " |";
     for (const auto& [name, tol] : study.tolerances) {
-      if (c.status != "completed") {
+      if (!c.completed()) {
         md << " | |";
         continue;
       }
@@ -429,7 +429,7 @@ void sensitivity_section(std::ostream& md, const Study& study, const StudyAnalys
   }
   md << "\n";
   for (const auto& c : analysis.configurations)
-    if (c.status != "completed") md << "- " << settings_text(c) << ": " << c.status << ": " << c.diagnostic << "\n";
+    if (!c.completed()) md << "- " << settings_text(c) << ": " << to_string(c.status) << ": " << c.diagnostic << "\n";
 }
 
 void stops_changing_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis) {
