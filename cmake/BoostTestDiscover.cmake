@@ -1,12 +1,20 @@
 # Run after a Boost.Test executable is built: lists its test cases (--list_content) and writes
 # one add_test() per case, so ctest shows and counts every case on its own.
-# Inputs: TEST_EXECUTABLE, TEST_PREFIX, TEST_LABELS, OUTPUT_FILE, WORKING_DIRECTORY.
+# Inputs: TEST_EXECUTABLE, TEST_PREFIX, TEST_LABELS (the executable's labels, comma-separated),
+# OUTPUT_FILE, WORKING_DIRECTORY. A case's own label decorators (boost::unit_test::label, listed by
+# `TEST -- --list-labels`, see tests/test_main.cpp) are added to the executable's labels.
 execute_process(COMMAND "${TEST_EXECUTABLE}" --list_content
                 ERROR_VARIABLE listing OUTPUT_VARIABLE listing_out RESULT_VARIABLE status)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "cannot list test cases of ${TEST_EXECUTABLE}: ${listing}")
 endif()
 string(REPLACE "\n" ";" lines "${listing}${listing_out}")
+string(REPLACE "," ";" executable_labels "${TEST_LABELS}")
+execute_process(COMMAND "${TEST_EXECUTABLE}" -- --list-labels OUTPUT_VARIABLE case_labels RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "cannot list the case labels of ${TEST_EXECUTABLE}")
+endif()
+string(REPLACE "\n" ";" case_labels "${case_labels}")
 set(stack "")
 set(content "")
 foreach(line IN LISTS lines)
@@ -44,8 +52,17 @@ foreach(index RANGE ${last})
     endif()
   endif()
   if(is_leaf)
+    set(labels ${executable_labels})
+    foreach(entry IN LISTS case_labels)
+      string(REPLACE " " ";" fields "${entry}")
+      list(POP_FRONT fields case_path)
+      if(case_path STREQUAL path)
+        list(APPEND labels ${fields})
+      endif()
+    endforeach()
+    list(REMOVE_DUPLICATES labels)
     string(APPEND content "add_test([=[${TEST_PREFIX}${path}]=] \"${TEST_EXECUTABLE}\" --run_test=${path} --log_level=test_suite --report_level=short)\n")
-    string(APPEND content "set_tests_properties([=[${TEST_PREFIX}${path}]=] PROPERTIES LABELS \"${TEST_LABELS}\" WORKING_DIRECTORY \"${WORKING_DIRECTORY}\")\n")
+    string(APPEND content "set_tests_properties([=[${TEST_PREFIX}${path}]=] PROPERTIES LABELS \"${labels}\" WORKING_DIRECTORY \"${WORKING_DIRECTORY}\")\n")
   endif()
 endforeach()
 file(WRITE "${OUTPUT_FILE}" "${content}")

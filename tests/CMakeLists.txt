@@ -1,5 +1,7 @@
-# Tests by tier (ctest labels): unit (fast), verification (analytic references, seconds).
-# Every Boost.Test case is registered as its own ctest test.
+# Tests by tier (ctest labels): unit (fast), verification (analytic references, seconds),
+# regression (the golden file), study; and, on each case that starts the drumdem binary (a
+# boost::unit_test::label("integration") decorator), integration. Every Boost.Test case is
+# registered as its own ctest test; `ctest -L integration` runs the command-line tests alone.
 function(drumdem_test name labels)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE drumdem_app Boost::unit_test_framework)

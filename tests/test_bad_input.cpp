@@ -75,11 +75,11 @@ BOOST_AUTO_TEST_CASE(the_catalogue_has_at_least_thirty_scenes_and_ten_studies) {
   BOOST_TEST(files("studies").size() >= 10u);
 }
 
-BOOST_AUTO_TEST_CASE(every_bad_scene_gets_its_exact_error_from_drumdem_run) {
+BOOST_AUTO_TEST_CASE(every_bad_scene_gets_its_exact_error_from_drumdem_run, *boost::unit_test::label("integration")) {
   for (const auto& f : files("scenes")) check_command("run", f);
 }
 
-BOOST_AUTO_TEST_CASE(every_bad_study_gets_its_exact_error_from_drumdem_study) {
+BOOST_AUTO_TEST_CASE(every_bad_study_gets_its_exact_error_from_drumdem_study, *boost::unit_test::label("integration")) {
   for (const auto& f : files("studies")) check_command("study", f);
 }
 

@@ -210,7 +210,7 @@ BOOST_AUTO_TEST_CASE(block_standard_error_of_correlated_frames) {
   BOOST_TEST(!block_standard_error({1.0}).has_value());
 }
 
-BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures) {
+BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures, *boost::unit_test::label("integration")) {
   std::vector<Grains> frames;
   for (int k = 0; k < 6; ++k)
     frames.push_back(
@@ -263,7 +263,7 @@ BOOST_AUTO_TEST_CASE(dury_fit_recovers_a_known_c) {
   BOOST_TEST(std::abs(ratio - 2.0) < 0.05);
 }
 
-BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model) {
+BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model, *boost::unit_test::label("integration")) {
   std::vector<fs::path> runs;
   for (double rpm : {20.0, 40.0, 60.0}) {
     const double angle = 32.0 + rpm / 10;  // above the static atan(0.6) = 31 deg, as the model has it

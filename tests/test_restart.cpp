@@ -65,7 +65,7 @@ struct StraightRun {
 
 BOOST_AUTO_TEST_SUITE(restart)
 
-BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical) {
+BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical, *boost::unit_test::label("integration")) {
   StraightRun straight;
   const fs::path cut = scratch("interrupted");
   const double delay = random_delay(straight.seconds);
@@ -91,7 +91,8 @@ BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical) {
   expect_same_frames(straight.dir, cut);
 }
 
-BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identical) {
+BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identical,
+                     *boost::unit_test::label("integration")) {
   StraightRun straight;
   const fs::path killed = scratch("killed");
   const double delay = random_delay(straight.seconds);
@@ -113,7 +114,8 @@ BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identic
   expect_same_frames(straight.dir, killed);
 }
 
-BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_changed) {
+BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_changed,
+                     *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("short-drum", drum_scene);
   const fs::path run = scratch("short");
   BOOST_TEST_REQUIRE(
@@ -137,7 +139,7 @@ BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_change
       shorter.output);
 }
 
-BOOST_AUTO_TEST_CASE(a_damaged_or_missing_checkpoint_is_named) {
+BOOST_AUTO_TEST_CASE(a_damaged_or_missing_checkpoint_is_named, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("tiny-drum", drum_scene);
   const fs::path run = scratch("tiny");
   BOOST_TEST_REQUIRE(
@@ -186,7 +188,8 @@ BOOST_AUTO_TEST_CASE(checkpoint_round_trip_keeps_every_bit) {
   BOOST_TEST(back.carried.ax == c.carried.ax);
 }
 
-BOOST_AUTO_TEST_CASE(energy_growth_stops_at_the_first_bad_step_and_keeps_the_last_good_checkpoint) {
+BOOST_AUTO_TEST_CASE(energy_growth_stops_at_the_first_bad_step_and_keeps_the_last_good_checkpoint,
+                     *boost::unit_test::label("integration")) {
   // A stiff contact under forward Euler: the grain bounces higher at each landing. In so stiff a
   // contact the overlap stays at a few percent of the radius while the energy runs away.
   const fs::path scene = write_scene("unstable", R"(

@@ -20,7 +20,7 @@ const std::string small_drum = small_drum_scene("0.05", "100");
 
 BOOST_AUTO_TEST_SUITE(run_command)
 
-BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot) {
+BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("small", small_drum);
   const fs::path out = scratch("out");
   const Result r = run_drumdem("run " + scene.string() + " --out " + out.string());
@@ -58,7 +58,7 @@ BOOST_AUTO_TEST_CASE(writes_frames_paraview_manifest_and_snapshot) {
   BOOST_TEST(lines == 7);
 }
 
-BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
+BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("repro", small_drum);
   const fs::path a = scratch("a"), b = scratch("b"), c = scratch("c");
   BOOST_TEST(run_drumdem("run " + scene.string() + " --out " + a.string() + " --no-snapshot --quiet").status == 0);
@@ -72,7 +72,7 @@ BOOST_AUTO_TEST_CASE(same_scene_and_seed_give_identical_frames) {
   BOOST_TEST(slurp(a / "frames/frame_000005.csv") != slurp(c / "frames/frame_000005.csv"));
 }
 
-BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced) {
+BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("keep", small_drum);
   const fs::path out = scratch("keep");
   BOOST_TEST(
@@ -86,7 +86,7 @@ BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced) {
                  .status == 0);
 }
 
-BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
+BOOST_AUTO_TEST_CASE(bad_input_writes_nothing, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("bad", small_drum);
   const fs::path out = scratch("bad-out");
   const Result r = run_drumdem("run " + scene.string() + " --out " + out.string() + " --set contact.restitution=2");
@@ -95,7 +95,7 @@ BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
   BOOST_TEST(!fs::exists(out));
 }
 
-BOOST_AUTO_TEST_CASE(coarse_dt_is_refused_unless_allowed) {
+BOOST_AUTO_TEST_CASE(coarse_dt_is_refused_unless_allowed, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("coarse", small_drum);
   const fs::path out = scratch("coarse-out");
   const Result r = run_drumdem("run " + scene.string() + " --out " + out.string() + " --set integrator.dt=5e-5");
@@ -108,7 +108,7 @@ BOOST_AUTO_TEST_CASE(coarse_dt_is_refused_unless_allowed) {
   BOOST_TEST(allowed.status == 0);
 }
 
-BOOST_AUTO_TEST_CASE(a_blow_up_stops_with_a_diagnostic_and_keeps_the_frames) {
+BOOST_AUTO_TEST_CASE(a_blow_up_stops_with_a_diagnostic_and_keeps_the_frames, *boost::unit_test::label("integration")) {
   // 20 m/s head-on with the thesis's soft contact: the overlap passes 20% of a radius.
   const std::string violent = R"(
 name = "violent"

@@ -86,7 +86,8 @@ struct UninterruptedStudy {
 
 BOOST_AUTO_TEST_SUITE(study)
 
-BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection) {
+BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection,
+                     *boost::unit_test::label("integration")) {
   UninterruptedStudy s;
   for (const char* f :
        {"study.json", "points.csv", "report.md", "work_precision.png", "sensitivity.png", "profiles.png"})
@@ -120,7 +121,8 @@ BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_sele
   BOOST_TEST(contains(s.result.output, "scheme position-leapfrog: "), s.result.output);
 }
 
-BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one) {
+BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one,
+                     *boost::unit_test::label("integration")) {
   UninterruptedStudy straight;
   const fs::path dir = scratch("study-interrupted");
   std::random_device device;
@@ -145,7 +147,7 @@ BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one) {
 // Only where drumdem is built with MPI (CI installs Open MPI); without it there is no
 // distributed path to compare.
 #ifdef DRUMDEM_WITH_MPI
-BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process) {
+BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process, *boost::unit_test::label("integration")) {
   UninterruptedStudy serial;
   const fs::path dir = scratch("study-mpi");
   const Result mpi = shell(

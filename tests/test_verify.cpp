@@ -47,7 +47,7 @@ BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {
   BOOST_TEST(pinned == 6 * (2 * 3 + 1));
 }
 
-BOOST_AUTO_TEST_CASE(command_writes_report_json_and_figures) {
+BOOST_AUTO_TEST_CASE(command_writes_report_json_and_figures, *boost::unit_test::label("integration")) {
   const fs::path out = fs::temp_directory_path() / ("drumdem-verify-" + std::to_string(::getpid()));
   fs::remove_all(out);
   const std::string command = std::string(DRUMDEM_BINARY) + " verify --quick --out " + out.string() + " > /dev/null";
