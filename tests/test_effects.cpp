@@ -16,7 +16,13 @@ using namespace drumdem;
 
 namespace {
 ContactGeometry overlap_of(double gap, double normal_velocity = 0.0, double meff = 2e-6) {
-  return {gap, 1.0, 0.0, normal_velocity, 0.0, 0.0, meff};
+  return {.gap = gap,
+          .nx = 1.0,
+          .ny = 0.0,
+          .normal_velocity = normal_velocity,
+          .slip_x = 0.0,
+          .slip_y = 0.0,
+          .effective_mass = meff};
 }
 }  // namespace
 
@@ -71,7 +77,13 @@ BOOST_AUTO_TEST_CASE(cohesion_profile) {
 
 BOOST_AUTO_TEST_CASE(coulomb_friction_opposes_slip_with_mu_times_normal_force) {
   const CoulombSlipFriction friction{0.6};
-  ContactGeometry c{-1e-5, 1.0, 0.0, 0.0, 0.0, -0.3, 2e-6};  // slip along -y
+  ContactGeometry c{.gap = -1e-5,
+                    .nx = 1.0,
+                    .ny = 0.0,
+                    .normal_velocity = 0.0,
+                    .slip_x = 0.0,
+                    .slip_y = -0.3,
+                    .effective_mass = 2e-6};  // slip along -y
   ContactForce f;
   f.normal = 2e-3;
   friction.add_tangential(c, f);
@@ -107,7 +119,13 @@ BOOST_AUTO_TEST_CASE(contact_law_composition_adds_only_chosen_effects) {
   ContactLaw<NoDamping, Frictionless, NoCohesion> bare{spring, {}, {}, {}};
   ContactLaw<LinearDashpot, CoulombSlipFriction, QuadraticWellCohesion> full{
       spring, {dashpot_coefficient(0.5, 200.0)}, {0.5}, {1e-3, 5e-4}};
-  ContactGeometry c{-1e-5, 0.0, 1.0, -0.05, 0.2, 0.0, 2e-6};
+  ContactGeometry c{.gap = -1e-5,
+                    .nx = 0.0,
+                    .ny = 1.0,
+                    .normal_velocity = -0.05,
+                    .slip_x = 0.2,
+                    .slip_y = 0.0,
+                    .effective_mass = 2e-6};
   const ContactForce b = bare.evaluate(c);
   BOOST_TEST(b.normal == 2e-3, boost::test_tools::tolerance(1e-14));
   BOOST_TEST(b.tangential_x == 0.0);
@@ -133,7 +151,7 @@ BOOST_AUTO_TEST_CASE(scene_choices_pick_effect_types) {
   scene.contact.restitution = 0.9;
   scene.contact.friction = 0.6;
   scene.cohesion = {10.0, 5e-4};
-  scene.grains = {{0, 0, 0, 0, 0, 5e-4, 4e-6, 0.5}};
+  scene.grains = {{.radius = 5e-4, .mass = 4e-6}};
   EffectChoice all = choose_effects(scene);
   BOOST_TEST(std::holds_alternative<LinearDashpot>(all.damping));
   BOOST_TEST(std::holds_alternative<CoulombSlipFriction>(all.friction));

@@ -106,7 +106,7 @@ BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
 
 BOOST_AUTO_TEST_CASE(cells_grow_with_the_cohesion_range_only_when_cohesion_is_on) {
   Scene s = pair_scene(0.9, 0.5, 0.0);
-  s.grains = {{0, 0, 0, 0, 0, 5e-4, 4e-6, 0.5}, {1.2e-3, 0, 0, 0, 0, 5e-4, 4e-6, 0.5}};
+  s.grains = {{.radius = 5e-4, .mass = 4e-6}, {.x = 1.2e-3, .radius = 5e-4, .mass = 4e-6}};
   Grains g = initial_grains(s);
   auto side = [&](const Scene& scene) {
     return with_force_kernel(scene, [&](auto& kernel) {
@@ -154,7 +154,8 @@ BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   // along -y at its contact point on its +x side, is spun clockwise too.
   Scene s = pair_scene(1.0, 0.5, 0.0);
   const double r = 5e-4, overlap = 1e-5, m = 4e-6;
-  s.grains = {{(2 * r - overlap) / 2, 0, 0, 0, 40.0, r, m, 0.5}, {-(2 * r - overlap) / 2, 0, 0, 0, 0, r, m, 0.5}};
+  s.grains = {{.x = (2 * r - overlap) / 2, .omega = 40.0, .radius = r, .mass = m},
+              {.x = -(2 * r - overlap) / 2, .radius = r, .mass = m}};
   Grains g = initial_grains(s);
   with_force_kernel(s, [&](auto& kernel) {
     Accelerations a;
@@ -194,7 +195,9 @@ BOOST_AUTO_TEST_CASE(an_effects_couple_turns_the_pair_oppositely_and_a_wall_grai
   KernelSettings settings;
   settings.wall = DrumWall{0.01, 0.0};
   settings.max_radius = 1.5 * r;
-  ForceKernel<Law, Law> kernel(Law{{200.0}, {}, {couple}, {}}, Law{{200.0}, {}, {2 * couple}, {}}, settings);
+  ForceKernel<Law, Law> kernel(Law{.spring = {200.0}, .damping = {}, .friction = {couple}, .cohesion = {}},
+                               Law{.spring = {200.0}, .damping = {}, .friction = {2 * couple}, .cohesion = {}},
+                               settings);
   Accelerations a;
   kernel.compute(g, Evaluation::trial(0.0), a);
   // Grain 0 is i of the pair (+couple) and touches the wall (+2 couple); grain 1 gets -couple.
@@ -219,7 +222,8 @@ using all_integrators = alternatives_of<AnyIntegrator>::type;
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(start_up_evaluations_are_trials_and_each_step_commits_its_own, Scheme, all_integrators) {
   Scene s = pair_scene(0.7, 0.4, 0.0);
-  s.grains = {{-6e-4, 0, 0.1, 0, 0, 5e-4, 4e-6, 0.5}, {6e-4, 0, -0.1, 0, 0, 5e-4, 4e-6, 0.5}};
+  s.grains = {{.x = -6e-4, .vx = 0.1, .radius = 5e-4, .mass = 4e-6},
+              {.x = 6e-4, .vx = -0.1, .radius = 5e-4, .mass = 4e-6}};
   Grains g = initial_grains(s);
   const double dt = s.integrator.dt;
   with_force_kernel(s, [&](auto& kernel) {
@@ -246,7 +250,8 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(start_up_evaluations_are_trials_and_each_step_comm
 BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all_integrators) {
   // An oblique, spinning, cohesive, frictional, damped collision of unequal grains.
   Scene s = pair_scene(0.7, 0.4, 5.0);
-  s.grains = {{-6e-4, 1e-4, 0.15, 0.0, 20.0, 5e-4, 4e-6, 0.5}, {6e-4, -1e-4, -0.1, 0.02, -5.0, 4.5e-4, 3e-6, 0.5}};
+  s.grains = {{.x = -6e-4, .y = 1e-4, .vx = 0.15, .omega = 20.0, .radius = 5e-4, .mass = 4e-6},
+              {.x = 6e-4, .y = -1e-4, .vx = -0.1, .vy = 0.02, .omega = -5.0, .radius = 4.5e-4, .mass = 3e-6}};
   Grains g = initial_grains(s);
   auto momentum = [&] {
     return std::pair{g.mass[0] * g.vx[0] + g.mass[1] * g.vx[1], g.mass[0] * g.vy[0] + g.mass[1] * g.vy[1]};
@@ -267,7 +272,8 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(declared_force_evaluations_are_what_the_kernel_counts, Scheme, all_integrators) {
   Scene s = pair_scene(0.7, 0.4, 0.0);
-  s.grains = {{-6e-4, 0, 0.1, 0, 0, 5e-4, 4e-6, 0.5}, {6e-4, 0, -0.1, 0, 0, 5e-4, 4e-6, 0.5}};
+  s.grains = {{.x = -6e-4, .vx = 0.1, .radius = 5e-4, .mass = 4e-6},
+              {.x = 6e-4, .vx = -0.1, .radius = 5e-4, .mass = 4e-6}};
   Grains g = initial_grains(s);
   with_force_kernel(s, [&](auto& kernel) {
     Scheme scheme;
@@ -284,7 +290,7 @@ BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
   Scene s = pair_scene(0.5, 0.6, 0.0);
   s.gravity = 9.81;
   s.drum = DrumSpec{0.05, 30.0};
-  s.grains = {{0.0, -0.05 + 5e-4 + 1e-6, 0, 0, 0, 5e-4, 4e-6, 0.5}};
+  s.grains = {{.y = -0.05 + 5e-4 + 1e-6, .radius = 5e-4, .mass = 4e-6}};
   s.integrator.dt = 5e-6;
   Grains g = initial_grains(s);
   with_force_kernel(s, [&](auto& kernel) {
