@@ -204,7 +204,7 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
     std::string how;
     if (at_thesis) {
       thesis_cost = at_thesis->wall_seconds / at_thesis->simulated_time * thesis_duration;
-      how = "measured at dt = 5e-6 s";
+      how = "measured at dt = " + short_number(thesis_dt) + " s";
     } else {
       thesis_cost = finest->wall_seconds / finest->steps * (thesis_duration / thesis_dt);
       how = "scaled from dt = " + format_significant(finest->dt) + " s by the number of steps";
@@ -305,6 +305,13 @@ std::map<std::string, std::vector<const Configuration*>> curves(const std::vecto
     std::sort(members.begin(), members.end(),
               [&](auto* a, auto* b) { return axis_value(*a, axis) < axis_value(*b, axis); });
   return out;
+}
+
+std::string short_number(double v) {
+  std::string s = format_significant(v, 6);
+  const auto e = s.find('e');
+  if (e != std::string::npos && e + 2 < s.size() && s[e + 2] == '0') s.erase(e + 2, 1);
+  return s;
 }
 
 std::string format_significant(double v, int digits) {

@@ -36,6 +36,9 @@ namespace drumdem {
 inline constexpr double thesis_dt = 5e-6;        // s, the thesis's timestep
 inline constexpr double thesis_duration = 50.0;  // s simulated, the thesis's run length
 
+// A number as a reader writes it: %g with the exponent's leading zeros dropped (5e-6, 50).
+std::string short_number(double v);
+
 struct Measured {
   std::optional<double> value, uncertainty;
 };

@@ -318,10 +318,11 @@ void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis&
                       const StudyReportSettings& settings) {
   md << "## Recommended timestep\n\n"
      << "Largest dt whose every observable stays within its tolerance of the reference ("
-     << settings_text(*analysis.reference())
-     << "), at that dt and at every finer one, and what a thesis-length run (50 s simulated) then costs here:\n\n"
-     << "| family | recommended dt (s) | 50-s run at it | 50-s run at dt = 5e-6 s | saving | next coarser dt "
-        "|\n|---|---|---|---|---|---|\n";
+     << settings_text(*analysis.reference()) << "), at that dt and at every finer one, and what a thesis-length run ("
+     << short_number(thesis_duration) << " s simulated) then costs here:\n\n"
+     << "| family | recommended dt (s) | " << short_number(thesis_duration) << "-s run at it | "
+     << short_number(thesis_duration) << "-s run at dt = " << short_number(thesis_dt)
+     << " s | saving | next coarser dt |\n|---|---|---|---|---|---|\n";
   for (const auto& f : analysis.selection) {
     md << "| " << f["family"].get<std::string>() << " | ";
     if (f["recommended_dt"].is_null()) {
@@ -500,10 +501,11 @@ std::string selection_summary(const json& selection) {
       s << f["why"].get<std::string>() << "\n";
       continue;
     }
-    s << "largest dt within tolerance " << format_significant(f["recommended_dt"].get<double>()) << " s; a 50-s run "
-      << format_significant(f["wall_seconds_for_50_s"].get<double>(), 3) << " s wall vs "
-      << format_significant(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>(), 3) << " s at dt = 5e-6 s ("
-      << format_significant(f["saving_factor"].get<double>(), 3) << "x cheaper)";
+    s << "largest dt within tolerance " << format_significant(f["recommended_dt"].get<double>()) << " s; a "
+      << short_number(thesis_duration) << "-s run " << format_significant(f["wall_seconds_for_50_s"].get<double>(), 3)
+      << " s wall vs " << format_significant(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>(), 3)
+      << " s at dt = " << short_number(thesis_dt) << " s (" << format_significant(f["saving_factor"].get<double>(), 3)
+      << "x cheaper)";
     if (f.contains("limited_by")) s << "; next coarser: " << f["limited_by"].get<std::string>();
     if (f.contains("noise_limited")) s << "; noise-limited: " << f["noise_limited"].get<std::string>();
     s << "\n";

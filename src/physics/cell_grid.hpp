@@ -1,7 +1,8 @@
 #pragma once
 // Linked-cell contact detection (thesis §3.2): grains are binned into square cells of side at
-// least the largest interaction distance (2 R_max, plus the cohesion range only when cohesion
-// is on), so every interacting pair lies in the same or adjacent cells. Binning is a counting
+// least the largest listing distance (2 R_max, plus the cohesion range only when cohesion is
+// on, plus the neighbour list's skin), so every pair the neighbour list must hold lies in the
+// same or adjacent cells. Binning is a counting
 // sort, so the pair order, and with it every floating-point sum, is deterministic.
 #include <cstddef>
 #include <vector>

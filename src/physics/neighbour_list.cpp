@@ -52,7 +52,7 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
     const int a = static_cast<int>(p >> 32), b = static_cast<int>(p & 0xffffffff);
     partner_[cursor[a]++] = b;
   }
-  // Each grain has a handful of partners: an insertion sort puts them in canonical order.
+  // Each grain has a handful of partners: sorting each short run puts them in canonical order.
   for (std::size_t i = 0; i < n; ++i) std::sort(partner_.begin() + start_[i], partner_.begin() + start_[i + 1]);
 }
 
