@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "integrators/integrators.hpp"
 #include "verification/two_grain_collision.hpp"
 
 using namespace drumdem;
@@ -39,7 +40,7 @@ BOOST_AUTO_TEST_CASE(elastic_collision_is_nearly_exact_for_the_leapfrogs) {
 }
 
 BOOST_AUTO_TEST_CASE(errors_shrink_when_the_step_is_refined) {
-  for (const char* scheme : {"euler", "trapezoid", "velocity-leapfrog", "position-leapfrog"}) {
+  for (const std::string& scheme : integrator_names()) {
     CollisionSetup coarse;
     coarse.scheme = scheme;
     coarse.restitution = 0.5;
