@@ -3,8 +3,8 @@
 add_executable(fuzz_scene fuzz_scene.cpp)
 target_link_libraries(fuzz_scene PRIVATE drumdem_core)
 
-add_executable(fuzz_study fuzz_study.cpp ${PROJECT_SOURCE_DIR}/studies/study_file.cpp)
-target_link_libraries(fuzz_study PRIVATE drumdem_integrators)
+add_executable(fuzz_study fuzz_study.cpp)
+target_link_libraries(fuzz_study PRIVATE drumdem_study_file)
 target_compile_definitions(fuzz_study PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 foreach(target fuzz_scene fuzz_study)

@@ -4,6 +4,7 @@ add_library(drumdem_core
   scene/scene.cpp
   scene/scene_json.cpp
   scene/toml_text.cpp
+  scene/toml_reader.cpp
   scene/initial_state.cpp
   scene/derived.cpp
   physics/cell_grid.cpp

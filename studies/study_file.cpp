@@ -1,47 +1,39 @@
 #include "studies/study_file.hpp"
 
-#include <charconv>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include <toml.hpp>
-
 #include "integrators/integrators.hpp"
 #include "scene/scene.hpp"
-#include "scene/toml_text.hpp"
+#include "scene/toml_reader.hpp"
 
 namespace drumdem {
 
 namespace {
 
-// Keys in sorted order, so points are numbered the same way whatever the file's layout.
-using Value = toml::basic_value<toml::discard_comments, std::map, std::vector>;
+// Tables iterate their keys in sorted order, so points are numbered the same way whatever the
+// file's layout.
+using Value = SortedTomlValue;
+using Reader = TableReader<StudyError, Value>;
 
 // Sizes past which a study is refused: they bound memory and time before anything runs.
 constexpr std::size_t max_points = 10000;
 constexpr std::size_t max_seeds = 1000;
 
-std::string number_text(double v) {
-  char buffer[32];
-  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
-}
-
-std::string type_of(const Value& v) {
-  std::ostringstream s;
-  s << v.type();
-  return s.str();
-}
-
-// A swept or set value as the text `--set` reads back, and its label.
+// A swept or set value as the text `--set` reads back, and its label. `where` is the prefix of
+// any message: the value's location and name.
 SweepValue sweep_value(const Value& v, const std::string& where) {
   if (v.is_integer())
     return {std::to_string(v.as_integer()), static_cast<double>(v.as_integer()), std::to_string(v.as_integer())};
   if (v.is_floating()) {
     const double d = v.as_floating();
-    if (!std::isfinite(d)) throw StudyError(where + " = " + number_text(d) + ": must be a finite number");
-    return {number_text(d), d, number_text(d)};
+    if (!std::isfinite(d)) throw StudyError(where + " = " + format_number(d) + ": must be a finite number");
+    return {format_number(d), d, format_number(d)};
   }
   if (v.is_boolean())
     return {v.as_boolean() ? "true" : "false", v.as_boolean() ? 1.0 : 0.0, v.as_boolean() ? "true" : "false"};
@@ -56,18 +48,7 @@ SweepValue sweep_value(const Value& v, const std::string& where) {
     }
     return {quoted + "\"", NAN, s};
   }
-  throw StudyError(where + ": expected a number, a string or a boolean, got " + type_of(v));
-}
-
-const Value::table_type& table_of(const Value& root, const std::string& key, const std::string& origin) {
-  const auto& v = root.as_table().at(key);
-  if (!v.is_table()) throw StudyError(origin + ": [" + key + "] must be a table, got " + type_of(v));
-  return v.as_table();
-}
-
-std::string string_of(const Value& v, const std::string& where) {
-  if (!v.is_string()) throw StudyError(where + ": expected a string, got " + type_of(v));
-  return v.as_string().str;
+  throw StudyError(where + ": expected a number, a string or a boolean, got " + toml_type_name(v));
 }
 
 }  // namespace
@@ -108,133 +89,112 @@ std::vector<std::string> Study::base_overrides() const {
 
 Study load_study_from_string(const std::string& text, const std::filesystem::path& file) {
   const std::string origin = file.string();
-  if (const auto problem = toml_text_problem(text)) throw StudyError(origin + ": " + *problem);
-  Value root;
-  try {
-    std::istringstream in(text);
-    root = toml::parse<toml::discard_comments, std::map, std::vector>(in, origin);
-  } catch (const toml::syntax_error& e) {
-    throw StudyError(std::string("TOML syntax error in ") + e.what());
-  } catch (const std::exception& e) {
-    throw StudyError("cannot read " + origin + ": " + e.what());
-  }
+  const Value root = parse_toml<StudyError, Value>(text, origin);
   if (!root.is_table()) throw StudyError(origin + ": a study must be a TOML table");
-  static const std::set<std::string> known = {"name",         "description",     "expected_run_time",
-                                              "scene",        "allow_coarse_dt", "seeds",
-                                              "verification", "work_precision",  "set",
-                                              "sweep",        "reference",       "tolerance"};
-  std::string known_list;
-  for (const auto& k : known) known_list += (known_list.empty() ? "" : ", ") + k;
-  for (const auto& [key, value] : root.as_table())
-    if (!known.count(key)) throw StudyError(origin + ": unknown key '" + key + "'; known keys: " + known_list);
+  Reader top(root, "", origin);
+  // Every key a study may have is known before any is read, so an unknown key is refused first.
+  for (const char* key : {"name", "description", "expected_run_time", "scene", "allow_coarse_dt", "seeds",
+                          "verification", "work_precision", "set", "sweep", "reference", "tolerance"})
+    top.has(key);
+  top.refuse_unknown_keys();
 
   Study s;
   s.file = file;
-  const auto& t = root.as_table();
-  auto has = [&](const std::string& k) { return t.count(k) != 0; };
-  s.name = has("name") ? string_of(t.at("name"), origin + ": name") : file.stem().string();
-  if (has("description")) s.description = string_of(t.at("description"), origin + ": description");
-  if (has("expected_run_time"))
-    s.expected_run_time = string_of(t.at("expected_run_time"), origin + ": expected_run_time");
-  if (!has("scene"))
+  s.name = top.string("name", file.stem().string());
+  s.description = top.string("description", "");
+  s.expected_run_time = top.string("expected_run_time", "");
+  if (!top.has("scene"))
     throw StudyError(origin + ": missing required key 'scene' (the base scene file, relative to the study file)");
-  s.scene = (file.parent_path() / string_of(t.at("scene"), origin + ": scene")).lexically_normal();
-  if (!std::filesystem::is_regular_file(s.scene))
-    throw StudyError(origin + ": scene = '" + s.scene.string() + "': no such file");
-  if (has("allow_coarse_dt")) {
-    if (!t.at("allow_coarse_dt").is_boolean())
-      throw StudyError(origin + ": allow_coarse_dt: expected true or false, got " + type_of(t.at("allow_coarse_dt")));
-    s.allow_coarse_dt = t.at("allow_coarse_dt").as_boolean();
-  }
-  if (has("verification")) {
-    s.verification = string_of(t.at("verification"), origin + ": verification");
-    if (s.verification != "none" && s.verification != "quick" && s.verification != "full")
-      throw StudyError(origin + ": verification = \"" + s.verification +
-                       "\" is not known; allowed: \"none\", \"quick\", \"full\"");
-  }
-  if (has("seeds")) {
-    const auto& v = t.at("seeds");
-    if (!v.is_array()) throw StudyError(origin + ": seeds: expected an array of integers, got " + type_of(v));
-    if (v.as_array().empty()) throw StudyError(origin + ": seeds: empty list; allowed: at least one seed");
+  s.scene = (file.parent_path() / top.string("scene", "")).lexically_normal();
+  if (!std::filesystem::is_regular_file(s.scene)) top.fail("scene", "= '" + s.scene.string() + "': no such file");
+  s.allow_coarse_dt = top.boolean("allow_coarse_dt", s.allow_coarse_dt);
+  s.verification = top.string("verification", s.verification);
+  if (s.verification != "none" && s.verification != "quick" && s.verification != "full")
+    top.fail("verification", "= \"" + s.verification + "\" is not known; allowed: \"none\", \"quick\", \"full\"");
+  if (top.has("seeds")) {
+    const auto& v = top.raw("seeds");
+    const std::string where = top.where(v) + "seeds: ";
+    if (!v.is_array()) throw StudyError(where + "expected an array of integers, got " + toml_type_name(v));
+    if (v.as_array().empty()) throw StudyError(where + "empty list; allowed: at least one seed");
     if (v.as_array().size() > max_seeds)
-      throw StudyError(origin + ": seeds: " + std::to_string(v.as_array().size()) + " seeds; allowed: at most " +
+      throw StudyError(where + std::to_string(v.as_array().size()) + " seeds; allowed: at most " +
                        std::to_string(max_seeds));
     s.seeds.clear();
     for (const auto& e : v.as_array()) {
       if (!e.is_integer() || e.as_integer() < 0)
-        throw StudyError(origin + ": seeds: every seed must be an integer >= 0, got " +
-                         (e.is_integer() ? std::to_string(e.as_integer()) : type_of(e)));
+        throw StudyError(top.where(e) + "seeds: every seed must be an integer >= 0, got " +
+                         (e.is_integer() ? std::to_string(e.as_integer()) : toml_type_name(e)));
       s.seeds.push_back(static_cast<std::uint64_t>(e.as_integer()));
     }
     if (std::set<std::uint64_t>(s.seeds.begin(), s.seeds.end()).size() != s.seeds.size())
-      throw StudyError(origin + ": seeds: a seed is repeated; each repeat needs its own seed");
+      throw StudyError(where + "a seed is repeated; each repeat needs its own seed");
   }
 
-  if (has("set"))
-    for (const auto& [key, value] : table_of(root, "set", origin)) {
+  if (const Value* set_table = top.section("set"))
+    for (const auto& [key, value] : set_table->as_table()) {
+      const std::string where = top.where(value) + "set.";
       if (value.is_table())
-        throw StudyError(origin + ": set." + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
-      s.set.emplace_back(key, sweep_value(value, origin + ": set.\"" + key + "\"").text);
+        throw StudyError(where + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
+      s.set.emplace_back(key, sweep_value(value, where + "\"" + key + "\"").text);
     }
 
-  if (!has("sweep")) throw StudyError(origin + ": missing table [sweep]: a study sweeps at least one scene key");
-  for (const auto& [key, value] : table_of(root, "sweep", origin)) {
-    const std::string where = origin + ": sweep.\"" + key + "\"";
+  const Value* sweep = top.section("sweep");
+  if (!sweep) throw StudyError(origin + ": missing table [sweep]: a study sweeps at least one scene key");
+  for (const auto& [key, value] : sweep->as_table()) {
+    const std::string name = "sweep.\"" + key + "\"";
+    const std::string where = top.where(value) + name;
     if (value.is_table())
       throw StudyError(where + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
-    if (!value.is_array()) throw StudyError(where + ": expected a list of values, got " + type_of(value));
+    if (!value.is_array()) throw StudyError(where + ": expected a list of values, got " + toml_type_name(value));
     if (value.as_array().empty()) throw StudyError(where + ": empty sweep; allowed: at least one value");
     if (key == "run.seed") throw StudyError(where + ": seeds are repeats, not a sweep: give them as seeds = [...]");
     std::vector<SweepValue> values;
     std::set<std::string> seen;
     for (const auto& e : value.as_array()) {
-      values.push_back(sweep_value(e, where));
+      values.push_back(sweep_value(e, top.where(e) + name));
       if (!seen.insert(values.back().text).second)
-        throw StudyError(where + ": the value " + values.back().label + " is repeated");
+        throw StudyError(top.where(e) + name + ": the value " + values.back().label + " is repeated");
     }
     s.sweep.emplace_back(key, std::move(values));
   }
-  if (s.sweep.empty()) throw StudyError(origin + ": [sweep] is empty: a study sweeps at least one scene key");
+  if (s.sweep.empty()) throw StudyError(top.where(*sweep) + "[sweep] is empty: a study sweeps at least one scene key");
   for (const auto& [key, value_text] : s.set)
     if (s.sweeps(key)) throw StudyError(origin + ": \"" + key + "\" is both in [set] and in [sweep]; keep one");
 
-  if (!has("tolerance"))
+  const Value* tolerance = top.section("tolerance");
+  if (!tolerance)
     throw StudyError(origin + ": missing table [tolerance]: name at least one observable and its tolerance");
+  Reader tolerances(*tolerance, "tolerance", origin);
   const auto& names = study_observables();
   std::string allowed;
   for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
-  for (const auto& [key, value] : table_of(root, "tolerance", origin)) {
-    const std::string where = origin + ": tolerance." + key;
+  for (const auto& [key, value] : tolerance->as_table()) {
     if (std::find(names.begin(), names.end(), key) == names.end())
-      throw StudyError(where + ": no such observable; allowed: " + allowed);
+      tolerances.fail(key, "no such observable; allowed: " + allowed);
     if (!value.is_floating() && !value.is_integer())
-      throw StudyError(where + ": expected a number, got " + type_of(value));
+      tolerances.fail(key, "expected a number, got " + toml_type_name(value));
     const double tol = value.is_integer() ? static_cast<double>(value.as_integer()) : value.as_floating();
     if (!(tol > 0) || !std::isfinite(tol))
-      throw StudyError(where + " = " + number_text(tol) + " is out of range; allowed: > 0, finite");
+      tolerances.fail(key, "= " + format_number(tol) + " is out of range; allowed: > 0, finite");
     s.tolerances.emplace_back(key, tol);
   }
   if (s.tolerances.empty())
-    throw StudyError(origin + ": [tolerance] is empty: name at least one observable and its tolerance");
-  s.work_precision_observable = s.tolerances.front().first;
-  if (has("work_precision")) {
-    s.work_precision_observable = string_of(t.at("work_precision"), origin + ": work_precision");
-    bool found = false;
-    for (const auto& [k, tol] : s.tolerances) found |= k == s.work_precision_observable;
-    if (!found)
-      throw StudyError(origin + ": work_precision = \"" + s.work_precision_observable + "\" is not in [tolerance]");
-  }
+    throw StudyError(top.where(*tolerance) + "[tolerance] is empty: name at least one observable and its tolerance");
+  s.work_precision_observable = top.string("work_precision", s.tolerances.front().first);
+  bool found = false;
+  for (const auto& [k, tol] : s.tolerances) found |= k == s.work_precision_observable;
+  if (!found) top.fail("work_precision", "= \"" + s.work_precision_observable + "\" is not in [tolerance]");
 
-  if (has("reference"))
-    for (const auto& [key, value] : table_of(root, "reference", origin)) {
-      const std::string where = origin + ": reference.\"" + key + "\"";
+  if (const Value* reference = top.section("reference"))
+    for (const auto& [key, value] : reference->as_table()) {
+      const std::string where = top.where(value) + "reference.\"" + key + "\"";
       if (!s.sweeps(key)) throw StudyError(where + ": not a swept key; the reference picks one value of a swept key");
       const SweepValue v = sweep_value(value, where);
-      bool found = false;
+      bool swept = false;
       for (const auto& [k, values] : s.sweep)
         if (k == key)
-          for (const auto& sv : values) found |= sv.text == v.text;
-      if (!found) throw StudyError(where + " = " + v.label + " is not one of the swept values");
+          for (const auto& sv : values) swept |= sv.text == v.text;
+      if (!swept) throw StudyError(where + " = " + v.label + " is not one of the swept values");
       s.reference[key] = v.label;
     }
 

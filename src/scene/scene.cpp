@@ -1,16 +1,14 @@
 #include "scene/scene.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <numbers>
-#include <set>
 #include <sstream>
 
 #include <toml.hpp>
 
+#include "scene/toml_reader.hpp"
 #include "scene/toml_text.hpp"
 
 namespace drumdem {
@@ -40,168 +38,7 @@ namespace {
 constexpr int max_grain_count = 2'000'000;
 constexpr double max_frames = 1e6;
 
-// Shortest text that reads back to v, so messages quote exactly what the user wrote.
-std::string format_number(double v) {
-  char buffer[32];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
-  return std::string(buffer, end);
-}
-
-std::string where(const toml::value& v, const std::string& origin) {
-  const auto loc = v.location();
-  if (loc.file_name() == "--set") return origin + " (with --set): ";  // the value came from an override
-  if (loc.line() == 0) return origin + ": ";
-  return origin + ":" + std::to_string(loc.line()) + ": ";
-}
-
-// Reads one table, remembering which keys were consumed so that unknown keys are refused.
-class TableReader {
- public:
-  TableReader(const toml::value& table, std::string section, std::string origin)
-      : table_(table), section_(std::move(section)), origin_(std::move(origin)) {}
-
-  std::string name(const std::string& key) const { return section_.empty() ? key : section_ + "." + key; }
-
-  bool has(const std::string& key) {
-    known_.insert(key);
-    return table_.as_table().count(key) != 0;
-  }
-
-  const toml::value& raw(const std::string& key) {
-    known_.insert(key);
-    return table_.as_table().at(key);
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) {
-    const bool present = has(key);
-    const toml::value& v = present ? raw(key) : table_;
-    const bool is_value = !message.empty() && message[0] == '=';
-    throw SceneError(where(v, origin_) + name(key) + (is_value ? " " : ": ") + message +
-                     (present ? "" : typo_hint(key)));
-  }
-
-  // A missing key is often a misspelt one: name the table's key closest to it.
-  std::string typo_hint(const std::string& key) const {
-    for (const auto& [present, value] : table_.as_table())
-      if (present != key && !known_.count(present) && edit_distance(present, key) <= 2)
-        return "; this table has '" + present + "', which is not a known key: a typo of '" + key + "'?";
-    return "";
-  }
-
-  static std::size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        diagonal = up;
-      }
-    }
-    return row[b.size()];
-  }
-
-  double number(const std::string& key) {
-    if (!has(key)) fail(key, "missing required key (a number)");
-    const auto& v = raw(key);
-    double out;
-    if (v.is_integer())
-      out = static_cast<double>(v.as_integer());
-    else if (v.is_floating())
-      out = v.as_floating();
-    else
-      throw SceneError(where(v, origin_) + name(key) + ": expected a number, got " + type_name(v));
-    if (!std::isfinite(out))
-      throw SceneError(where(v, origin_) + name(key) + " = " + format_number(out) + ": must be a finite number");
-    return out;
-  }
-
-  double number_or(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
-
-  std::optional<double> optional_number(const std::string& key) {
-    if (!has(key)) return std::nullopt;
-    return number(key);
-  }
-
-  std::string string(const std::string& key, const std::string& fallback) {
-    if (!has(key)) return fallback;
-    const auto& v = raw(key);
-    if (!v.is_string()) throw SceneError(where(v, origin_) + name(key) + ": expected a string, got " + type_name(v));
-    return v.as_string().str;
-  }
-
-  bool boolean(const std::string& key, bool fallback) {
-    if (!has(key)) return fallback;
-    const auto& v = raw(key);
-    if (!v.is_boolean())
-      throw SceneError(where(v, origin_) + name(key) + ": expected true or false, got " + type_name(v));
-    return v.as_boolean();
-  }
-
-  std::int64_t integer(const std::string& key, std::int64_t fallback) {
-    if (!has(key)) return fallback;
-    const auto& v = raw(key);
-    if (v.is_integer()) return v.as_integer();
-    if (v.is_floating()) {
-      const double d = v.as_floating();
-      if (std::isfinite(d) && d == std::floor(d) && std::abs(d) < 9e15) return static_cast<std::int64_t>(d);
-    }
-    throw SceneError(where(v, origin_) + name(key) + ": expected an integer, got " + type_name(v) +
-                     (v.is_floating() ? " " + format_number(v.as_floating()) : ""));
-  }
-
-  // Range checks: each message names the key, the value and the allowed range.
-  double positive(const std::string& key) {
-    const double v = number(key);
-    if (!(v > 0)) fail(key, "= " + format_number(v) + " is out of range; allowed: > 0");
-    return v;
-  }
-  double at_least(const std::string& key, double v, double low) {
-    if (!(v >= low)) fail(key, "= " + format_number(v) + " is out of range; allowed: >= " + format_number(low));
-    return v;
-  }
-  double within(const std::string& key, double v, double low, double high, bool low_open, bool high_open) {
-    const bool ok = (low_open ? v > low : v >= low) && (high_open ? v < high : v <= high);
-    if (!ok)
-      fail(key, "= " + format_number(v) + " is out of range; allowed: " + (low_open ? "(" : "[") + format_number(low) +
-                    ", " + format_number(high) + (high_open ? ")" : "]"));
-    return v;
-  }
-
-  void refuse_unknown_keys() {
-    for (const auto& [key, value] : table_.as_table()) {
-      if (known_.count(key)) continue;
-      std::string allowed;
-      for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-      throw SceneError(where(value, origin_) + "unknown key '" + name(key) + "'" +
-                       (allowed.empty() ? "" : "; known keys here: " + allowed));
-    }
-  }
-
-  static std::string type_name(const toml::value& v) {
-    std::ostringstream s;
-    s << v.type();
-    return s.str();
-  }
-
- private:
-  const toml::value& table_;
-  std::string section_;
-  std::string origin_;
-  std::set<std::string> known_;
-};
-
-const toml::value* section(const toml::value& root, const std::string& key, const std::string& origin) {
-  const auto& t = root.as_table();
-  auto it = t.find(key);
-  if (it == t.end()) return nullptr;
-  if (!it->second.is_table())
-    throw SceneError(where(it->second, origin) + "[" + key + "] must be a table, got " +
-                     TableReader::type_name(it->second));
-  return &it->second;
-}
+using Reader = TableReader<SceneError>;
 
 void apply_override(toml::value& root, const Override& o) {
   std::vector<std::string> path;
@@ -235,13 +72,12 @@ void apply_override(toml::value& root, const Override& o) {
 Scene build(const toml::value& root, const std::string& origin) {
   if (!root.is_table()) throw SceneError(origin + ": a scene must be a TOML table");
   Scene scene;
-  TableReader top(root, "", origin);
+  Reader top(root, "", origin);
   scene.name = top.string("name", "unnamed");
   scene.gravity = top.at_least("gravity", top.number_or("gravity", 9.81), 0.0);
 
-  if (const auto* t = section(root, "drum", origin)) {
-    top.has("drum");
-    TableReader r(*t, "drum", origin);
+  if (const auto* t = top.section("drum")) {
+    Reader r(*t, "drum", origin);
     DrumSpec drum;
     drum.radius = r.positive("radius");
     drum.rpm = r.number_or("rpm", 0.0);
@@ -251,10 +87,9 @@ Scene build(const toml::value& root, const std::string& origin) {
   }
 
   {
-    const auto* t = section(root, "contact", origin);
+    const auto* t = top.section("contact");
     if (!t) throw SceneError(origin + ": missing required table [contact]");
-    top.has("contact");
-    TableReader r(*t, "contact", origin);
+    Reader r(*t, "contact", origin);
     auto& c = scene.contact;
     c.restitution = r.number("restitution");
     r.within("restitution", c.restitution, 0.0, 1.0, true, false);
@@ -283,9 +118,8 @@ Scene build(const toml::value& root, const std::string& origin) {
     r.refuse_unknown_keys();
   }
 
-  if (const auto* t = section(root, "cohesion", origin)) {
-    top.has("cohesion");
-    TableReader r(*t, "cohesion", origin);
+  if (const auto* t = top.section("cohesion")) {
+    Reader r(*t, "cohesion", origin);
     scene.cohesion.bond = r.at_least("bond", r.number_or("bond", 0.0), 0.0);
     if (scene.cohesion.bond > 0)
       scene.cohesion.range = r.positive("range");
@@ -295,10 +129,9 @@ Scene build(const toml::value& root, const std::string& origin) {
   }
 
   {
-    const auto* t = section(root, "integrator", origin);
+    const auto* t = top.section("integrator");
     if (!t) throw SceneError(origin + ": missing required table [integrator]");
-    top.has("integrator");
-    TableReader r(*t, "integrator", origin);
+    Reader r(*t, "integrator", origin);
     scene.integrator.scheme = r.string("scheme", "position-leapfrog");
     const bool has_dt = r.has("dt");
     const bool has_c = r.has("dt_factor");
@@ -312,10 +145,9 @@ Scene build(const toml::value& root, const std::string& origin) {
   }
 
   {
-    const auto* t = section(root, "run", origin);
+    const auto* t = top.section("run");
     if (!t) throw SceneError(origin + ": missing required table [run]");
-    top.has("run");
-    TableReader r(*t, "run", origin);
+    Reader r(*t, "run", origin);
     scene.run.duration = r.positive("duration");
     scene.run.fps = r.positive("fps");
     scene.run.transient = r.at_least("transient", r.number_or("transient", 0.0), 0.0);
@@ -333,9 +165,8 @@ Scene build(const toml::value& root, const std::string& origin) {
     r.refuse_unknown_keys();
   }
 
-  if (const auto* t = section(root, "fill", origin)) {
-    top.has("fill");
-    TableReader r(*t, "fill", origin);
+  if (const auto* t = top.section("fill")) {
+    Reader r(*t, "fill", origin);
     FillSpec f;
     const auto count = r.integer("count", 0);
     if (!r.has("count")) r.fail("count", "missing required key (number of grains)");
@@ -362,14 +193,14 @@ Scene build(const toml::value& root, const std::string& origin) {
 
   if (top.has("grains")) {
     const auto& list = top.raw("grains");
-    if (!list.is_array()) throw SceneError(where(list, origin) + "grains must be an array of tables ([[grains]])");
+    if (!list.is_array()) throw SceneError(top.where(list) + "grains must be an array of tables ([[grains]])");
     if (list.as_array().size() > static_cast<std::size_t>(max_grain_count))
-      throw SceneError(where(list, origin) + "grains: too many explicit grains; allowed: at most " +
+      throw SceneError(top.where(list) + "grains: too many explicit grains; allowed: at most " +
                        std::to_string(max_grain_count));
     std::size_t index = 0;
     for (const auto& g : list.as_array()) {
-      if (!g.is_table()) throw SceneError(where(g, origin) + "grains[" + std::to_string(index) + "] must be a table");
-      TableReader r(g, "grains[" + std::to_string(index) + "]", origin);
+      if (!g.is_table()) throw SceneError(top.where(g) + "grains[" + std::to_string(index) + "] must be a table");
+      Reader r(g, "grains[" + std::to_string(index) + "]", origin);
       ExplicitGrain e;
       e.x = r.number("x");
       e.y = r.number("y");
@@ -427,16 +258,7 @@ Override parse_override(const std::string& text) {
 
 namespace {
 Scene load(const std::string& text, const std::string& origin, const std::vector<Override>& overrides) {
-  if (const auto problem = toml_text_problem(text)) throw SceneError(origin + ": " + *problem);
-  toml::value root;
-  try {
-    std::istringstream in(text);
-    root = toml::parse(in, origin);
-  } catch (const toml::syntax_error& e) {
-    throw SceneError(std::string("TOML syntax error in ") + e.what());
-  } catch (const std::exception& e) {
-    throw SceneError(std::string("cannot read ") + origin + ": " + e.what());
-  }
+  toml::value root = parse_toml<SceneError>(text, origin);
   for (const auto& o : overrides) apply_override(root, o);
   try {
     return build(root, origin);

@@ -1,0 +1,41 @@
+#include "scene/toml_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+
+namespace drumdem {
+
+std::string format_number(double v) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return std::string(buffer, end);
+}
+
+std::string toml_type_name(toml::value_t type) {
+  std::ostringstream s;
+  s << type;
+  return s.str();
+}
+
+std::string location_prefix(const toml::source_location& location, const std::string& origin) {
+  if (location.file_name() == "--set") return origin + " (with --set): ";  // the value came from an override
+  if (location.line() == 0) return origin + ": ";
+  return origin + ":" + std::to_string(location.line()) + ": ";
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace drumdem
