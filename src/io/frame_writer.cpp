@@ -7,12 +7,6 @@
 
 namespace drumdem {
 
-std::string exact_text(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
 namespace {
 void append(std::string& out, double v) {
   char buffer[32];

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/exact_text.hpp"
+
 #include "core/grains.hpp"
 
 namespace drumdem {
@@ -37,8 +39,5 @@ class FrameWriter {
   bool paraview_;
   std::vector<Entry> entries_;
 };
-
-// Shortest decimal text that reads back to exactly v.
-std::string exact_text(double v);
 
 }  // namespace drumdem
