@@ -12,14 +12,32 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Warnings as errors: off by default, so a compiler version that warns about something new never
+# blocks a build; CI turns it on (DRUMDEM_WERROR=ON bash scripts/test.sh, the clang preset).
+option(DRUMDEM_WERROR "Treat compiler warnings as errors (-Werror)" OFF)
+if(DRUMDEM_WERROR)
+  add_compile_options(-Werror)
+endif()
 # -O3 without -ffast-math: results must be bit-reproducible and IEEE-faithful.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 # Checked builds (scripts/sanitize.sh, scripts/fuzz.sh): AddressSanitizer and
 # UndefinedBehaviorSanitizer, any undefined behaviour fatal; the fuzz build also instruments for
-# libFuzzer's coverage (clang only).
+# libFuzzer's coverage (clang only). ThreadSanitizer (the tsan preset) cannot be combined with
+# AddressSanitizer: the two runtimes each claim the address space for their shadow memory.
 option(DRUMDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRUMDEM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+option(DRUMDEM_TSAN "Build with ThreadSanitizer (not with DRUMDEM_SANITIZE or DRUMDEM_FUZZ)" OFF)
+if(DRUMDEM_TSAN AND (DRUMDEM_SANITIZE OR DRUMDEM_FUZZ))
+  message(FATAL_ERROR "DRUMDEM_TSAN cannot be combined with DRUMDEM_SANITIZE or DRUMDEM_FUZZ "
+                      "(ThreadSanitizer and AddressSanitizer cannot share a process): turn one off, "
+                      "or use a separate build directory (cmake --preset tsan, cmake --preset asan-ubsan)")
+endif()
+if(DRUMDEM_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+  add_compile_definitions(DRUMDEM_SANITIZED)  # tests skip their address-space limit (shadow memory)
+endif()
 if(DRUMDEM_SANITIZE OR DRUMDEM_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

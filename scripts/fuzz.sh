@@ -8,9 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 bash scripts/install-deps.sh
-CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON -DDRUMDEM_FUZZ=ON > /dev/null
-cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_study
+cmake --preset fuzz > /dev/null  # CMakePresets.json: clang++, -O1 -g1, DRUMDEM_FUZZ=ON
+cmake --build --preset fuzz -j"$(nproc)"  # the fuzz_scene and fuzz_study targets
 mkdir -p build-fuzz/artifacts
 for target in scene study; do
   corpus=build-fuzz/corpus-$target

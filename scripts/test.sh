@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds drumdem and runs every test through ctest (labels: unit, verification).
+# Builds drumdem (scripts/build.sh) and runs every test through ctest (the `release` test
+# preset; labels: unit, verification, regression, study).
+# DRUMDEM_WERROR=ON bash scripts/test.sh makes warnings errors (what CI runs; see scripts/build.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-cd build
-ctest --output-on-failure -j"$(nproc)"
+ctest --preset release -j"$(nproc)"

@@ -84,9 +84,9 @@ void group_figure(const std::vector<SeriesRun>& runs, const std::filesystem::pat
       s << (block || k ? ", " : "") << "'" << stem << ".dat' index " << block << " using 1:" << k + 2
         << " with linespoints pt " << (style % 12 + 1) << " title '" << ys[k].second
         << (groups.size() > 1 ? ", " + group_label + " = " +
-                                    [&] {
+                                    [&group = g] {  // clang 14 cannot capture a structured binding
                                       std::ostringstream o;
-                                      o << g;
+                                      o << group;
                                       return o.str();
                                     }()
                               : std::string(""))

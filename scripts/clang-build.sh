@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The second compiler: builds everything with clang++ (Release, warnings as errors: the `clang`
+# preset of CMakePresets.json) into build-clang/ and runs the unit tests (ctest -L unit) from
+# that build. A warning fails the job; CI runs it after scripts/test.sh (g++).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake --preset clang > /dev/null
+cmake --build --preset clang -j"$(nproc)"
+ctest --preset clang -j"$(nproc)"
