@@ -37,6 +37,11 @@ int exit_status(RunStatus status) {
 
 int run_command(const RunOptions& options) {
   const RunResult run = run_scene(options);
+  print_run_end(run, options.quiet);
+  return exit_status(run.status);
+}
+
+void print_run_end(const RunResult& run, bool quiet) {
   const SimulationReport& report = run.report;
   const std::filesystem::path& out = run.directory;
   if (run.status == RunStatus::failed) {
@@ -48,12 +53,11 @@ int run_command(const RunOptions& options) {
   } else if (run.status == RunStatus::interrupted) {
     std::fprintf(stderr, "drumdem run: interrupted at step %llu (t = %g s); checkpoint written; continue with: %s\n",
                  static_cast<unsigned long long>(report.steps), run.simulated_time(), run.resume_command.c_str());
-  } else if (!options.quiet) {
+  } else if (!quiet) {
     std::fprintf(stderr, "drumdem run: %llu steps in %.2f s wall (%.3g grain-steps/s); %d frames in %s\n",
                  static_cast<unsigned long long>(report.steps), report.wall_seconds, report.grain_steps_per_second,
                  report.frames, out.c_str());
   }
-  return exit_status(run.status);
 }
 
 }  // namespace drumdem

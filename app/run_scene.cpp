@@ -142,9 +142,12 @@ std::optional<RunResult> recorded_run(const std::filesystem::path& dir) {
     RunResult r;
     r.status = *status;
     r.directory = dir;
-    r.grains = j.at("grains").get<std::size_t>();
-    r.dt = j.at("scene").at("integrator").at("dt").get<double>();
-    r.scheme = j.at("scene").at("integrator").at("scheme").get<std::string>();
+    // Only the status decides what a study does with the run; the figures are best effort.
+    r.grains = j.value("grains", std::size_t{0});
+    if (j.contains("scene") && j["scene"].contains("integrator")) {
+      r.dt = j["scene"]["integrator"].value("dt", 0.0);
+      r.scheme = j["scene"]["integrator"].value("scheme", std::string());
+    }
     r.report.steps = j.value("steps", std::uint64_t{0});
     r.report.frames = j.value("frames", 0);
     r.report.force_evaluations = j.value("force_evaluations", std::uint64_t{0});

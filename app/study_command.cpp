@@ -233,6 +233,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
     result["status"] = std::string(to_string(PointStatus::refused));
     result["diagnostic"] = e.what();
   }
+  if (ran && !completed) print_run_end(*ran, true);  // a fault's diagnostic, as drumdem run prints it
   if (ran && ran->status == RunStatus::interrupted) return std::nullopt;
   if (ran) {
     const SimulationReport& report = ran->report;
@@ -265,7 +266,8 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
     }
   } else if (!result.contains("status")) {
     result["status"] = std::string(to_string(PointStatus::failed));
-    result["diagnostic"] = "drumdem run ended with status " + std::string(to_string(ran->status));
+    result["diagnostic"] =
+        "drumdem run ended with status " + std::string(ran ? to_string(ran->status) : std::string_view("unknown"));
   }
   std::filesystem::create_directories(dir);
   write_file_atomically(dir / "point.json", result.dump(1) + "\n");

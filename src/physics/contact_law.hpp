@@ -18,6 +18,8 @@ struct ContactLaw {
   static constexpr bool has_tangential_force = any_sets_tangential_force<NormalSpring, Damping, Friction, Cohesion>;
   static constexpr bool has_couple = any_sets_couple<NormalSpring, Damping, Friction, Cohesion>;
   static constexpr bool has_torque = has_tangential_force || has_couple;
+  static_assert(!(declares_has_torque<Damping> || declares_has_torque<Friction> || declares_has_torque<Cohesion>),
+                "an effect declares sets_tangential_force or sets_couple, not has_torque (physics/effect_traits.hpp)");
 
   NormalSpring spring;
   Damping damping;

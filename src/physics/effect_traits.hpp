@@ -25,4 +25,11 @@ inline constexpr bool any_sets_tangential_force = (sets_tangential_force<Effects
 template <class... Effects>
 inline constexpr bool any_sets_couple = (sets_couple<Effects> || ...);
 
+// The flags default to false, so a misspelt or outdated one would silently drop a torque: the
+// old single flag `has_torque` is refused on an effect (a contact law derives it).
+template <class Effect>
+inline constexpr bool declares_has_torque = requires {
+  Effect::has_torque;
+};
+
 }  // namespace drumdem
