@@ -45,6 +45,11 @@ int run_command(const RunOptions& options) {
                  "checkpoint (step %llu) is %s\n",
                  report.fault->what.c_str(), report.frames, (out / "frames").c_str(),
                  static_cast<unsigned long long>(run.last_checkpoint_step), checkpoint_path(out).c_str());
+  } else if (run.interrupted_while_settling) {
+    std::fprintf(stderr,
+                 "drumdem run: interrupted while the fill was settling (before t = 0); checkpoint written; continue "
+                 "with: %s (the settling is redone from its start)\n",
+                 run.resume_command.c_str());
   } else if (run.status == RunStatus::interrupted) {
     std::fprintf(stderr, "drumdem run: interrupted at step %llu (t = %g s); checkpoint written; continue with: %s\n",
                  static_cast<unsigned long long>(report.steps), run.simulated_time(), run.resume_command.c_str());

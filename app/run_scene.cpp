@@ -11,7 +11,9 @@
 #include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "scene/derived.hpp"
+#include "scene/initial_state.hpp"
 #include "studies/gnuplot.hpp"
 
 namespace drumdem {
@@ -76,9 +78,13 @@ RunResult run_scene(const RunOptions& options) {
     } catch (const SceneError& e) {
       throw SceneError(scene_origin + ": " + e.what());
     }
-    grains = starting_grains(scene);
+    grains = initial_grains(scene);
   }
-  const DerivedValues derived = derive(scene, grains);
+  // A run stopped while its fill was settling settles again from the start: settling is
+  // deterministic, so the resumed run is the straight run, and is never shortened.
+  const bool settle_first = !resuming || checkpoint->settling_pending;
+  const bool continuing = resuming && !checkpoint->settling_pending;
+  const DerivedValues derived = derive(scene, grains);  // masses only: the same before and after settling
   if (derived.steps_per_collision < min_steps_per_collision && !options.allow_coarse_dt)
     refuse_coarse_dt(scene, derived);
   if (!resuming && (std::filesystem::exists(out / "run.json") || std::filesystem::exists(out / "frames"))) {
@@ -89,22 +95,57 @@ RunResult run_scene(const RunOptions& options) {
     std::filesystem::remove_all(out / "frames");
     for (const char* f : {"frames.pvd", "run.json", "snapshot.png", "checkpoint.bin"}) std::filesystem::remove(out / f);
   }
+  nlohmann::ordered_json resumes = resuming ? previous_resumes(out / "run.json") : nlohmann::ordered_json::array();
+  if (resuming && checkpoint->settling_pending)
+    resumes.push_back({{"from_step", 0}, {"from_time", 0.0}, {"from_stage", "settling, redone from its start"}});
+  else if (resuming)
+    resumes.push_back({{"from_step", checkpoint->step}, {"from_time", checkpoint->time}});
+
+  RunResult result;
+  result.directory = out;
+  result.grains = grains.size();
+  result.dt = scene.integrator.dt;
+  result.scheme = scene.integrator.scheme;
+  result.resume_command = "drumdem run --resume " + out.string();
+  if (settle_first) {
+    try {
+      grains = settled(scene, grains);
+    } catch (const SettlingInterrupted& e) {
+      // Keep what a resume needs: the scene and the unsettled fill (grains still holds it).
+      std::filesystem::create_directories(out);
+      Checkpoint pending;
+      pending.scene_toml = scene_text;
+      pending.scene_origin = scene_origin;
+      pending.overrides = scene_overrides;
+      pending.scheme = scene.integrator.scheme;
+      pending.grains = grains;
+      pending.settling_pending = true;
+      write_checkpoint(checkpoint_path(out), pending);
+      nlohmann::ordered_json manifest = base_manifest(scene, grains, derived, scene_origin, scene_overrides);
+      if (!resumes.empty()) manifest["resumes"] = resumes;
+      result.report.interrupted = true;
+      record_outcome(manifest, scene, result.report, 0, result.resume_command);
+      manifest["interrupted_during"] = std::string("settling (fill.settle): ") + e.what();
+      write_file_atomically(out / "run.json", manifest.dump(2) + "\n");
+      result.status = RunStatus::interrupted;
+      result.interrupted_while_settling = true;
+      return result;
+    }
+  }
   std::filesystem::create_directories(out);
 
   nlohmann::ordered_json manifest = base_manifest(scene, grains, derived, scene_origin, scene_overrides);
-  nlohmann::ordered_json resumes = resuming ? previous_resumes(out / "run.json") : nlohmann::ordered_json::array();
-  if (resuming) resumes.push_back({{"from_step", checkpoint->step}, {"from_time", checkpoint->time}});
   if (!resumes.empty()) manifest["resumes"] = resumes;
   write_file_atomically(out / "run.json", manifest.dump(2) + "\n");
 
   if (!options.quiet)
     std::fprintf(stderr, "drumdem run: %s%s, %zu grains, %s, dt = %g s (%.1f steps per collision), %g s simulated\n",
-                 resuming ? "resuming " : "", scene.name.c_str(), grains.size(), scene.integrator.scheme.c_str(),
+                 continuing ? "resuming " : "", scene.name.c_str(), grains.size(), scene.integrator.scheme.c_str(),
                  scene.integrator.dt, derived.steps_per_collision, scene.run.duration);
   RunOutput output(out, grains.size(), options.quiet, options.paraview);
   output.keep_scene(scene_text, scene_origin, scene_overrides, scene.integrator.scheme);
   std::optional<ResumeState> resume_state;
-  if (resuming) {
+  if (continuing) {
     std::vector<double> times;
     for (int k = 0; k < checkpoint->frames_written; ++k)
       times.push_back(k == 0 ? 0.0 : static_cast<double>(step_of_frame(scene, k)) * scene.integrator.dt);
@@ -113,12 +154,6 @@ RunResult run_scene(const RunOptions& options) {
                                checkpoint->wall_seconds, checkpoint->energy_bound,   checkpoint->carried};
   }
 
-  RunResult result;
-  result.directory = out;
-  result.grains = grains.size();
-  result.dt = scene.integrator.dt;
-  result.scheme = scene.integrator.scheme;
-  result.resume_command = "drumdem run --resume " + out.string();
   result.report = simulate(scene, grains, output, resume_state ? &*resume_state : nullptr);
   output.finish();
   result.last_checkpoint_step = output.last_checkpoint_step();
@@ -162,6 +197,7 @@ std::optional<RunResult> recorded_run(const std::filesystem::path& dir) {
       r.last_checkpoint_step = j["fault"].value("last_checkpoint_step", std::uint64_t{0});
     }
     if (j.contains("resume_command")) r.resume_command = j["resume_command"].get<std::string>();
+    r.interrupted_while_settling = j.contains("interrupted_during");
     return r;
   } catch (const std::exception&) {
     return std::nullopt;

@@ -36,7 +36,8 @@ struct RunResult {
   std::size_t grains = 0;
   double dt = 0;  // s
   std::string scheme;
-  std::string resume_command;  // what continues an interrupted run
+  std::string resume_command;               // what continues an interrupted run
+  bool interrupted_while_settling = false;  // stopped before t = 0: a resume settles again
   double simulated_time() const { return static_cast<double>(report.steps) * dt; }
 };
 

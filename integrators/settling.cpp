@@ -6,8 +6,9 @@
 
 namespace drumdem {
 
-Grains starting_grains(const Scene& scene) {
-  Grains grains = initial_grains(scene);
+Grains starting_grains(const Scene& scene) { return settled(scene, initial_grains(scene)); }
+
+Grains settled(const Scene& scene, Grains grains) {
   if (!scene.fill || scene.fill->settle <= 0) return grains;
   // The settling stage depends only on the fill, the contact law and the seed: it always uses
   // position leapfrog at settle_steps_per_collision steps per collision, whatever the run's own
@@ -26,6 +27,9 @@ Grains starting_grains(const Scene& scene) {
   } discard;
   const SimulationReport report = simulate(settling, grains, discard);
   if (report.fault) throw SceneError("fill.settle: the settling stage failed: " + report.fault->what);
+  if (report.interrupted)
+    throw SettlingInterrupted("interrupted while settling the fill (step " + std::to_string(report.steps) + " of " +
+                              std::to_string(total_steps(settling)) + ")");
   return grains;
 }
 

@@ -17,7 +17,7 @@ namespace {
 const std::string drum_scene = small_drum_scene("2.0", "50");
 
 // Every file of a straight run's frames/ and frames.pvd, compared byte for byte.
-void expect_same_frames(const fs::path& straight, const fs::path& other) {
+void expect_same_frames(const fs::path& straight, const fs::path& other, int frames = 101) {
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(straight / "frames")) {
     const fs::path twin = other / "frames" / entry.path().filename();
@@ -25,7 +25,7 @@ void expect_same_frames(const fs::path& straight, const fs::path& other) {
     BOOST_TEST(slurp(entry.path()) == slurp(twin), entry.path().filename());
     ++compared;
   }
-  BOOST_TEST(compared == 2 * 101 + 1);  // 101 frames as .csv and .vtp, and index.csv
+  BOOST_TEST(compared == 2 * frames + 1);  // every frame as .csv and .vtp, and index.csv
   BOOST_TEST(slurp(straight / "frames.pvd") == slurp(other / "frames.pvd"));
   int files = 0;
   for (const auto& entry : fs::directory_iterator(other / "frames")) files += entry.is_regular_file();
@@ -61,9 +61,60 @@ struct StraightRun {
   }
 };
 
+// The same drum with a settling stage of 1 s before t = 0 (about as long, in wall time, as its
+// 0.6 s of rotation).
+const std::string settling_scene = [] {
+  std::string s = small_drum_scene("0.6", "50");
+  s.replace(s.find("mass = 4e-6\n"), 12, "mass = 4e-6\nsettle = 1.0\n");
+  return s;
+}();
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(restart)
+
+BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and_is_byte_identical,
+                     *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("settling-drum", settling_scene);
+  const fs::path straight = scratch("settling-straight");
+  const Result done = run_drumdem("run " + scene.string() + " --out " + straight.string() + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(done.status == 0, done.output);
+  // How long the process takes to reach t = 0: the same scene with nothing to simulate after.
+  const fs::path probe = scratch("settling-probe");
+  const auto started = std::chrono::steady_clock::now();
+  const Result settle_only = run_drumdem("run " + scene.string() + " --out " + probe.string() +
+                                         " --set run.duration=0.02 --quiet --no-snapshot");
+  const double settling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  BOOST_TEST_REQUIRE(settle_only.status == 0, settle_only.output);
+
+  std::random_device device;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    // Somewhere in the middle of the settling: past the process start, before t = 0.
+    const double delay = std::uniform_real_distribution<double>(0.3, 0.8)(device) * settling_seconds;
+    const fs::path cut = scratch("settling-cut-" + std::to_string(attempt));
+    const Result stop = interrupt_run(scene, cut, "INT", delay);
+    BOOST_TEST_MESSAGE("SIGINT after " << delay << " s of " << settling_seconds << " s: " << stop.output);
+    BOOST_TEST_REQUIRE(contains(stop.output, "exit 4"), stop.output);
+    const auto interrupted = manifest(cut);
+    // It must have been stopped while settling: otherwise this case tests nothing new.
+    BOOST_TEST_REQUIRE(interrupted.contains("interrupted_during"), interrupted.dump(1));
+    BOOST_TEST(contains(stop.output, "interrupted while the fill was settling"), stop.output);
+    BOOST_TEST(interrupted["status"] == "interrupted");
+    BOOST_TEST(interrupted["steps"] == 0);
+    BOOST_TEST(!fs::exists(cut / "frames" / "frame_000000.csv"));  // no frame of a half-settled pile
+    BOOST_TEST(drumdem::read_checkpoint(drumdem::checkpoint_path(cut)).settling_pending);
+
+    const Result resumed = run_drumdem("run --resume " + cut.string() + " --quiet --no-snapshot");
+    BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+    const auto finished = manifest(cut);
+    BOOST_TEST(finished["status"] == "completed");
+    BOOST_TEST(finished["resumes"][0]["from_step"] == 0);
+    BOOST_TEST((finished.contains("resumes") && finished["resumes"][0].contains("from_stage")));
+    BOOST_TEST(finished["force_evaluations"] == manifest(straight)["force_evaluations"]);
+    BOOST_TEST(!drumdem::read_checkpoint(drumdem::checkpoint_path(cut)).settling_pending);
+    expect_same_frames(straight, cut, 31);
+  }
+}
 
 BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical, *boost::unit_test::label("integration")) {
   StraightRun straight;

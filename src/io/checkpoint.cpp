@@ -50,6 +50,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
                            {"energy_bound", c.energy_bound},
                            {"grains", n},
                            {"bytes", arrays * n * sizeof(double)}};
+  if (c.settling_pending) header["settling_pending"] = true;  // absent from every other checkpoint
   std::string out(magic);
   out += header.dump();
   out += '\n';
@@ -94,6 +95,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     c.force_evaluations = h.at("force_evaluations");
     c.wall_seconds = h.at("wall_seconds");
     c.energy_bound = h.at("energy_bound");
+    c.settling_pending = h.value("settling_pending", false);
     n = h.at("grains");
     if (h.at("bytes").get<std::size_t>() != arrays * n * sizeof(double)) throw bad("has an inconsistent header");
   } catch (const nlohmann::json::exception& e) {

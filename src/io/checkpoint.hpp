@@ -35,6 +35,10 @@ struct Checkpoint {
   double energy_bound = 0;  // J/kg, the runaway-energy fault bound set at t = 0
   Grains grains;
   Accelerations carried;  // the integrator's acceleration from the last step
+  // Written when a run was stopped while its fill was settling (before t = 0): a resume
+  // settles again from the start (the settling is deterministic), so nothing is shortened.
+  // The grains are then the unsettled fill; step, frames and evaluations are 0.
+  bool settling_pending = false;
 };
 
 struct CheckpointError : std::runtime_error {
