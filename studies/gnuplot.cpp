@@ -1,9 +1,15 @@
 #include "studies/gnuplot.hpp"
 
-#include <cstdlib>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+extern char** environ;  // the process environment, passed on to gnuplot
 
 namespace drumdem {
 
@@ -26,11 +32,32 @@ void run_gnuplot(const std::filesystem::path& script_path, const std::string& sc
     out << script;
     if (!out) throw std::runtime_error("cannot write " + script_path.string());
   }
-  const std::string command = "cd " + quoted(script_path.parent_path().empty() ? "." : script_path.parent_path()) +
-                              " && gnuplot " + quoted(script_path.filename()) + " 2>&1";
-  const int status = std::system(command.c_str());
-  if (status != 0)
-    throw std::runtime_error("gnuplot failed on " + script_path.string() + " (status " + std::to_string(status) + ")");
+  // Spawned, not std::system(): system() ignores SIGINT in the caller while the child runs, so a
+  // Ctrl-C during a figure killed gnuplot and was lost to drumdem, which then went on (a study
+  // marked the point's analysis failed instead of stopping). Here the signal reaches both.
+  // gnuplot runs in the script's folder (its data paths are relative), stderr onto stdout.
+  const std::filesystem::path folder = script_path.parent_path().empty() ? "." : script_path.parent_path();
+  const std::string folder_text = folder.string(), script_name = script_path.filename().string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, folder_text.c_str());
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::string program = "gnuplot";
+  char* argv[] = {program.data(), const_cast<char*>(script_name.c_str()), nullptr};
+  pid_t child = 0;
+  const int spawned = posix_spawnp(&child, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0)
+    throw std::runtime_error("cannot start gnuplot for " + script_path.string() + ": " + std::strerror(spawned));
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error("lost the gnuplot process for " + script_path.string());
+  if (WIFSIGNALED(status))
+    throw std::runtime_error("gnuplot was stopped by signal " + std::to_string(WTERMSIG(status)) + " on " +
+                             script_path.string());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + script_path.string() + " (status " +
+                             std::to_string(WEXITSTATUS(status)) + ")");
 }
 
 void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesystem::path& png, double drum_radius,

@@ -163,4 +163,38 @@ BOOST_AUTO_TEST_CASE(two_mpi_ranks_give_the_same_results_as_one_process, *boost:
 }
 #endif
 
+// Ctrl-C while gnuplot draws a point's figures: the terminal sends SIGINT to the whole process
+// group. A stand-in gnuplot does exactly that once (kill -INT 0 in its own group, made with
+// setsid) and then fails as a killed gnuplot would. The study must take it as an interruption
+// (exit 4, the point left unfinished), not as a failed analysis, and a rerun must finish the
+// point from its completed run.
+BOOST_AUTO_TEST_CASE(ctrl_c_during_gnuplot_interrupts_the_study, *boost::unit_test::label("integration")) {
+  std::string text = small_study();
+  text.replace(text.find("\"integrator.scheme\" = [\"position-leapfrog\", \"velocity-leapfrog\"]"), 64,
+               "\"integrator.scheme\" = [\"position-leapfrog\"]");
+  text.replace(text.find("\"integrator.dt\" = [1e-5, 2e-5]"), 30, "\"integrator.dt\" = [2e-5]");
+  const fs::path file = write_scene("gnuplot-interrupt-study", text);
+  const fs::path dir = scratch("study-gnuplot-interrupt");
+  const fs::path bin = scratch("fake-gnuplot-bin");
+  fs::create_directories(bin);
+  const fs::path mark = bin / "signalled";
+  {
+    std::ofstream fake(bin / "gnuplot");
+    fake << "#!/bin/sh\nif [ ! -e '" << mark.string() << "' ]; then touch '" << mark.string()
+         << "'; kill -INT 0; sleep 1; fi\nexit 1\n";
+  }
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  const Result stopped = shell("PATH='" + bin.string() + "':$PATH setsid \"$DRUMDEM\" study " + file.string() +
+                               " --out " + dir.string() + "; echo \"exit $?\"");
+  BOOST_TEST_REQUIRE(fs::exists(mark), "the stand-in gnuplot never ran: " << stopped.output);
+  BOOST_TEST(contains(stopped.output, "exit 4"), stopped.output);
+  int finished_points = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) finished_points += e.path().filename() == "point.json";
+  BOOST_TEST(finished_points == 0, "a point was recorded as finished although its analysis was interrupted");
+
+  const Result rerun = run_drumdem("study " + file.string() + " --out " + dir.string());
+  BOOST_TEST_REQUIRE(rerun.status == 0, rerun.output);
+  BOOST_TEST(contains(rerun.output, "run already done; completed"), rerun.output);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
