@@ -63,6 +63,33 @@ double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 BOOST_AUTO_TEST_SUITE(measure)
 
+// Frames and index re-saved by another tool (CRLF line ends, a byte-order mark, trailing blank
+// lines) read back to the same numbers; a wrong header is still refused with its line.
+BOOST_AUTO_TEST_CASE(frames_with_crlf_a_bom_and_trailing_blank_lines_read_the_same) {
+  const fs::path dir = write_run("foreign-csv", {pile([](double) { return 0.0; }), pile([](double x) { return x; })});
+  const RunFrames plain = read_run(dir, 0);
+  auto resave = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), out = "\xEF\xBB\xBF";
+    for (char c : text) out += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    std::ofstream(file, std::ios::binary) << out << "\r\n\r\n";
+  };
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    if (e.path().extension() == ".csv") resave(e.path());
+  const RunFrames foreign = read_run(dir, 0);
+  BOOST_TEST_REQUIRE(foreign.frames.size() == plain.frames.size());
+  for (std::size_t k = 0; k < plain.frames.size(); ++k) {
+    BOOST_TEST(foreign.frames[k].time == plain.frames[k].time);
+    BOOST_TEST(foreign.frames[k].x == plain.frames[k].x);
+    BOOST_TEST(foreign.frames[k].radius == plain.frames[k].radius);
+  }
+  std::ofstream(dir / "frames" / "frame_000000.csv", std::ios::binary) << "\xEF\xBB\xBFid;x;y\r\n";
+  BOOST_CHECK_EXCEPTION(read_run(dir, 0), std::runtime_error, [](const std::runtime_error& e) {
+    return std::string(e.what()).find("frame_000000.csv:1: expected the header id,x,y,vx,vy,omega,radius") !=
+           std::string::npos;
+  });
+}
+
 BOOST_AUTO_TEST_CASE(straight_surface_angles_are_recovered) {
   for (double angle : {10.0, 25.0, 35.0}) {
     const double a = std::tan(radians(angle));

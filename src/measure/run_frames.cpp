@@ -18,6 +18,16 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+// One line of a CSV file written by drumdem or by another tool: a CRLF line end (RFC 4180's own,
+// what spreadsheet and dataframe tools write) and a UTF-8 byte-order mark on the first line are
+// accepted and dropped; blank lines (trailing ones included) come back empty for the caller to skip.
+bool read_csv_line(std::istream& in, std::string& line, bool first) {
+  if (!std::getline(in, line)) return false;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (first && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+  return true;
+}
+
 double number(const std::string& text, const std::filesystem::path& file, int line) {
   double v = 0;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), v);
@@ -38,12 +48,12 @@ Frame read_frame_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot open frame " + file.string());
   std::string line;
-  std::getline(in, line);
+  read_csv_line(in, line, true);
   if (line != "id,x,y,vx,vy,omega,radius")
     throw std::runtime_error(file.string() + ":1: expected the header id,x,y,vx,vy,omega,radius");
   Frame f;
   int number_of_line = 1;
-  while (std::getline(in, line)) {
+  while (read_csv_line(in, line, false)) {
     ++number_of_line;
     if (line.empty()) continue;
     const auto cells = split(line);
@@ -80,11 +90,11 @@ RunFrames read_run(const std::filesystem::path& dir, double skip) {
   std::ifstream index(dir / "frames" / "index.csv");
   if (!index) throw std::runtime_error("no frames/index.csv in " + dir.string());
   std::string line;
-  std::getline(index, line);
+  read_csv_line(index, line, true);
   if (line != "frame,time,file")
     throw std::runtime_error((dir / "frames/index.csv").string() + ":1: expected the header frame,time,file");
   int number_of_line = 1;
-  while (std::getline(index, line)) {
+  while (read_csv_line(index, line, false)) {
     ++number_of_line;
     if (line.empty()) continue;
     const auto cells = split(line);
