@@ -87,17 +87,29 @@ BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and
   const double settling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   BOOST_TEST_REQUIRE(settle_only.status == 0, settle_only.output);
 
+  // Wall times vary with the machine's load (ctest runs cases side by side): a signal meant for
+  // the settling can land after t = 0. Such a landing is still checked (the resume must match),
+  // the next delay is shortened, and the case fails unless two signals did land in the settling.
   std::random_device device;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    // Somewhere in the middle of the settling: past the process start, before t = 0.
-    const double delay = std::uniform_real_distribution<double>(0.3, 0.8)(device) * settling_seconds;
+  double latest = 0.6;
+  int in_settling = 0;
+  for (int attempt = 0; attempt < 6 && in_settling < 3; ++attempt) {
+    // Somewhere in the settling: past the process start, before t = 0.
+    const double delay = std::uniform_real_distribution<double>(0.25 * latest, latest)(device) * settling_seconds;
     const fs::path cut = scratch("settling-cut-" + std::to_string(attempt));
     const Result stop = interrupt_run(scene, cut, "INT", delay);
     BOOST_TEST_MESSAGE("SIGINT after " << delay << " s of " << settling_seconds << " s: " << stop.output);
     BOOST_TEST_REQUIRE(contains(stop.output, "exit 4"), stop.output);
     const auto interrupted = manifest(cut);
-    // It must have been stopped while settling: otherwise this case tests nothing new.
-    BOOST_TEST_REQUIRE(interrupted.contains("interrupted_during"), interrupted.dump(1));
+    if (!interrupted.contains("interrupted_during")) {
+      latest *= 0.6;
+      BOOST_TEST(interrupted["steps"] > 0);  // a time-loop interruption, resumed below like any other
+      const Result resumed = run_drumdem("run --resume " + cut.string() + " --quiet --no-snapshot");
+      BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+      expect_same_frames(straight, cut, 31);
+      continue;
+    }
+    ++in_settling;
     BOOST_TEST(contains(stop.output, "interrupted while the fill was settling"), stop.output);
     BOOST_TEST(interrupted["status"] == "interrupted");
     BOOST_TEST(interrupted["steps"] == 0);
@@ -114,6 +126,7 @@ BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and
     BOOST_TEST(!drumdem::read_checkpoint(drumdem::checkpoint_path(cut)).settling_pending);
     expect_same_frames(straight, cut, 31);
   }
+  BOOST_TEST(in_settling >= 2, "only " << in_settling << " of the signals landed inside the settling");
 }
 
 BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical, *boost::unit_test::label("integration")) {
