@@ -1,14 +1,15 @@
 #include "app/scene_input.hpp"
 
-#include <fstream>
-#include <iterator>
+#include <utility>
+
+#include "scene/toml_text.hpp"
 
 namespace drumdem {
 
 std::string read_scene_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError("cannot open scene file '" + file.string() + "'");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto text = read_toml_file(file, scene_toml_limits.max_bytes);  // a larger file is refused by its size
+  if (!text) throw SceneError("cannot open scene file '" + file.string() + "'");
+  return std::move(*text);
 }
 
 std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {

@@ -8,7 +8,8 @@
 
 namespace drumdem {
 
-// The file's bytes; throws SceneError naming the file when it cannot be opened.
+// The file's bytes (at most the scene size limit and one more, for the parser to refuse a larger
+// file by its size); throws SceneError naming the file when it cannot be opened.
 std::string read_scene_text(const std::filesystem::path& file);
 std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
 

@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
 # Fuzzes the scene and study parsers with libFuzzer (clang, AddressSanitizer, UBSan) for
 # SECONDS in all (default 60, split between the two targets), starting from the shipped scenes
-# and studies and the bad-input catalogue. A crash leaves its input in build-fuzz/artifacts/ and
-# fails the job: add that input to tests/fuzz-regressions/ (replayed by ctest) and fix the bug.
-# A longer campaign: bash scripts/fuzz.sh 3600
+# and studies and the bad-input catalogue, with a TOML dictionary (fuzz/toml.dict). An input
+# that takes more than 2 s counts as a finding (a hang), like a crash. Inputs go up to 32 kB:
+# enough to pass every limit of src/scene/toml_text.hpp that a document under its size limit
+# can pass without being megabytes long (nesting at 17 levels, key parts at 33, key length at
+# 257 bytes, keys and values on long lines from about 5 kB; the counts of tables, keys and
+# array elements and the size itself take megabytes and are tested by tests/test_bad_input.cpp),
+# and no more: toml11 under AddressSanitizer reads valid TOML as slowly as 30 us a byte (32 kB of
+# dotted table headers: 1 s), so longer inputs would time out without a bug. A finding leaves
+# its input in build-fuzz/artifacts/ and fails the job: add that input to
+# tests/fuzz-regressions/ (replayed by ctest) and fix the bug. A longer campaign:
+# bash scripts/fuzz.sh 3600
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -17,7 +25,8 @@ for target in scene study; do
   if [ "$target" = scene ]; then seeds=(scenes tests/bad-input/scenes tests/fuzz-regressions); else seeds=(studies tests/bad-input/studies); fi
   for dir in "${seeds[@]}"; do find "$dir" -maxdepth 1 -type f -exec cp {} "$corpus"/ \; ; done
   echo "fuzz_$target: $((seconds / 2)) s"
-  ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 2)) -max_len=8192 \
-    -timeout=10 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/artifacts/ -print_final_stats=1 2>&1 | tail -n 12
+  ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 2)) \
+    -max_len=32768 -dict=fuzz/toml.dict -timeout=2 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/artifacts/ \
+    -print_final_stats=1 2>&1 | tail -n 12
 done
-echo "fuzzing done: no crash in ${seconds} s"
+echo "fuzzing done: no crash or hang in ${seconds} s"

@@ -4,9 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "integrators/integrators.hpp"
 #include "scene/scene.hpp"
@@ -25,14 +23,16 @@ using Reader = TableReader<StudyError, Value>;
 constexpr std::size_t max_points = 10000;
 constexpr std::size_t max_seeds = 1000;
 
-// A swept or set value as the text `--set` reads back, and its label. `where` is the prefix of
-// any message: the value's location and name.
-SweepValue sweep_value(const Value& v, const std::string& where) {
+// A swept or set value as the text `--set` reads back, and its label. `where()` is the prefix of
+// any message: the value's location and name (computed only for a message: a value's line is
+// counted from the start of the file).
+template <class Where>
+SweepValue sweep_value(const Value& v, const Where& where) {
   if (v.is_integer())
     return {std::to_string(v.as_integer()), static_cast<double>(v.as_integer()), std::to_string(v.as_integer())};
   if (v.is_floating()) {
     const double d = v.as_floating();
-    if (!std::isfinite(d)) throw StudyError(where + " = " + exact_text(d) + ": must be a finite number");
+    if (!std::isfinite(d)) throw StudyError(where() + " = " + exact_text(d) + ": must be a finite number");
     return {exact_text(d), d, exact_text(d)};
   }
   if (v.is_boolean())
@@ -43,12 +43,12 @@ SweepValue sweep_value(const Value& v, const std::string& where) {
     for (char c : s) {
       if (c == '"' || c == '\\') quoted += '\\';
       if (static_cast<unsigned char>(c) < 0x20)
-        throw StudyError(where + ": control characters are not allowed in a value");
+        throw StudyError(where() + ": control characters are not allowed in a value");
       quoted += c;
     }
     return {quoted + "\"", NAN, s};
   }
-  throw StudyError(where + ": expected a number, a string or a boolean, got " + toml_type_name(v));
+  throw StudyError(where() + ": expected a number, a string or a boolean, got " + toml_type_name(v));
 }
 
 }  // namespace
@@ -89,7 +89,7 @@ std::vector<std::string> Study::base_overrides() const {
 
 Study load_study_from_string(const std::string& text, const std::filesystem::path& file) {
   const std::string origin = file.string();
-  const Value root = parse_toml<StudyError, Value>(text, origin);
+  const Value root = parse_toml<StudyError, Value>(text, origin, study_toml_limits);
   if (!root.is_table()) throw StudyError(origin + ": a study must be a TOML table");
   Reader top(root, "", origin);
   // Every key a study may have is known before any is read, so an unknown key is refused first.
@@ -131,27 +131,32 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   }
 
   if (const Value* set_table = top.section("set"))
-    for (const auto& [key, value] : set_table->as_table()) {
-      const std::string where = top.where(value) + "set.";
+    for (const auto& entry : set_table->as_table()) {
+      // Named references, not a structured binding: clang 14 cannot capture one in a lambda.
+      const std::string& key = entry.first;
+      const Value& value = entry.second;
+      const auto where = [&] { return top.where(value) + "set."; };
       if (value.is_table())
-        throw StudyError(where + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
-      s.set.emplace_back(key, sweep_value(value, where + "\"" + key + "\"").text);
+        throw StudyError(where() + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
+      s.set.emplace_back(key, sweep_value(value, [&] { return where() + "\"" + key + "\""; }).text);
     }
 
   const Value* sweep = top.section("sweep");
   if (!sweep) throw StudyError(origin + ": missing table [sweep]: a study sweeps at least one scene key");
-  for (const auto& [key, value] : sweep->as_table()) {
+  for (const auto& entry : sweep->as_table()) {
+    const std::string& key = entry.first;
+    const Value& value = entry.second;
     const std::string name = "sweep.\"" + key + "\"";
-    const std::string where = top.where(value) + name;
+    const auto where = [&] { return top.where(value) + name; };
     if (value.is_table())
-      throw StudyError(where + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
-    if (!value.is_array()) throw StudyError(where + ": expected a list of values, got " + toml_type_name(value));
-    if (value.as_array().empty()) throw StudyError(where + ": empty sweep; allowed: at least one value");
-    if (key == "run.seed") throw StudyError(where + ": seeds are repeats, not a sweep: give them as seeds = [...]");
+      throw StudyError(where() + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
+    if (!value.is_array()) throw StudyError(where() + ": expected a list of values, got " + toml_type_name(value));
+    if (value.as_array().empty()) throw StudyError(where() + ": empty sweep; allowed: at least one value");
+    if (key == "run.seed") throw StudyError(where() + ": seeds are repeats, not a sweep: give them as seeds = [...]");
     std::vector<SweepValue> values;
     std::set<std::string> seen;
     for (const auto& e : value.as_array()) {
-      values.push_back(sweep_value(e, top.where(e) + name));
+      values.push_back(sweep_value(e, [&] { return top.where(e) + name; }));
       if (!seen.insert(values.back().text).second)
         throw StudyError(top.where(e) + name + ": the value " + values.back().label + " is repeated");
     }
@@ -186,15 +191,17 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   if (!found) top.fail("work_precision", "= \"" + s.work_precision_observable + "\" is not in [tolerance]");
 
   if (const Value* reference = top.section("reference"))
-    for (const auto& [key, value] : reference->as_table()) {
-      const std::string where = top.where(value) + "reference.\"" + key + "\"";
-      if (!s.sweeps(key)) throw StudyError(where + ": not a swept key; the reference picks one value of a swept key");
+    for (const auto& entry : reference->as_table()) {
+      const std::string& key = entry.first;
+      const Value& value = entry.second;
+      const auto where = [&] { return top.where(value) + "reference.\"" + key + "\""; };
+      if (!s.sweeps(key)) throw StudyError(where() + ": not a swept key; the reference picks one value of a swept key");
       const SweepValue v = sweep_value(value, where);
       bool swept = false;
       for (const auto& [k, values] : s.sweep)
         if (k == key)
           for (const auto& sv : values) swept |= sv.text == v.text;
-      if (!swept) throw StudyError(where + " = " + v.label + " is not one of the swept values");
+      if (!swept) throw StudyError(where() + " = " + v.label + " is not one of the swept values");
       s.reference[key] = v.label;
     }
 
@@ -256,11 +263,9 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
 }
 
 Study load_study(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw StudyError("cannot open study file '" + file.string() + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_study_from_string(text.str(), file);
+  const auto text = read_toml_file(file, study_toml_limits.max_bytes);
+  if (!text) throw StudyError("cannot open study file '" + file.string() + "'");
+  return load_study_from_string(*text, file);
 }
 
 }  // namespace drumdem

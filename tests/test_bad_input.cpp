@@ -9,8 +9,12 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
 
 #include "scene/scene.hpp"
+#include "scene/toml_text.hpp"
 #include "studies/study_file.hpp"
 
 namespace {
@@ -130,6 +134,200 @@ BOOST_AUTO_TEST_CASE(fuzz_regressions_are_refused_cleanly) {
     ++replayed;
   }
   BOOST_TEST_MESSAGE(replayed << " fuzz regression inputs replayed");
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+// The limits of src/scene/toml_text.hpp on documents too large to keep in the catalogue, built
+// here in memory. Each must be refused with its message within a second: the time bound is a
+// generous one for "no hang" (the project's rule for timing asserts), not a benchmark; the scan
+// itself takes milliseconds, and toml11 took seconds to minutes on the long lines, or crashed on
+// the deep ones.
+BOOST_AUTO_TEST_SUITE(toml_limits)
+
+namespace {
+
+std::string repeat(const std::string& piece, std::size_t times) {
+  std::string out;
+  out.reserve(piece.size() * times);
+  for (std::size_t k = 0; k < times; ++k) out += piece;
+  return out;
+}
+
+// The first line of the error the parser gives, and the seconds it took.
+std::pair<std::string, double> refusal(const std::function<void()>& parse) {
+  const auto started = std::chrono::steady_clock::now();
+  std::string message = "(accepted)";
+  try {
+    parse();
+  } catch (const std::exception& e) {
+    message = first_line_of(e.what());
+  }
+  return {message, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()};
+}
+
+void check_scene_refused(const std::string& what, const std::string& text, const std::string& expected) {
+  const auto [message, seconds] = refusal([&] { drumdem::load_scene_from_string(text, {}, "generated.toml"); });
+  BOOST_TEST(message == "generated.toml: " + expected, what << ": " << message);
+  BOOST_TEST(seconds < 1.0, what << " took " << seconds << " s to refuse");
+}
+
+void check_study_refused(const std::string& what, const std::string& text, const std::string& expected) {
+  const fs::path file = fs::path(DRUMDEM_SOURCE_DIR) / "studies" / "generated.toml";
+  const auto [message, seconds] = refusal([&] { drumdem::load_study_from_string(text, file); });
+  BOOST_TEST(message == file.string() + ": " + expected, what << ": " << message);
+  BOOST_TEST(seconds < 1.0, what << " took " << seconds << " s to refuse");
+}
+
+std::string too_deep(int line, int column) {
+  return "line " + std::to_string(line) + ", column " + std::to_string(column) +
+         ": arrays and inline tables nested more than 16 deep (limit: 16 levels, each part of a dotted key inside an "
+         "inline table counting one)";
+}
+
+const std::string grains_hint = "; explicit [[grains]] lists longer than about 10^5 grains are not supported";
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(deep_long_and_many_are_refused_with_their_limit_within_a_second) {
+  const std::size_t n = 10'000;
+  check_scene_refused("array 10^4 deep", "x = " + repeat("[", n) + repeat("]", n) + "\n", too_deep(1, 21));
+  check_scene_refused("inline table 10^4 deep", "x = " + repeat("{a=", n) + "1" + repeat("}", n) + "\n",
+                      too_deep(1, 53));
+  check_scene_refused("arrays and inline tables 10^4 deep", "x = " + repeat("[{a=", n) + "1" + repeat("}]", n) + "\n",
+                      too_deep(1, 37));
+  check_scene_refused("dotted keys in inline tables", "x = {a.a.a.a.a.a.a.a = {a.a.a.a.a.a.a.a = {b = 1}}}\n",
+                      too_deep(1, 43));
+  check_scene_refused("array 10^6 deep", "x = " + repeat("[", 1'000'000) + "\n", too_deep(1, 21));
+  check_scene_refused("dotted key of 10^4 parts", repeat("a.", n) + "a = 1\n",
+                      "line 1, column 65: a dotted key with more than 32 parts (limit: 32 parts)");
+  check_scene_refused("dotted key of 10^4 quoted parts", repeat("\"a\".", n) + "a = 1\n",
+                      "line 1, column 129: a dotted key with more than 32 parts (limit: 32 parts)");
+  check_scene_refused("table header of 10^4 parts", "[" + repeat("a.", n) + "a]\n",
+                      "line 1, column 66: a dotted key with more than 32 parts (limit: 32 parts)");
+  check_scene_refused("key of 10^6 bytes", repeat("k", 1'000'000) + " = 1\n",
+                      "line 1, column 1: a key of 1000000 bytes (limit: 256 bytes)");
+  check_scene_refused("quoted key of 257 bytes", "[drum]\n'" + repeat("k", 257) + "' = 1\n",
+                      "line 2, column 1: a key of 257 bytes (limit: 256 bytes)");
+  check_scene_refused(
+      "200 001 table headers", repeat("[[grains]]\n", 200'001),
+      "line 200001, column 1: more than 200000 table headers (limit: 200000 tables" + grains_hint + ")");
+  check_scene_refused("10^6 + 1 keys", repeat("a = 1\n", 1'000'001),
+                      "line 1000001, column 3: more than 1000000 keys (limit: 1000000 keys" + grains_hint + ")");
+  check_scene_refused("1 500 010 key parts", repeat("a.b.c.d.e.f.g.h.i.j = 1\n", 150'001),
+                      "line 150001, column 1: more than 1500000 key parts in the file, a dotted key counting each "
+                      "part (limit: 1500000" +
+                          grains_hint + ")");
+  check_scene_refused(
+      "200 001 array elements", "x = [\n" + repeat("1,\n", 200'001) + "]\n",
+      "line 200002, column 1: more than 200000 array elements in the file (limit: 200000" + grains_hint + ")");
+  const std::string rereading =
+      "too many keys and values on long lines: toml11 rereads a line for each key and value on it, here more than "
+      "10000000 bytes in all over the lines longer than 1000 bytes (limit: 10000000; break long arrays over several "
+      "lines, write long inline tables as [tables])";
+  check_scene_refused("10^5 values on one line", "x = [" + repeat("1,", 100'000) + "]\n",
+                      "line 1, column 1: " + rereading);
+  check_scene_refused("inline table of 10^5 keys on one line", "x = {" + repeat("a=1,", 100'000) + "a=1}\n",
+                      "line 1, column 1: " + rereading);
+  check_scene_refused(
+      "a file of 32 MiB and one byte",
+      repeat("# a comment of 64 bytes, to make a file just too big to read...\n", 1 << 19) + "x",
+      "line 524289, column 1: the file is longer than 33554432 bytes (limit: 33554432 bytes" + grains_hint + ")");
+  {
+    // A --set value is parsed on its own: the same limits.
+    const auto [message, seconds] = refusal([&] {
+      drumdem::load_scene_from_string("name = \"a\"\n", {drumdem::parse_override("name=" + repeat("[", n))},
+                                      "set.toml");
+    });
+    BOOST_TEST(message == "--set name: " + too_deep(1, 17));
+    BOOST_TEST(seconds < 1.0);
+  }
+  check_study_refused("study value 10^4 deep", "[sweep]\n\"integrator.dt\" = " + repeat("[", n) + repeat("]", n) + "\n",
+                      too_deep(2, 35));
+  check_study_refused("study dotted key of 10^4 parts", "[sweep]\n" + repeat("a.", n) + "a = [1]\n",
+                      "line 2, column 65: a dotted key with more than 32 parts (limit: 32 parts)");
+  check_study_refused("study of 1 MiB and one byte", repeat("# a comment of 32 bytes, ok....\n", 1 << 15) + "x",
+                      "line 32769, column 1: the file is longer than 1048576 bytes (limit: 1048576 bytes)");
+}
+
+BOOST_AUTO_TEST_CASE(an_endless_file_is_read_only_up_to_the_size_limit, *boost::unit_test::label("integration")) {
+  // /dev/zero was read whole (forever, or until memory ran out); now only the limit and a byte.
+#ifdef DRUMDEM_SANITIZED
+  const std::string limit;  // shadow memory needs terabytes of address space
+#else
+  const std::string limit = "ulimit -v 2097152; ";
+#endif
+  const Result scene = shell(limit + "timeout 30 \"$DRUMDEM\" run /dev/zero --out " + scratch("zero-out").string());
+  BOOST_TEST(scene.status == 2, scene.output);
+  BOOST_TEST(first_line_of(scene.output) ==
+             "drumdem: error: /dev/zero: line 1, column 33554433: the file is longer than 33554432 bytes (limit: "
+             "33554432 bytes" +
+                 grains_hint + ")");
+  const Result study = shell("timeout 30 \"$DRUMDEM\" study /dev/zero --out " + scratch("zero-out").string());
+  BOOST_TEST(study.status == 2, study.output);
+  BOOST_TEST(first_line_of(study.output) ==
+             "drumdem: error: /dev/zero: line 1, column 1048577: the file is longer than 1048576 bytes (limit: 1048576 "
+             "bytes)");
+}
+
+BOOST_AUTO_TEST_CASE(brackets_in_strings_and_comments_are_not_nesting) {
+  // With a depth limit of 1, only the one array of each document below may open.
+  drumdem::TomlLimits tight = drumdem::scene_toml_limits;
+  tight.max_depth = 1;
+  const std::string b = repeat("[", 70) + repeat("{", 70);
+  const std::vector<std::string> documents = {
+      "a = \"" + b + "\"\nx = [1]\n",
+      "a = \"\\\"" + b + "\\\\\" # " + b + "\nx = [1]\n",
+      "a = '" + b + "\\'\nx = [1]\n",
+      "a = \"\"\"\n" + b + "\n\"\" \\\"\"\" " + b + "\n\"\"\"\"\"\nx = [1]\n",
+      "a = '''\n" + b + "\n'' " + b + "\n'''''\nx = [1]\n",
+      "# " + b + "\nx = [ # " + b + "\n  \"" + b + "\", '" + b + "', \"\"\"" + b + "\"\"\",\n]\n",
+      "[t.\"" + b + "\".'" + b + "'] # " + b + "\n\"" + b + "\" = [1]\n",
+      "x = [\"]]]]\", ']]]]', 1979-05-27 07:32:00, 1.5e-3, inf, true]\n",
+  };
+  for (const auto& text : documents) {
+    const auto problem = drumdem::toml_structure_problem(text, tight);
+    BOOST_TEST(!problem, text.substr(0, 60) << "...: " << problem.value_or(""));
+  }
+  // ... while a second level is refused, wherever it is.
+  for (const std::string text : {"x = [[1]]\n", "x = [\n\"[\", [\n1]]\n", "x = {a = [1]}\n", "x = [ # ]\n {} ]\n"})
+    BOOST_TEST(drumdem::toml_structure_problem(text, tight).has_value(), text);
+}
+
+BOOST_AUTO_TEST_CASE(an_explicit_list_of_100000_grains_loads) {
+  // One [[grains]] table of eight keys per grain, every digit written: 22 MB. Under the
+  // sanitizers (15 times slower) a tenth of it: that the limits let 10^5 grains through is the
+  // release build's to check, that a long list is read cleanly is theirs.
+#ifdef DRUMDEM_SANITIZED
+  const int count = 10'000;
+#else
+  const int count = 100'000;
+#endif
+  std::string text =
+      "name = \"grains\"\ngravity = 9.81\n[drum]\nradius = 1.0\n[contact]\nstiffness = 200.0\nrestitution = 0.9\n"
+      "[integrator]\ndt = 5e-6\n[run]\nduration = 0.01\nfps = 100.0\n";
+  char grain[512];
+  for (int k = 0; k < count; ++k) {
+    const double x = -0.6 + 0.003 * (k % 400) + 1.2345678901234567e-7, y = -0.6 + 0.003 * (k / 400);
+    std::snprintf(grain, sizeof grain,
+                  "\n[[grains]]\nx = %.17g\ny = %.17g\nvx = %.17g\nvy = %.17g\nomega = %.17g\nradius = %.17g\n"
+                  "mass = %.17g\ninertia_factor = 0.5\n",
+                  x, y, 0.1234567890123 * x, -0.1234567890123 * y, 1.2345678901234567, 1.0000000000000002e-3,
+                  4.0000000000000001e-6);
+    text += grain;
+  }
+  BOOST_TEST_MESSAGE(count << " grains: " << text.size() << " bytes of TOML");
+  BOOST_TEST(text.size() > static_cast<std::size_t>(count) * 200);
+  auto started = std::chrono::steady_clock::now();
+  BOOST_TEST(!drumdem::toml_document_problem(text, drumdem::scene_toml_limits));
+  const double scan = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  started = std::chrono::steady_clock::now();
+  const drumdem::Scene scene = drumdem::load_scene_from_string(text, {}, "grains.toml");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  BOOST_TEST_MESSAGE(count << " grains: the limits checked in " << scan << " s; parsed (toml11) and validated in "
+                           << seconds << " s");
+  BOOST_TEST(scene.grains.size() == static_cast<std::size_t>(count));
+  BOOST_TEST(scene.grains.back().y == -0.6 + 0.003 * ((count - 1) / 400));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
@@ -50,6 +49,8 @@ void apply_override(toml::value& root, const Override& o) {
   if (path.empty()) throw SceneError("--set: missing key in '" + o.key + "'");
 
   if (const auto problem = toml_text_problem(o.value)) throw SceneError("--set " + o.key + ": " + *problem);
+  if (const auto problem = toml_structure_problem(o.value, scene_toml_limits, true))
+    throw SceneError("--set " + o.key + ": " + *problem);
   toml::value parsed;
   try {
     std::istringstream in("v = " + o.value);
@@ -258,7 +259,7 @@ Override parse_override(const std::string& text) {
 
 namespace {
 Scene load(const std::string& text, const std::string& origin, const std::vector<Override>& overrides) {
-  toml::value root = parse_toml<SceneError>(text, origin);
+  toml::value root = parse_toml<SceneError>(text, origin, scene_toml_limits);
   for (const auto& o : overrides) apply_override(root, o);
   try {
     return build(root, origin);
@@ -271,11 +272,9 @@ Scene load(const std::string& text, const std::string& origin, const std::vector
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError("cannot open scene file '" + file.string() + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load(text.str(), file.string(), overrides);
+  const auto text = read_toml_file(file, scene_toml_limits.max_bytes);
+  if (!text) throw SceneError("cannot open scene file '" + file.string() + "'");
+  return load(*text, file.string(), overrides);
 }
 
 Scene load_scene_from_string(const std::string& toml_text, const std::vector<Override>& overrides,

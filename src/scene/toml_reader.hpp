@@ -51,11 +51,11 @@ void parse_toml_stream(toml::basic_value<Comment, Table, Array>& root, std::istr
 }  // namespace detail
 
 // Parses a whole document named origin. Throws Error with "origin: line L, column C: ..." for
-// bytes TOML refuses (checked before toml11 sees them), "TOML syntax error in ..." with toml11's
-// own message, or "cannot read origin: ...".
+// bytes TOML refuses or a limit passed (both checked before toml11 sees the text: toml_text.hpp),
+// "TOML syntax error in ..." with toml11's own message, or "cannot read origin: ...".
 template <class Error, class Value = toml::value>
-Value parse_toml(const std::string& text, const std::string& origin) {
-  if (const auto problem = toml_text_problem(text)) throw Error(origin + ": " + *problem);
+Value parse_toml(const std::string& text, const std::string& origin, const TomlLimits& limits) {
+  if (const auto problem = toml_document_problem(text, limits)) throw Error(origin + ": " + *problem);
   Value root;
   try {
     std::istringstream in(text);
@@ -111,10 +111,13 @@ class TableReader {
     throw Error(where(v) + name(key) + (is_value ? " " : ": ") + message + (present ? "" : typo_hint(key)));
   }
 
-  // A missing key is often a misspelt one: name the table's key closest to it.
+  // A missing key is often a misspelt one: name the table's key closest to it. (Keys whose
+  // lengths differ by more than 2 are more than 2 edits apart: skipping them keeps a table of a
+  // million keys from costing seconds of edit distances.)
   std::string typo_hint(const std::string& key) const {
     for (const auto& [present, value] : table_.as_table())
-      if (present != key && !known_.count(present) && edit_distance(present, key) <= 2)
+      if (present.size() <= key.size() + 2 && key.size() <= present.size() + 2 && present != key &&
+          !known_.count(present) && edit_distance(present, key) <= 2)
         return "; this table has '" + present + "', which is not a known key: a typo of '" + key + "'?";
     return "";
   }
