@@ -95,12 +95,14 @@ nlohmann::ordered_json previous_resumes(const std::filesystem::path& run_json) {
   return nlohmann::ordered_json::array();
 }
 
+RunStatus run_status_of(const SimulationReport& report) {
+  if (report.fault) return RunStatus::failed;
+  return report.interrupted ? RunStatus::interrupted : RunStatus::completed;
+}
+
 void record_outcome(nlohmann::ordered_json& manifest, const Scene& scene, const SimulationReport& report,
                     std::uint64_t last_checkpoint_step, const std::string& resume_command) {
-  const RunStatus status = report.fault         ? RunStatus::failed
-                           : report.interrupted ? RunStatus::interrupted
-                                                : RunStatus::completed;
-  manifest["status"] = to_string(status);
+  manifest["status"] = to_string(run_status_of(report));
   manifest["steps"] = report.steps;
   manifest["simulated_time"] = static_cast<double>(report.steps) * scene.integrator.dt;
   manifest["frames"] = report.frames;

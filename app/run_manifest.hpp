@@ -11,6 +11,7 @@
 
 #include "core/grains.hpp"
 #include "integrators/simulation.hpp"
+#include "io/run_status.hpp"
 #include "scene/derived.hpp"
 #include "scene/scene.hpp"
 
@@ -27,6 +28,9 @@ nlohmann::ordered_json achieved_restitution(const Scene& scene);
 
 // The "resumes" list of an earlier run.json (empty when there is none or it is unreadable).
 nlohmann::ordered_json previous_resumes(const std::filesystem::path& run_json);
+
+// How a time loop's report ended: failed (a fault), interrupted, or completed.
+RunStatus run_status_of(const SimulationReport& report);
 
 // How the run ended: status, steps, frames, cost, and the fault or the resume command.
 void record_outcome(nlohmann::ordered_json& manifest, const Scene& scene, const SimulationReport& report,

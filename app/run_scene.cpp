@@ -157,9 +157,7 @@ RunResult run_scene(const RunOptions& options) {
   result.report = simulate(scene, grains, output, resume_state ? &*resume_state : nullptr);
   output.finish();
   result.last_checkpoint_step = output.last_checkpoint_step();
-  result.status = result.report.fault         ? RunStatus::failed
-                  : result.report.interrupted ? RunStatus::interrupted
-                                              : RunStatus::completed;
+  result.status = run_status_of(result.report);
 
   record_outcome(manifest, scene, result.report, result.last_checkpoint_step, result.resume_command);
   write_file_atomically(out / "run.json", manifest.dump(2) + "\n");
