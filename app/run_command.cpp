@@ -19,6 +19,9 @@ void on_stop_signal(int signal) {
 void install_stop_handlers() {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+  // A file-size limit (ulimit -f) is a full disk to drumdem: the write fails with EFBIG and the
+  // run stops with its checkpoint kept, instead of the process being killed mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 int exit_status(RunStatus status) {
@@ -44,7 +47,24 @@ int run_command(const RunOptions& options) {
 void print_run_end(const RunResult& run, bool quiet) {
   const SimulationReport& report = run.report;
   const std::filesystem::path& out = run.directory;
-  if (run.status == RunStatus::failed) {
+  if (run.write_error && !std::filesystem::exists(out)) {
+    std::fprintf(stderr,
+                 "drumdem run: stopped: %s\n  the output directory %s was removed during the run: nothing is left to "
+                 "resume; run it again\n",
+                 run.write_error->c_str(), out.c_str());
+  } else if (run.write_error && !std::filesystem::exists(checkpoint_path(out))) {
+    std::fprintf(stderr,
+                 "drumdem run: stopped: %s\n  no checkpoint had been written yet: run it again (with --force)\n",
+                 run.write_error->c_str());
+  } else if (run.write_error) {
+    std::fprintf(stderr,
+                 "drumdem run: stopped: %s\n  the last good checkpoint (step %llu) is %s%s; once the disk takes files "
+                 "again (free space, restore the directory's permissions), continue with: %s\n",
+                 run.write_error->c_str(), static_cast<unsigned long long>(run.last_checkpoint_step),
+                 checkpoint_path(out).c_str(),
+                 run.write_error_unrecorded ? " (run.json could not be updated to say so)" : "",
+                 run.resume_command.c_str());
+  } else if (run.status == RunStatus::failed) {
     std::fprintf(stderr,
                  "drumdem run: numerical fault at %s\n  frames written before it (%d) are intact in %s; the last good "
                  "checkpoint (step %llu) is %s\n",

@@ -154,8 +154,29 @@ RunResult run_scene(const RunOptions& options) {
                                checkpoint->wall_seconds, checkpoint->energy_bound,   checkpoint->carried};
   }
 
-  result.report = simulate(scene, grains, output, resume_state ? &*resume_state : nullptr);
-  output.finish();
+  try {
+    result.report = simulate(scene, grains, output, resume_state ? &*resume_state : nullptr);
+    output.finish();
+  } catch (const WriteError& e) {
+    // The disk filled up, or the directory stopped taking files: the last checkpoint that was
+    // written is complete (written atomically), and a resume continues from it once it can write.
+    result.last_checkpoint_step = output.last_checkpoint_step();
+    result.write_error = e.what();
+    result.status = RunStatus::failed;
+    result.report.steps = result.last_checkpoint_step;
+    result.report.frames = output.writer().frames_written();
+    record_outcome(manifest, scene, result.report, result.last_checkpoint_step, result.resume_command);
+    manifest["status"] = to_string(RunStatus::failed);
+    manifest["write_failure"] = {{"error", e.what()}, {"last_checkpoint_step", result.last_checkpoint_step}};
+    manifest["resume_command"] = result.resume_command;
+    const std::string text = manifest.dump(2) + "\n";
+    try {
+      write_file_atomically(out / "run.json", text);
+    } catch (const WriteError&) {
+      result.write_error_unrecorded = !overwrite_in_place(out / "run.json", text);
+    }
+    return result;
+  }
   result.last_checkpoint_step = output.last_checkpoint_step();
   result.status = run_status_of(result.report);
 
@@ -196,6 +217,10 @@ std::optional<RunResult> recorded_run(const std::filesystem::path& dir) {
       f.what = j["fault"].value("diagnostic", std::string("numerical fault"));
       r.report.fault = f;
       r.last_checkpoint_step = j["fault"].value("last_checkpoint_step", std::uint64_t{0});
+    }
+    if (j.contains("write_failure")) {
+      r.write_error = j["write_failure"].value("error", std::string("a write failed"));
+      r.last_checkpoint_step = j["write_failure"].value("last_checkpoint_step", std::uint64_t{0});
     }
     if (j.contains("resume_command")) r.resume_command = j["resume_command"].get<std::string>();
     r.interrupted_while_settling = j.contains("interrupted_during");

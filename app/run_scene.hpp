@@ -38,6 +38,10 @@ struct RunResult {
   std::string scheme;
   std::string resume_command;               // what continues an interrupted run
   bool interrupted_while_settling = false;  // stopped before t = 0: a resume settles again
+  // Set when the run stopped because a frame, index or checkpoint could not be written (disk
+  // full, directory read-only or removed); status is then failed and a resume continues it.
+  std::optional<std::string> write_error;
+  bool write_error_unrecorded = false;  // run.json could not be updated to say so either
   double simulated_time() const { return static_cast<double>(report.steps) * dt; }
 };
 

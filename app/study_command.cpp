@@ -248,7 +248,9 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   }
   if (ran && ran->status == RunStatus::failed) {
     result["status"] = std::string(to_string(PointStatus::failed));
-    result["diagnostic"] = ran->report.fault ? ran->report.fault->what : std::string("numerical fault");
+    result["diagnostic"] = ran->write_error    ? "could not write its output: " + *ran->write_error
+                           : ran->report.fault ? ran->report.fault->what
+                                               : std::string("numerical fault");
   } else if (ran && ran->status == RunStatus::completed) {
     try {
       const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);

@@ -32,3 +32,12 @@ drumdem_test(test_bad_input unit test_main.cpp test_bad_input.cpp)
 if(MPI_CXX_FOUND)
   target_compile_definitions(test_study PRIVATE DRUMDEM_WITH_MPI)
 endif()
+
+# Faults of the disk and the process (label faults): drumdem runs under a preloaded library that
+# fills the disk, takes the directory's write permission away or kills the process at a chosen
+# rename (faults/fault_injection.cpp); not run under the sanitizers, whose runtime must come first.
+add_library(drumdem_fault_injection MODULE faults/fault_injection.cpp)
+target_link_libraries(drumdem_fault_injection PRIVATE ${CMAKE_DL_LIBS})
+drumdem_test(test_faults faults test_main.cpp test_faults.cpp)
+target_compile_definitions(test_faults PRIVATE DRUMDEM_FAULT_LIBRARY="$<TARGET_FILE:drumdem_fault_injection>")
+add_dependencies(test_faults drumdem_fault_injection)

@@ -2,7 +2,7 @@
 // refused resumes, and numerical faults that leave the last good checkpoint intact.
 #include <boost/test/unit_test.hpp>
 
-#include "test_support.hpp"
+#include "run_comparison.hpp"
 
 #include <chrono>
 #include <random>
@@ -15,24 +15,6 @@ namespace {
 
 // 200 grains, 2 s simulated: about two seconds of wall time, long enough to interrupt.
 const std::string drum_scene = small_drum_scene("2.0", "50");
-
-// Every file of a straight run's frames/ and frames.pvd, compared byte for byte.
-void expect_same_frames(const fs::path& straight, const fs::path& other, int frames = 101) {
-  int compared = 0;
-  for (const auto& entry : fs::directory_iterator(straight / "frames")) {
-    const fs::path twin = other / "frames" / entry.path().filename();
-    BOOST_TEST_REQUIRE(fs::exists(twin), twin);
-    BOOST_TEST(slurp(entry.path()) == slurp(twin), entry.path().filename());
-    ++compared;
-  }
-  BOOST_TEST(compared == 2 * frames + 1);  // every frame as .csv and .vtp, and index.csv
-  BOOST_TEST(slurp(straight / "frames.pvd") == slurp(other / "frames.pvd"));
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(other / "frames")) files += entry.is_regular_file();
-  BOOST_TEST(files == compared);  // nothing extra, no temporary left behind
-}
-
-nlohmann::json manifest(const fs::path& run) { return nlohmann::json::parse(slurp(run / "run.json")); }
 
 // A delay that lands the interruption at a different step each time the test runs, within the
 // first 15-60% of a run as long as the straight one took (process start and settling included).

@@ -1,8 +1,10 @@
 #include "io/checkpoint.hpp"
 
+#include <bit>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -11,7 +13,8 @@
 namespace drumdem {
 
 namespace {
-constexpr std::string_view magic = "drumdem-checkpoint 1\n";
+constexpr std::string_view magic_prefix = "drumdem-checkpoint ";
+constexpr int current_version = 2;
 
 std::uint64_t fnv1a(std::string_view bytes) {
   std::uint64_t h = 14695981039346656037ull;
@@ -22,21 +25,79 @@ std::uint64_t fnv1a(std::string_view bytes) {
   return h;
 }
 
-// The arrays in file order; G and A are Grains and Accelerations, const or not.
+std::uint64_t byteswap(std::uint64_t v) {
+  std::uint64_t out = 0;
+  for (int k = 0; k < 8; ++k) out |= ((v >> (8 * k)) & 0xFFu) << (8 * (7 - k));
+  return out;
+}
+
+// The file holds every number little-endian, whatever machine wrote it; on a little-endian
+// machine (every machine this runs on today) both directions are a plain copy.
+void append_little_endian(std::string& out, std::uint64_t v) {
+  if constexpr (std::endian::native == std::endian::big) v = byteswap(v);
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+std::uint64_t read_little_endian(const char* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  if constexpr (std::endian::native == std::endian::big) v = byteswap(v);
+  return v;
+}
+void append_doubles(std::string& out, const std::vector<double>& values, std::size_t n) {
+  if (values.size() != n) {  // a scheme that has not evaluated forces yet carries no acceleration
+    out.append(n * sizeof(double), '\0');
+  } else if constexpr (std::endian::native == std::endian::little) {
+    out.append(reinterpret_cast<const char*>(values.data()), n * sizeof(double));
+  } else {
+    for (double v : values) append_little_endian(out, std::bit_cast<std::uint64_t>(v));
+  }
+}
+void read_doubles(const char* p, std::vector<double>& values) {
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(values.data(), p, values.size() * sizeof(double));
+  } else {
+    for (double& v : values) {
+      v = std::bit_cast<double>(read_little_endian(p));
+      p += sizeof(double);
+    }
+  }
+}
+
+// The per-grain arrays in file order, with the names version 2 records them under; G and A are
+// Grains and Accelerations, const or not. A new kind of state (contact history, say) is a new
+// named section and a new version number; a reader refuses a section it does not know.
 template <class G, class A, class F>
 void for_each_array(G& g, A& a, F&& f) {
-  for (auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.radius, &g.mass, &g.inertia, &g.inverse_mass,
-                  &g.inverse_inertia, &a.ax, &a.ay, &a.alpha})
-    f(*v);
+  f("x", g.x);
+  f("y", g.y);
+  f("vx", g.vx);
+  f("vy", g.vy);
+  f("omega", g.omega);
+  f("radius", g.radius);
+  f("mass", g.mass);
+  f("inertia", g.inertia);
+  f("inverse_mass", g.inverse_mass);
+  f("inverse_inertia", g.inverse_inertia);
+  f("ax", a.ax);
+  f("ay", a.ay);
+  f("alpha", a.alpha);
 }
 constexpr std::size_t arrays = 13;
+
+nlohmann::json section_names() {
+  nlohmann::json names = nlohmann::json::array();
+  Grains g;
+  Accelerations a;
+  for_each_array(g, a, [&](const char* name, const std::vector<double>&) { names.push_back(name); });
+  return names;
+}
 }  // namespace
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_directory) {
   return run_directory / "checkpoint.bin";
 }
 
-void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
+std::string checkpoint_bytes(const Checkpoint& c) {
   const std::size_t n = c.grains.size();
   nlohmann::json header = {{"scene_toml", c.scene_toml},
                            {"overrides", c.overrides},
@@ -48,43 +109,63 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
                            {"force_evaluations", c.force_evaluations},
                            {"wall_seconds", c.wall_seconds},
                            {"energy_bound", c.energy_bound},
+                           {"byte_order", "little-endian"},
+                           {"arrays", section_names()},
                            {"grains", n},
                            {"bytes", arrays * n * sizeof(double)}};
   if (c.settling_pending) header["settling_pending"] = true;  // absent from every other checkpoint
-  std::string out(magic);
+  std::string out(magic_prefix);
+  out += std::to_string(current_version) + "\n";
   out += header.dump();
   out += '\n';
-  // A scheme that has not evaluated forces yet carries no acceleration: written as zeros.
-  for_each_array(c.grains, c.carried, [&](const std::vector<double>& v) {
-    if (v.size() == n)
-      out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
-    else
-      out.append(n * sizeof(double), '\0');
-  });
-  const std::uint64_t sum = fnv1a(out);
-  out.append(reinterpret_cast<const char*>(&sum), sizeof sum);
-  write_file_atomically(file, out);
+  for_each_array(c.grains, c.carried, [&](const char*, const std::vector<double>& v) { append_doubles(out, v, n); });
+  append_little_endian(out, fnv1a(out));
+  return out;
+}
+
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
+  write_file_atomically(file, checkpoint_bytes(c));
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw CheckpointError("no checkpoint at " + file.string() + " (was the run started by this version of drumdem?)");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto bad = [&](const std::string& why) { return CheckpointError("checkpoint " + file.string() + " " + why); };
-  if (bytes.compare(0, magic.size(), magic) != 0)
-    throw bad("is not a drumdem checkpoint (no 'drumdem-checkpoint 1' line)");
-  if (bytes.size() < magic.size() + sizeof(std::uint64_t)) throw bad("is truncated");
-  std::uint64_t stored;
-  std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw CheckpointError("no checkpoint at " + file.string() + " (was the run started by this version of drumdem?)");
+  if (!std::filesystem::is_regular_file(file, ec)) throw bad("is not a regular file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CheckpointError("cannot open the checkpoint " + file.string());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  if (bytes.compare(0, magic_prefix.size(), magic_prefix) != 0)
+    throw bad("is not a drumdem checkpoint (no 'drumdem-checkpoint' line)");
+  const std::size_t first_eol = bytes.find('\n');
+  const std::string version_text = bytes.substr(magic_prefix.size(), first_eol - magic_prefix.size());
+  int version = 0;
+  if (version_text == "1")
+    version = 1;
+  else if (version_text == "2")
+    version = 2;
+  else
+    throw bad("is format version '" + version_text.substr(0, 20) +
+              "'; this drumdem reads versions 1 and 2 (written by " + "a newer drumdem? resume it with that one)");
+  // Version 1 held its numbers in the byte order of the machine that wrote it: every machine
+  // drumdem 1 ran on was little-endian, so it reads as version 2's little-endian layout.
+  if (version == 1 && std::endian::native != std::endian::little)
+    throw bad(
+        "is format version 1, written in the byte order of a little-endian machine; this machine is big-endian: "
+        "resume it on a little-endian machine");
+
+  if (bytes.size() < first_eol + 1 + sizeof(std::uint64_t)) throw bad("is truncated");
+  const std::uint64_t stored = read_little_endian(bytes.data() + bytes.size() - sizeof stored);
   if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - sizeof stored)) != stored)
     throw bad("is damaged (checksum mismatch)");
-  const std::size_t eol = bytes.find('\n', magic.size());
+  const std::size_t eol = bytes.find('\n', first_eol + 1);
   if (eol == std::string::npos) throw bad("has no header");
   Checkpoint c;
   std::size_t n = 0;
   try {
-    const auto h = nlohmann::json::parse(bytes.substr(magic.size(), eol - magic.size()));
+    const auto h = nlohmann::json::parse(bytes.substr(first_eol + 1, eol - first_eol - 1));
     c.scene_toml = h.at("scene_toml");
     c.overrides = h.at("overrides").get<std::vector<std::string>>();
     c.scene_origin = h.at("scene_origin");
@@ -97,6 +178,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     c.energy_bound = h.at("energy_bound");
     c.settling_pending = h.value("settling_pending", false);
     n = h.at("grains");
+    if (version >= 2) {
+      if (h.at("byte_order") != "little-endian") throw bad("names a byte order other than little-endian");
+      if (h.at("arrays") != section_names())
+        throw bad("holds the arrays " + h.at("arrays").dump() + "; this drumdem reads " + section_names().dump());
+    }
+    // The grain count is compared with the file's own size before anything is sized from it,
+    // so a hostile count cannot overflow the byte count or allocate beyond the file.
+    if (n > bytes.size() / (arrays * sizeof(double))) throw bad("has the wrong size for its grain count");
     if (h.at("bytes").get<std::size_t>() != arrays * n * sizeof(double)) throw bad("has an inconsistent header");
   } catch (const nlohmann::json::exception& e) {
     throw bad(std::string("has an unreadable header: ") + e.what());
@@ -106,8 +195,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   c.grains.resize(n);
   c.carried.resize(n);
   const char* p = bytes.data() + eol + 1;
-  for_each_array(c.grains, c.carried, [&](std::vector<double>& v) {
-    std::memcpy(v.data(), p, n * sizeof(double));
+  for_each_array(c.grains, c.carried, [&](const char*, std::vector<double>& v) {
+    read_doubles(p, v);
     p += n * sizeof(double);
   });
   return c;

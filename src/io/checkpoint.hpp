@@ -8,13 +8,17 @@
 // (forces do not depend on when it was built), and the seeded RNG is used only for the fill,
 // before t = 0.
 //
-// File format (DIR/checkpoint.bin): the line "drumdem-checkpoint 1", one line of JSON (the
-// header below, with "grains" and "bytes"), then the 13 arrays of doubles in the machine's
-// byte order (x y vx vy omega radius mass inertia inverse_mass inverse_inertia ax ay alpha),
-// then an FNV-1a 64-bit checksum of everything before it. Written atomically: a crash at any
-// instant leaves the previous checkpoint valid.
+// File format (DIR/checkpoint.bin), version 2: the line "drumdem-checkpoint 2", one line of JSON
+// (the header below, with "grains", "bytes", "byte_order": "little-endian" and "arrays", the
+// names of the arrays in file order), then the 13 arrays of IEEE 754 doubles, little-endian
+// whatever machine wrote them (x y vx vy omega radius mass inertia inverse_mass inverse_inertia
+// ax ay alpha), then an FNV-1a 64-bit checksum of everything before it, little-endian. Version 1
+// (no byte_order, no arrays, the writer's byte order) is read on a little-endian machine and
+// refused by name on any other; an unknown version is refused by name. Written atomically: a
+// crash at any instant leaves the previous checkpoint valid.
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,7 +51,9 @@ struct CheckpointError : std::runtime_error {
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_directory);
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint);
-// Throws CheckpointError naming the file and what is wrong (missing, foreign, truncated, damaged).
+std::string checkpoint_bytes(const Checkpoint& checkpoint);  // what write_checkpoint writes
+// Throws CheckpointError naming the file and what is wrong (missing, foreign, of an unknown version,
+// truncated, damaged).
 Checkpoint read_checkpoint(const std::filesystem::path& file);
 
 }  // namespace drumdem
