@@ -100,9 +100,9 @@ BOOST_AUTO_TEST_CASE(sigkill_during_a_checkpoint_rename_keeps_the_previous_one_a
   StraightRun straight;
   for (int at : {2, 11, 25}) {  // the k-th checkpoint's rename; checkpoint k is at frame k - 1
     const fs::path dir = scratch("killed-at-rename-" + std::to_string(at));
-    const Result r = run_under_faults(
-        "DRUMDEM_FAULT_RENAME_MATCH=checkpoint.bin DRUMDEM_FAULT_KILL_AT_RENAME=" + std::to_string(at), straight.scene,
-        dir);
+    const Result r =
+        run_under_faults("DRUMDEM_FAULT_RENAME_MATCH=checkpoint.bin DRUMDEM_FAULT_KILL_AT_RENAME=" + std::to_string(at),
+                         straight.scene, dir);
     BOOST_TEST_REQUIRE(contains(r.output, "exit 137"), r.output);
     BOOST_TEST(manifest(dir)["status"] == "running");  // what a killed process leaves
     // The new checkpoint was complete but never renamed; the one before it is intact.

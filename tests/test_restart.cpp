@@ -154,10 +154,95 @@ BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identic
   }
   const auto checkpoint = drumdem::read_checkpoint(drumdem::checkpoint_path(killed));
   BOOST_TEST(checkpoint.grains.size() == 200u);
+  BOOST_TEST(checkpoint.step > 0u);
 
   const Result resumed = run_drumdem("run --resume " + killed.string() + " --quiet --no-snapshot");
   BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+  // The resume went on from the checkpoint, not from step 0: same work in all as the straight run.
+  const auto done = manifest(killed);
+  BOOST_TEST(done["resumes"][0]["from_step"] == checkpoint.step);
+  BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
   expect_same_frames(straight.dir, killed);
+}
+
+namespace {
+// Starts `drumdem run scene --out dir`; once `file` (under dir) exists, sends the signal.
+Result interrupt_run_when(const fs::path& scene, const fs::path& dir, const std::string& signal, const fs::path& file) {
+  return shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() +
+               " --quiet --no-snapshot & pid=$!; until [ -e " + (dir / file).string() +
+               " ] || ! kill -0 $pid 2> /dev/null; do sleep 0.005; done; kill -" + signal +
+               " $pid; wait $pid; echo \"exit $?\"");
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(sigint_and_sigkill_at_instants_spread_over_the_whole_process_then_the_resume_is_byte_identical,
+                     *boost::unit_test::label("integration")) {
+  // The drum with a settling stage: the process settles the fill first (about half its wall
+  // time), then runs the time loop, writing a frame and a checkpoint every 4000 steps.
+  const fs::path scene = write_scene("spread-drum", settling_scene);
+  const fs::path straight = scratch("spread-straight");
+  // The straight run, timed to its first frame (the end of the settling).
+  const Result done = shell("start=$(date +%s.%N); \"$DRUMDEM\" run " + scene.string() + " --out " + straight.string() +
+                            " --quiet --no-snapshot & pid=$!; until [ -e " + straight.string() +
+                            "/frames/frame_000000.csv ]; do sleep 0.005; done; echo \"settled $(echo \"$(date "
+                            "+%s.%N) - $start\" | bc)\"; wait $pid; echo \"exit $?\"");
+  BOOST_TEST_REQUIRE(contains(done.output, "exit 0"), done.output);
+  const double settling_seconds = std::stod(done.output.substr(done.output.find("settled ") + 8));
+  const std::uint64_t straight_evaluations = manifest(straight)["force_evaluations"];
+
+  int slot = 0, in_settling = 0, in_time_loop = 0;
+  std::random_device device;
+  // Checks an interrupted or killed run and its resume against the straight run.
+  auto check = [&](const Result& stop, const fs::path& cut, const std::string& signal) {
+    BOOST_TEST_MESSAGE("SIG" << signal << ": " << stop.output);
+    if (contains(stop.output, "exit 0")) {  // the signal came after the run had ended
+      expect_same_frames(straight, cut, 31);
+      return;
+    }
+    BOOST_TEST_REQUIRE(contains(stop.output, signal == "INT" ? "exit 4" : "exit 137"), stop.output);
+    if (!fs::exists(drumdem::checkpoint_path(cut))) {
+      // Killed before the first checkpoint (in the fill or its settling): nothing of the run is
+      // kept, a resume says so and the run starts again.
+      BOOST_TEST(signal == "KILL");
+      ++in_settling;
+      BOOST_TEST(run_drumdem("run --resume " + cut.string() + " --quiet --no-snapshot").status != 0);
+      const Result again =
+          run_drumdem("run " + scene.string() + " --out " + cut.string() + " --force --quiet --no-snapshot");
+      BOOST_TEST_REQUIRE(again.status == 0, again.output);
+      expect_same_frames(straight, cut, 31);
+      return;
+    }
+    const auto kept = drumdem::read_checkpoint(drumdem::checkpoint_path(cut));
+    (kept.settling_pending ? in_settling : in_time_loop) += 1;
+    const Result resumed = run_drumdem("run --resume " + cut.string() + " --quiet --no-snapshot");
+    BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+    const auto finished = manifest(cut);
+    BOOST_TEST(finished["status"] == "completed");
+    BOOST_TEST(finished["resumes"][0]["from_step"] == kept.step);
+    BOOST_TEST(finished["force_evaluations"] == straight_evaluations);
+    expect_same_frames(straight, cut, 31);
+  };
+  // In the settling: at a random instant of it, SIGINT and SIGKILL in turn, until two of each
+  // landed there (a busy machine can stretch the process past them).
+  for (int attempt = 0; attempt < 8 && in_settling < 4; ++attempt, ++slot) {
+    const double delay = std::uniform_real_distribution<double>(0.1, 0.85)(device) * settling_seconds;
+    const std::string signal = attempt % 2 == 0 ? "INT" : "KILL";
+    const fs::path cut = scratch("spread-cut-" + std::to_string(slot));
+    check(interrupt_run(scene, cut, signal, delay), cut, signal);
+  }
+  // In the time loop: as frame k reaches the disk, k spread over the run, both signals at each.
+  for (int frame : {0, 7, 15, 22, 30}) {
+    for (const std::string signal : {"INT", "KILL"}) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frames/frame_%06d.csv", frame);
+      const fs::path cut = scratch("spread-cut-" + std::to_string(slot++));
+      check(interrupt_run_when(scene, cut, signal, name), cut, signal);
+    }
+  }
+  BOOST_TEST_MESSAGE(in_settling << " signals landed before t = 0 or the first checkpoint, " << in_time_loop
+                                 << " in the time loop");
+  BOOST_TEST(in_settling >= 3);
+  BOOST_TEST(in_time_loop >= 6);
 }
 
 BOOST_AUTO_TEST_CASE(a_resume_with_a_changed_scene_is_refused_naming_what_changed,
@@ -232,6 +317,95 @@ BOOST_AUTO_TEST_CASE(checkpoint_round_trip_keeps_every_bit) {
   BOOST_TEST(back.grains.inverse_inertia == c.grains.inverse_inertia);
   BOOST_TEST(std::signbit(back.grains.vy[0]));
   BOOST_TEST(back.carried.ax == c.carried.ax);
+}
+
+namespace {
+// FNV-1a 64, written here from its definition (not drumdem's), to forge checkpoints with a
+// valid checksum.
+std::string with_checksum(std::string body) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : body) h = (h ^ c) * 1099511628211ull;
+  for (int k = 0; k < 8; ++k) body.push_back(static_cast<char>((h >> (8 * k)) & 0xFF));
+  return body;
+}
+std::string checkpoint_without_checksum(const drumdem::Checkpoint& c) {
+  const std::string bytes = drumdem::checkpoint_bytes(c);
+  return bytes.substr(0, bytes.size() - 8);
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_checkpoint_is_versioned_and_little_endian_whatever_the_machine) {
+  drumdem::Checkpoint c;
+  c.grains.add(1.0, -2.0, 0, 0, 0, 5e-4, 4e-6, 0.5);
+  const std::string bytes = drumdem::checkpoint_bytes(c);
+  const std::size_t header_end = bytes.find('\n', bytes.find('\n') + 1);
+  BOOST_TEST(bytes.substr(0, bytes.find('\n')) == "drumdem-checkpoint 2");
+  const auto header = nlohmann::json::parse(bytes.substr(bytes.find('\n') + 1, header_end - bytes.find('\n') - 1));
+  BOOST_TEST(header["byte_order"] == "little-endian");
+  BOOST_TEST(header["arrays"].size() == 13u);
+  BOOST_TEST(header["arrays"][0] == "x");
+  // x = 1.0 is 0x3FF0000000000000: least significant byte first. y = -2.0 is 0xC000000000000000.
+  const std::string one("\x00\x00\x00\x00\x00\x00\xF0\x3F", 8), minus_two("\x00\x00\x00\x00\x00\x00\x00\xC0", 8);
+  BOOST_TEST(bytes.substr(header_end + 1, 8) == one);
+  BOOST_TEST(bytes.substr(header_end + 1 + 8, 8) == minus_two);
+  BOOST_TEST(bytes == with_checksum(checkpoint_without_checksum(c)));  // the checksum, little-endian too
+}
+
+BOOST_AUTO_TEST_CASE(an_unknown_version_a_foreign_array_list_or_a_hostile_grain_count_is_refused_by_name) {
+  drumdem::Checkpoint c;
+  c.grains.add(1.0, -2.0, 0, 0, 0, 5e-4, 4e-6, 0.5);
+  const std::string body = checkpoint_without_checksum(c);
+  auto refusal = [](const std::string& bytes) {
+    const fs::path file = scratch("forged.bin");
+    std::ofstream(file, std::ios::binary) << bytes;
+    try {
+      drumdem::read_checkpoint(file);
+    } catch (const drumdem::CheckpointError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read without complaint");
+  };
+  std::string v3 = body;
+  v3.replace(0, 20, "drumdem-checkpoint 3");
+  BOOST_TEST(contains(refusal(with_checksum(v3)), "is format version '3'; this drumdem reads versions 1 and 2"),
+             refusal(with_checksum(v3)));
+  std::string foreign = body;
+  foreign.replace(foreign.find("\"x\","), 4, "\"q\",");
+  BOOST_TEST(contains(refusal(with_checksum(foreign)), "holds the arrays [\"q\",\"y\""),
+             refusal(with_checksum(foreign)));
+  std::string hostile = body;
+  hostile.replace(hostile.find("\"grains\":1"), 10, "\"grains\":2305843009213693952");  // 2^61
+  BOOST_TEST(contains(refusal(with_checksum(hostile)), "has the wrong size for its grain count"),
+             refusal(with_checksum(hostile)));
+  BOOST_TEST(contains(refusal(with_checksum(body)), "read without complaint"));  // the forging itself is sound
+}
+
+BOOST_AUTO_TEST_CASE(a_version_1_checkpoint_reads_as_the_same_state_as_today_s,
+                     *boost::unit_test::label("integration")) {
+  // tests/fixtures/checkpoint-v1-two-grain.bin: the checkpoint drumdem 0.1 (format 1) wrote at the
+  // end of `drumdem run scenes/two-grain.toml`; today's run of the same scene writes format 2.
+  const auto old =
+      drumdem::read_checkpoint(fs::path(DRUMDEM_SOURCE_DIR) / "tests/fixtures/checkpoint-v1-two-grain.bin");
+  const fs::path run = scratch("two-grain-today");
+  const Result r = run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/two-grain.toml --out " +
+                               run.string() + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  BOOST_TEST(first_line(drumdem::checkpoint_path(run)) == "drumdem-checkpoint 2");
+  const auto now = drumdem::read_checkpoint(drumdem::checkpoint_path(run));
+  BOOST_TEST(old.scene_toml == now.scene_toml);
+  BOOST_TEST(old.scheme == now.scheme);
+  BOOST_TEST(old.step == now.step);
+  BOOST_TEST(old.step == 2000u);
+  BOOST_TEST(old.time == now.time);
+  BOOST_TEST(old.frames_written == now.frames_written);
+  BOOST_TEST(old.force_evaluations == now.force_evaluations);
+  BOOST_TEST(old.energy_bound == now.energy_bound);
+  BOOST_TEST(old.grains.x == now.grains.x);
+  BOOST_TEST(old.grains.vx == now.grains.vx);
+  BOOST_TEST(old.grains.omega == now.grains.omega);
+  BOOST_TEST(old.grains.inverse_inertia == now.grains.inverse_inertia);
+  BOOST_TEST(old.carried.ax == now.carried.ax);
+  BOOST_TEST(old.carried.alpha == now.carried.alpha);
 }
 
 BOOST_AUTO_TEST_CASE(energy_growth_stops_at_the_first_bad_step_and_keeps_the_last_good_checkpoint,
