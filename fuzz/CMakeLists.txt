@@ -7,6 +7,9 @@ add_executable(fuzz_study fuzz_study.cpp)
 target_link_libraries(fuzz_study PRIVATE drumdem_study_file)
 target_compile_definitions(fuzz_study PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-foreach(target fuzz_scene fuzz_study)
+add_executable(fuzz_frame fuzz_frame.cpp)
+target_link_libraries(fuzz_frame PRIVATE drumdem_core)
+
+foreach(target fuzz_scene fuzz_study fuzz_frame)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

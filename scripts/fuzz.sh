@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Fuzzes the scene and study parsers with libFuzzer (clang, AddressSanitizer, UBSan) for
-# SECONDS in all (default 60, split between the two targets), starting from the shipped scenes
-# and studies and the bad-input catalogue, with a TOML dictionary (fuzz/toml.dict). An input
+# Fuzzes the scene and study parsers and the frame CSV reader with libFuzzer (clang,
+# AddressSanitizer, UBSan) for SECONDS in all (default 60, split between the three targets),
+# starting from the shipped scenes and studies, the bad-input catalogue and fuzz/frame-seeds/,
+# with a TOML dictionary (fuzz/toml.dict) for the parsers and fuzz/csv.dict for the frames. An input
 # that takes more than 2 s counts as a finding (a hang), like a crash. Inputs go up to 32 kB:
 # enough to pass every limit of src/scene/toml_text.hpp that a document under its size limit
 # can pass without being megabytes long (nesting at 17 levels, key parts at 33, key length at
@@ -17,16 +18,21 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 bash scripts/install-deps.sh
 cmake --preset fuzz > /dev/null  # CMakePresets.json: clang++, -O1 -g1, DRUMDEM_FUZZ=ON
-cmake --build --preset fuzz -j"$(nproc)"  # the fuzz_scene and fuzz_study targets
+cmake --build --preset fuzz -j"$(nproc)"  # the fuzz_scene, fuzz_study and fuzz_frame targets
 mkdir -p build-fuzz/artifacts
-for target in scene study; do
+for target in scene study frame; do
   corpus=build-fuzz/corpus-$target
   mkdir -p "$corpus"
-  if [ "$target" = scene ]; then seeds=(scenes tests/bad-input/scenes tests/fuzz-regressions); else seeds=(studies tests/bad-input/studies); fi
+  dict=fuzz/toml.dict
+  case $target in
+    scene) seeds=(scenes tests/bad-input/scenes tests/fuzz-regressions) ;;
+    study) seeds=(studies tests/bad-input/studies) ;;
+    frame) seeds=(fuzz/frame-seeds); dict=fuzz/csv.dict ;;
+  esac
   for dir in "${seeds[@]}"; do find "$dir" -maxdepth 1 -type f -exec cp {} "$corpus"/ \; ; done
-  echo "fuzz_$target: $((seconds / 2)) s"
-  ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 2)) \
-    -max_len=32768 -dict=fuzz/toml.dict -timeout=2 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/artifacts/ \
+  echo "fuzz_$target: $((seconds / 3)) s"
+  ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 3)) \
+    -max_len=32768 -dict=$dict -timeout=2 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/artifacts/ \
     -print_final_stats=1 2>&1 | tail -n 12
 done
 echo "fuzzing done: no crash or hang in ${seconds} s"

@@ -1,8 +1,13 @@
 #pragma once
-// Reads what `drumdem run` wrote: run.json (drum radius and rotation) and the CSV frames listed
-// in frames/index.csv. Throws std::runtime_error naming the file and what is wrong.
+// Reads what `drumdem run` wrote (or another tool wrote in its format): run.json (drum radius and
+// rotation) and the CSV frames listed in frames/index.csv. Every file is read with bounds: a
+// regular file only (no device, no FIFO), run.json and index.csv up to 256 MiB, a frame up to
+// 4 GiB, a line up to 4096 bytes, finite numbers, radii > 0, and index.csv may name only files
+// in frames/ itself. Throws FrameError naming the file, the line and what is wrong.
 #include <filesystem>
+#include <istream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,8 +29,16 @@ struct RunFrames {
   double mean_diameter() const;  // over the first frame's grains, m
 };
 
+struct FrameError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::size_t max_csv_line_bytes = 4096;
+
 // Frames with time >= skip (s) only.
 RunFrames read_run(const std::filesystem::path& run_directory, double skip);
 Frame read_frame_csv(const std::filesystem::path& file);
+// The same from a stream (what the fuzzer drives); name is used in messages.
+Frame parse_frame_csv(std::istream& in, const std::string& name);
 
 }  // namespace drumdem
