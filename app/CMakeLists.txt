@@ -1,6 +1,6 @@
 # The command-line tool.
 add_library(drumdem_app
-  run_scene.cpp run_manifest.cpp resume.cpp scene_input.cpp run_command.cpp
+  run_scene.cpp run_manifest.cpp resume.cpp scene_input.cpp run_command.cpp point_process.cpp
   verify_command.cpp analyse_command.cpp study_command.cpp)
 find_package(Threads REQUIRED)
 target_include_directories(drumdem_app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "app/analyse_command.hpp"
+#include "app/point_process.hpp"
 #include "app/run_command.hpp"
 #include "app/study_command.hpp"
 #include "app/verify_command.hpp"
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
   run_cmd->add_flag(
       "--no-paraview", [&](std::int64_t) { run.paraview = false; }, "CSV frames only (no .vtp, no frames.pvd)");
+  bool as_study_point = false;  // set by `drumdem study` for the runs it starts (app/point_process.hpp)
+  run_cmd->add_flag("--as-study-point", as_study_point)->group("");
 
   drumdem::VerifyOptions verify;
   auto* verify_cmd = app.add_subcommand(
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) {
       drumdem::install_stop_handlers();
+      if (as_study_point) drumdem::become_study_point();
       return drumdem::run_command(run);
     }
     if (*verify_cmd) return drumdem::verify_command(verify);

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/analyse_command.hpp"
+#include "app/point_process.hpp"
 #include "app/run_command.hpp"
 #include "app/run_scene.hpp"
 #include "drumdem/version.hpp"
@@ -187,7 +188,9 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   const std::filesystem::path dir = out / "points" / point.id;
   const std::filesystem::path run_dir = dir / "run";
   const nlohmann::json identity = point_identity(study, point);
-  if (auto done = read_json(dir / "point.json"); done && (*done)["identity"] == identity) {
+  // A point that failed for a cause outside it (killed, a full disk) is tried again.
+  if (auto done = read_json(dir / "point.json");
+      done && (*done)["identity"] == identity && !done->value("retry", false)) {
     line = "already done";
     return done;
   }
@@ -211,29 +214,50 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   const bool completed = earlier && earlier->status == RunStatus::completed;
   const bool resumable = earlier && !completed && earlier->status != RunStatus::failed &&
                          std::filesystem::exists(run_dir / "checkpoint.bin");
+  // The run goes on in a process of its own (app/point_process.hpp): a point killed there fails
+  // alone, and the study records why.
   std::optional<RunResult> ran;
-  try {
-    if (completed) {
-      ran = earlier;  // interrupted during its analysis: only that is redone
-      line = "run already done; ";
-    } else if (resumable) {
-      RunOptions again = run;
-      again.out.clear();
-      again.resume = run_dir;
-      try {
-        ran = run_scene(again);
-        line = "resumed; ";
-      } catch (const SceneError&) {
-        ran = run_scene(run);  // the checkpoint is not this point's: start over
-      }
-    } else {
-      ran = run_scene(run);
-    }
-  } catch (const SceneError& e) {
-    result["status"] = std::string(to_string(PointStatus::refused));
-    result["diagnostic"] = e.what();
+  std::optional<PointProcess> process;
+  auto run_apart = [&](const RunOptions& options) {
+    std::filesystem::create_directories(dir);
+    process = run_in_own_process(options, dir / "run.log");
+    ran = process->signal ? std::nullopt : recorded_run(run_dir);
+  };
+  if (completed) {
+    ran = earlier;  // interrupted during its analysis: only that is redone
+    line = "run already done; ";
+  } else if (resumable) {
+    RunOptions again = run;
+    again.out.clear();
+    again.resume = run_dir;
+    run_apart(again);
+    if (process->exit_code == exit_refused)
+      run_apart(run);  // the checkpoint is not this point's: start over
+    else
+      line = "resumed; ";
+  } else {
+    run_apart(run);
   }
-  if (ran && !completed) print_run_end(*ran, true);  // a fault's diagnostic, as drumdem run prints it
+  if (process && !process->log.empty()) std::fputs(process->log.c_str(), stderr);  // a fault's diagnostic, say
+  if (process && process->signal && stop_requested()) return std::nullopt;         // stopped with the study
+  if (process && process->exit_code == exit_refused) {
+    std::string why = process->log;
+    if (why.rfind("drumdem: error: ", 0) == 0) why.erase(0, 16);
+    while (!why.empty() && why.back() == '\n') why.pop_back();
+    result["status"] = std::string(to_string(PointStatus::refused));
+    result["diagnostic"] = why;
+  } else if (process && process->signal) {
+    result["status"] = std::string(to_string(PointStatus::failed));
+    result["diagnostic"] = "its run was killed by " + process->ended_by() +
+                           " (out of memory, or killed by hand); its last checkpoint is kept, and running the "
+                           "study again resumes it";
+    result["retry"] = true;
+  } else if (process && (!ran || ran->status == RunStatus::running)) {
+    result["status"] = std::string(to_string(PointStatus::failed));
+    result["diagnostic"] = "drumdem run ended with " + process->ended_by() + ": " + process->log;
+    result["retry"] = true;
+    ran.reset();
+  }
   if (ran && ran->status == RunStatus::interrupted) return std::nullopt;
   if (ran) {
     const SimulationReport& report = ran->report;
@@ -248,6 +272,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   }
   if (ran && ran->status == RunStatus::failed) {
     result["status"] = std::string(to_string(PointStatus::failed));
+    if (ran->write_error) result["retry"] = true;  // the disk may take files again
     result["diagnostic"] = ran->write_error    ? "could not write its output: " + *ran->write_error
                            : ran->report.fault ? ran->report.fault->what
                                                : std::string("numerical fault");

@@ -56,22 +56,21 @@ void work_precision_figure(const Study& study, const std::vector<Configuration>&
   std::string plot_wall, plot_evals;
   int block = 0;
   for (const auto& [name, members] : families) {
-    data << "# " << name << "\n";
-    int rows = 0;
+    std::ostringstream rows;
     for (const auto* c : members) {
       if (c == &ref || !c->completed() || !c->error.count(obs) || !c->error.at(obs).value) continue;
-      data << c->wall_seconds << " " << c->force_evaluations << " " << std::abs(*c->error.at(obs).value) << " "
+      rows << c->wall_seconds << " " << c->force_evaluations << " " << std::abs(*c->error.at(obs).value) << " "
            << c->error.at(obs).uncertainty.value_or(0) << " " << c->dt << "\n";
-      ++rows;
     }
-    data << "\n\n";
-    if (rows) {
-      const std::string sep = plot_wall.empty() ? "" : ", ";
-      plot_wall += sep + "'work_precision.dat' index " + std::to_string(block) +
-                   " using 1:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
-      plot_evals += sep + "'work_precision.dat' index " + std::to_string(block) +
-                    " using 2:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
-    }
+    // A family without a single point (all failed, or only the reference) gets no block: gnuplot
+    // numbers the blocks that hold data, so an empty one would shift every index after it.
+    if (rows.str().empty()) continue;
+    data << "# " << name << "\n" << rows.str() << "\n\n";
+    const std::string sep = plot_wall.empty() ? "" : ", ";
+    plot_wall += sep + "'work_precision.dat' index " + std::to_string(block) +
+                 " using 1:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
+    plot_evals += sep + "'work_precision.dat' index " + std::to_string(block) +
+                  " using 2:3:4 with yerrorlines lw 2 pt 7 title \"" + gp_title(name) + "\"";
     ++block;
   }
   if (plot_wall.empty()) return;
@@ -103,20 +102,24 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
        << ", then per observable: value (error for velocity_profile) and uncertainty; one block per curve\n# ";
   for (const auto& o : observables) data << o << " " << o << "_u ";
   data << "\n";
+  std::vector<std::string> drawn;  // the families with a block in sensitivity.dat, in its order
   for (const auto& [name, members] : families) {
-    data << "# " << name << "\n";
+    std::ostringstream rows;
     for (const auto* c : members) {
       if (!c->completed()) continue;
-      data << axis_value(*c, axis);
+      rows << axis_value(*c, axis);
       for (const auto& o : observables) {
         const Measured m =
             o == "velocity_profile" ? c->error.at(o) : (c->observables.count(o) ? c->observables.at(o) : Measured{});
-        data << " " << (m.value ? *m.value : NAN) << " " << m.uncertainty.value_or(0);
+        rows << " " << (m.value ? *m.value : NAN) << " " << m.uncertainty.value_or(0);
       }
-      data << "\n";
+      rows << "\n";
     }
-    data << "\n\n";
+    if (rows.str().empty()) continue;  // as in work_precision_figure: no empty block
+    data << "# " << name << "\n" << rows.str() << "\n\n";
+    drawn.push_back(name);
   }
+  if (drawn.empty()) return;
   const int columns = static_cast<int>(std::min<std::size_t>(observables.size(), 3));
   const int rows = static_cast<int>((observables.size() + 2) / 3);
   std::ostringstream gp;
@@ -137,12 +140,9 @@ void sensitivity_figure(const Study& study, const std::vector<Configuration>& co
       gp << "set object 1 rect from graph 0, first " << centre - tol << " to graph 1, first " << centre + tol
          << " fc rgb '#dddddd' fs solid 0.5 noborder behind\n";
     gp << "plot ";
-    int block = 0;
-    for (const auto& [name, members] : families) {
+    for (std::size_t block = 0; block < drawn.size(); ++block)
       gp << (block ? ", " : "") << "'sensitivity.dat' index " << block << " using 1:" << 2 + 2 * k << ":" << 3 + 2 * k
-         << " with yerrorlines lw 2 pt 7 title \"" << gp_title(name) << "\"";
-      ++block;
-    }
+         << " with yerrorlines lw 2 pt 7 title \"" << gp_title(drawn[block]) << "\"";
     gp << "\n";
   }
   gp << "unset multiplot\n";
@@ -157,7 +157,7 @@ void profiles_figure(const Study& study, const std::vector<Configuration>& confi
   std::ostringstream plot;
   int block = 0;
   for (const auto& c : configs) {
-    if (!c.completed()) continue;
+    if (!c.completed() || c.profile_velocity.empty()) continue;
     data << "# " << settings_text(c) << "\n";
     for (std::size_t k = 0; k < c.profile_velocity.size(); ++k)
       data << c.profile_depth[k] << " " << c.profile_velocity[k] << " " << c.profile_uncertainty[k] << "\n";

@@ -88,7 +88,8 @@ BOOST_AUTO_TEST_CASE(numbers_must_be_finite_radii_positive_and_frame_numbers_int
     BOOST_TEST(contains(why, expected), why);
   }
   for (const std::string frame : {"1e99", "-1", "99999999999", "0.5"}) {
-    const std::string why = refusal(run_with("frame-number", good_frame, "frame,time,file\n" + frame + ",0,frame_000000.csv\n"));
+    const std::string why =
+        refusal(run_with("frame-number", good_frame, "frame,time,file\n" + frame + ",0,frame_000000.csv\n"));
     BOOST_TEST(contains(why, "index.csv:2: the frame number '" + frame + "' is not an integer"), why);
   }
   const std::string why = refusal(run_with("time", good_frame, "frame,time,file\n0,nan,frame_000000.csv\n"));
@@ -96,9 +97,11 @@ BOOST_AUTO_TEST_CASE(numbers_must_be_finite_radii_positive_and_frame_numbers_int
 }
 
 BOOST_AUTO_TEST_CASE(run_json_must_name_its_drum_in_numbers) {
-  BOOST_TEST(contains(refusal(run_with("drum", good_frame, good_index, R"({"scene": {"drum": {"radius": "big", "rpm": 40}}})")),
-                      "scene.drum.radius is \"big\", not a finite number"));
-  BOOST_TEST(contains(refusal(run_with("drum", good_frame, good_index, R"({"scene": {"drum": {"rpm": 40}}})")), "run.json"));
+  BOOST_TEST(contains(
+      refusal(run_with("drum", good_frame, good_index, R"({"scene": {"drum": {"radius": "big", "rpm": 40}}})")),
+      "scene.drum.radius is \"big\", not a finite number"));
+  BOOST_TEST(
+      contains(refusal(run_with("drum", good_frame, good_index, R"({"scene": {"drum": {"rpm": 40}}})")), "run.json"));
   BOOST_TEST(contains(refusal(run_with("drum", good_frame, good_index, "[1, 2]")), "has no \"scene\" object"));
   BOOST_TEST(contains(refusal(run_with("drum", good_frame, good_index, "{\"scene\": ")), "run.json: "));
   const fs::path dir = run_with("json-dir", good_frame, good_index);

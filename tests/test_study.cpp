@@ -144,6 +144,44 @@ BOOST_AUTO_TEST_CASE(an_interrupted_study_resumed_equals_an_uninterrupted_one,
   BOOST_TEST(!contains(third.output, ": completed ("), third.output);
 }
 
+// Each point runs in a process of its own: one killed there (by the kernel's out-of-memory
+// killer, say; here SIGKILL by hand, once its run has written a checkpoint) fails alone, with the
+// reason, and the study finishes the others. Running the study again resumes that point from its
+// checkpoint and reuses the others, and the results are the uninterrupted study's.
+BOOST_AUTO_TEST_CASE(a_point_whose_run_is_killed_fails_alone_and_a_rerun_resumes_it,
+                     *boost::unit_test::label("integration")) {
+  UninterruptedStudy straight;
+  const fs::path dir = scratch("study-killed-point");
+  const Result killed = shell("\"$DRUMDEM\" study " + straight.file.string() + " --out " + dir.string() +
+                              " --jobs 1 --quiet & pid=$!; until c=$(ls " + dir.string() +
+                              "/points/*/run/checkpoint.bin 2> /dev/null | head -n 1); [ -n \"$c\" ]; do sleep 0.02; "
+                              "done; run=$(dirname \"$c\"); echo \"killing $run\"; pkill -KILL -f -- \"--out $run\"; "
+                              "wait $pid; echo \"exit $?\"");
+  BOOST_TEST_MESSAGE(killed.output);
+  BOOST_TEST_REQUIRE(contains(killed.output, "exit 0"), killed.output);  // the study itself finished
+  const std::string run = killed.output.substr(
+      killed.output.find("killing ") + 8,
+      killed.output.find('\n', killed.output.find("killing ")) - killed.output.find("killing ") - 8);
+  const auto victim = nlohmann::json::parse(slurp(fs::path(run).parent_path() / "point.json"));
+  BOOST_TEST(victim["status"] == "failed");
+  BOOST_TEST(contains(victim["diagnostic"].get<std::string>(), "killed by signal 9 (SIGKILL)"), victim.dump(1));
+  int completed = 0, points = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "points")) {
+    if (e.path().filename() != "point.json") continue;
+    ++points;
+    completed += nlohmann::json::parse(slurp(e.path()))["status"] == "completed";
+  }
+  BOOST_TEST(points == 4);
+  BOOST_TEST(completed == 3);  // the others went on
+
+  const Result again = run_drumdem("study " + straight.file.string() + " --out " + dir.string());
+  BOOST_TEST_REQUIRE(again.status == 0, again.output);
+  BOOST_TEST(contains(again.output, "resumed; completed"), again.output);
+  BOOST_TEST(contains(again.output, ": already done"), again.output);
+  BOOST_TEST(without_timings(dir / "points.csv") == without_timings(straight.dir / "points.csv"));
+  BOOST_TEST(outcomes(dir) == outcomes(straight.dir));
+}
+
 // Only where drumdem is built with MPI (CI installs Open MPI); without it there is no
 // distributed path to compare.
 #ifdef DRUMDEM_WITH_MPI
