@@ -60,7 +60,8 @@ PointProcess run_in_own_process(const RunOptions& options, const std::filesystem
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, "/proc/self/exe", &files, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&files);
-  if (spawned != 0) throw std::runtime_error(std::string("cannot start drumdem run for a point: ") + std::strerror(spawned));
+  if (spawned != 0)
+    throw std::runtime_error(std::string("cannot start drumdem run for a point: ") + std::strerror(spawned));
 
   PointProcess p;
   bool passed_on = false;

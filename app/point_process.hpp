@@ -11,10 +11,10 @@
 namespace drumdem {
 
 struct PointProcess {
-  int exit_code = -1;             // drumdem run's exit status (app/run_command.hpp), when it exited
-  std::optional<int> signal;      // the signal that ended it, when it was killed
-  std::string log;                // what it wrote on stderr
-  std::string ended_by() const;   // "exit status N" or "signal N (SIGKILL)"
+  int exit_code = -1;            // drumdem run's exit status (app/run_command.hpp), when it exited
+  std::optional<int> signal;     // the signal that ended it, when it was killed
+  std::string log;               // what it wrote on stderr
+  std::string ended_by() const;  // "exit status N" or "signal N (SIGKILL)"
 };
 
 // Runs `drumdem run` (this executable) with the options, stderr into log_file, and waits for it.

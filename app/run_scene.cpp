@@ -179,6 +179,7 @@ RunResult run_scene(const RunOptions& options) {
   }
   result.last_checkpoint_step = output.last_checkpoint_step();
   result.status = run_status_of(result.report);
+  if (continuing) manifest["resumes"].back()["time_loop_from_step"] = result.report.started_at_step;
 
   record_outcome(manifest, scene, result.report, result.last_checkpoint_step, result.resume_command);
   write_file_atomically(out / "run.json", manifest.dump(2) + "\n");

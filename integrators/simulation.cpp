@@ -126,7 +126,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
                          earlier_evaluations + kernel.evaluations(), wall, energy_bound});
     last_checkpoint = clock::now();
   };
-  report.steps = first_step - 1;
+  report.steps = report.started_at_step = first_step - 1;
   if (!resume) checkpoint(0);  // a run always has a checkpoint to fall back on
 
   for (std::uint64_t step = first_step; step <= steps; ++step) {

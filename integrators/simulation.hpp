@@ -60,6 +60,9 @@ struct SimulationReport {
   std::string velocity_feeding;
   int force_evaluations_per_step = 0;
   std::uint64_t steps = 0;
+  // The step this session's time loop went on from: 0 for a fresh run, the checkpoint's when
+  // resumed (what proves a resume did not start over).
+  std::uint64_t started_at_step = 0;
   std::uint64_t force_evaluations = 0;
   int frames = 0;
   double wall_seconds = 0;

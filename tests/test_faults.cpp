@@ -67,6 +67,7 @@ void expect_recorded_and_resumable(const StraightRun& straight, const fs::path& 
   const auto done = manifest(dir);
   BOOST_TEST(done["status"] == "completed");
   BOOST_TEST(done["resumes"][0]["from_step"] == last);
+  BOOST_TEST(done["resumes"][0]["time_loop_from_step"] == last);
   BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
   expect_same_frames(straight.dir, dir, frames);
 }

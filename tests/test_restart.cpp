@@ -133,6 +133,7 @@ BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical, *boo
   BOOST_TEST(done["status"] == "completed");
   BOOST_TEST(done["steps"] == 400000);
   BOOST_TEST(done["resumes"][0]["from_step"] == stopped_at);
+  BOOST_TEST(done["resumes"][0]["time_loop_from_step"] == stopped_at);
   BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
   expect_same_frames(straight.dir, cut);
 }
@@ -161,6 +162,7 @@ BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identic
   // The resume went on from the checkpoint, not from step 0: same work in all as the straight run.
   const auto done = manifest(killed);
   BOOST_TEST(done["resumes"][0]["from_step"] == checkpoint.step);
+  BOOST_TEST(done["resumes"][0]["time_loop_from_step"] == checkpoint.step);
   BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
   expect_same_frames(straight.dir, killed);
 }
@@ -219,6 +221,7 @@ BOOST_AUTO_TEST_CASE(sigint_and_sigkill_at_instants_spread_over_the_whole_proces
     const auto finished = manifest(cut);
     BOOST_TEST(finished["status"] == "completed");
     BOOST_TEST(finished["resumes"][0]["from_step"] == kept.step);
+    if (!kept.settling_pending) BOOST_TEST(finished["resumes"][0]["time_loop_from_step"] == kept.step);
     BOOST_TEST(finished["force_evaluations"] == straight_evaluations);
     expect_same_frames(straight, cut, 31);
   };
