@@ -1,0 +1,60 @@
+#pragma once
+// How far a measured quantity is from its converged value, from a refinement ladder (a timestep
+// or a stiffness refined at least three times): Richardson extrapolation with an observed order
+// and Roache's grid convergence index (Celik et al. 2008, J. Fluids Eng. 130, 078001; Roache
+// 1998; ASME V&V 20-2009), in the forms of VERIFICATION-NOTES.md, made robust for observables
+// that carry statistical noise (a chaotic flow's angles): a weighted least-squares fit of
+// f(h) = f0 + C h^p to every level gives p, f0 and their uncertainties together, and the
+// three-level formulas of the finest levels give the GCI. A ladder whose differences are below
+// their noise, alternate in sign or grow as h shrinks is said to be so, not fitted.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace drumdem {
+
+struct LadderLevel {
+  double h = 0;            // the refined parameter (dt, delta_max, ...), > 0
+  double value = 0;        // the observable measured there
+  double uncertainty = 0;  // its standard uncertainty (1 sigma; 0 for a deterministic value)
+};
+
+enum class ConvergenceVerdict {
+  converging,       // monotone, resolved above the noise, fitted
+  oscillatory,      // successive differences change sign: no order can be fitted
+  divergent,        // differences grow as h shrinks (a fitted order <= 0)
+  noise_dominated,  // fewer than two differences above twice their uncertainty
+  too_few_levels,   // under three levels
+};
+std::string_view to_string(ConvergenceVerdict verdict);
+
+struct ConvergenceEstimate {
+  ConvergenceVerdict verdict = ConvergenceVerdict::too_few_levels;
+  std::string explanation;  // one sentence for a report: why this verdict
+  int levels = 0;
+  // Set when converging.
+  double order = 0, order_uncertainty = 0;  // p and its standard uncertainty
+  double limit = 0, limit_uncertainty = 0;  // f0 = f(h -> 0) and its standard uncertainty
+  double coefficient = 0;                   // C, in f(h) = f0 + C h^p
+  double chi2_per_dof = 0;                  // of the weighted fit; 0 when it is exactly determined
+  bool uncertainties_scaled = false;  // chi2/dof > 1: the fit's uncertainties scaled by sqrt(chi2/dof)
+  // The grid convergence index of the finest level: Fs |f1 - f2| / (r21^p - 1), in the
+  // observable's unit, with Fs = 1.25 when the ladder is in its asymptotic range, 3 otherwise.
+  double gci_fine = 0;
+  double safety_factor = 3;
+  // Each successive difference is the one below it times r^p, within twice its uncertainty or
+  // 10 %, whichever is larger.
+  bool asymptotic = false;
+
+  bool fitted() const { return verdict == ConvergenceVerdict::converging; }
+  // f(h) - f0 by the fit.
+  double error_at(double h) const;
+  // The largest h whose fitted |f(h) - f0| is at most tolerance.
+  std::optional<double> h_for_error(double tolerance) const;
+};
+
+// The levels in any order (sorted here, finest first); three at least, h all distinct.
+ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels);
+
+}  // namespace drumdem

@@ -1,0 +1,141 @@
+// Richardson extrapolation, observed order and GCI (studies/richardson) on ladders whose answer
+// is known: generated from f0 + C h^p with noise of known size, oscillatory and noise-dominated
+// ladders that must be flagged rather than fitted, and the analytic two-grain collision.
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <ostream>
+#include <random>
+
+#include "studies/richardson.hpp"
+#include "verification/two_grain_collision.hpp"
+
+using drumdem::ConvergenceVerdict;
+using drumdem::estimate_convergence;
+using drumdem::LadderLevel;
+
+namespace drumdem {
+inline std::ostream& operator<<(std::ostream& out, ConvergenceVerdict v) { return out << to_string(v); }
+}  // namespace drumdem
+
+namespace {
+
+// Five levels, h = h1 2^k: f0 + C h^p (+ sign^k for an oscillating ladder) plus N(0, sigma).
+std::vector<LadderLevel> ladder(double f0, double C, double p, double sigma, std::mt19937_64& rng,
+                                double oscillation = 1.0, int levels = 5, double h1 = 1e-5) {
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<LadderLevel> out;
+  for (int k = 0; k < levels; ++k) {
+    const double h = h1 * std::pow(2.0, k);
+    const double value = f0 + C * std::pow(oscillation, k) * std::pow(h, p) + (sigma > 0 ? sigma * noise(rng) : 0.0);
+    out.push_back({h, value, sigma});
+  }
+  return out;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(richardson)
+
+BOOST_AUTO_TEST_CASE(noiseless_power_laws_give_their_order_limit_and_coefficient_to_round_off) {
+  std::mt19937_64 rng(1);
+  for (double p : {0.5, 1.0, 2.0, 3.0}) {
+    const double C = 3.0 / std::pow(1e-5, p);  // f(h1) - f0 = 3
+    const auto e = estimate_convergence(ladder(23.8, C, p, 0.0, rng));
+    BOOST_TEST_REQUIRE(e.fitted(), e.explanation);
+    BOOST_TEST(std::abs(e.order - p) < 1e-8, e.order);
+    BOOST_TEST(std::abs(e.limit - 23.8) < 1e-8, e.limit);
+    BOOST_TEST(std::abs(e.coefficient / C - 1) < 1e-8);
+    BOOST_TEST(e.asymptotic);
+    BOOST_TEST(e.safety_factor == 1.25);
+    // GCI = 1.25 |f1 - f2| / (2^p - 1) = 1.25 * 3 (2^p - 1) / (2^p - 1) = 3.75: 1.25 times the
+    // finest level's true error.
+    BOOST_TEST(std::abs(e.gci_fine - 1.25 * 3.0) < 1e-6, e.gci_fine);
+    BOOST_TEST(std::abs(*e.h_for_error(0.3) / (1e-5 * std::pow(0.1, 1.0 / p)) - 1) < 1e-8);
+  }
+  // Three levels determine the fit exactly, on a ladder of unequal ratios too.
+  const std::vector<LadderLevel> three = {{1e-5, 1 + 2 * 1.0, 0}, {3e-5, 1 + 2 * 9.0, 0}, {4e-5, 1 + 2 * 16.0, 0}};
+  const auto e = estimate_convergence(three);
+  BOOST_TEST_REQUIRE(e.fitted(), e.explanation);
+  BOOST_TEST(std::abs(e.order - 2) < 1e-8);
+  BOOST_TEST(std::abs(e.limit - 1) < 1e-8);
+}
+
+// The stated uncertainties hold the truth as often as they say: over 400 ladders per order, the
+// 2-sigma intervals of p and f0 hold the generating values in about 95 % of them (the binomial
+// spread over 400 draws is about 1 %).
+BOOST_AUTO_TEST_CASE(two_sigma_intervals_of_order_and_limit_hold_the_truth_about_95_percent_of_the_time) {
+  for (double p : {0.5, 1.0, 2.0}) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(p * 1000));
+    const double C = 3.0 / std::pow(1e-5, p);
+    // The noise is 5 % of the finest difference: every difference is resolved.
+    const double sigma = 0.05 * 3.0 * (std::pow(2.0, p) - 1.0);
+    int p_inside = 0, limit_inside = 0, fitted = 0;
+    const int draws = 400;
+    for (int d = 0; d < draws; ++d) {
+      const auto e = estimate_convergence(ladder(23.8, C, p, sigma, rng));
+      if (!e.fitted()) continue;
+      ++fitted;
+      p_inside += std::abs(e.order - p) <= 2 * e.order_uncertainty;
+      limit_inside += std::abs(e.limit - 23.8) <= 2 * e.limit_uncertainty;
+    }
+    BOOST_TEST_MESSAGE("p = " << p << ": " << fitted << " fitted, p inside 2 sigma " << p_inside << ", f0 inside "
+                              << limit_inside);
+    BOOST_TEST(fitted == draws);
+    BOOST_TEST(p_inside >= 0.92 * draws);
+    BOOST_TEST(p_inside <= 0.99 * draws);
+    BOOST_TEST(limit_inside >= 0.92 * draws);
+    BOOST_TEST(limit_inside <= 0.99 * draws);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(oscillatory_noise_dominated_divergent_and_short_ladders_are_named_not_fitted) {
+  std::mt19937_64 rng(7);
+  const double C = 3.0 / 1e-5;
+  BOOST_TEST(estimate_convergence(ladder(23.8, C, 1.0, 0.01, rng, -1.0)).verdict == ConvergenceVerdict::oscillatory);
+  // Differences of 3e-4 .. 5e-3 against a noise of 0.1.
+  BOOST_TEST(estimate_convergence(ladder(23.8, 1e-4 / 1e-5, 1.0, 0.1, rng)).verdict ==
+             ConvergenceVerdict::noise_dominated);
+  // Growing as h shrinks: f = f0 + C h^-1.
+  BOOST_TEST(estimate_convergence(ladder(23.8, 3e-5, -1.0, 0.001, rng)).verdict == ConvergenceVerdict::divergent);
+  BOOST_TEST(estimate_convergence(ladder(23.8, C, 1.0, 0.0, rng, 1.0, 2)).verdict ==
+             ConvergenceVerdict::too_few_levels);
+  // Not in the asymptotic range: a second power enters at the coarse end (f0 + C h + D h^3).
+  std::vector<LadderLevel> mixed;
+  for (int k = 0; k < 5; ++k) {
+    const double h = 1e-5 * std::pow(2.0, k);
+    mixed.push_back({h, 23.8 + C * h + 2e15 * h * h * h, 0.0});
+  }
+  const auto e = estimate_convergence(mixed);
+  BOOST_TEST_REQUIRE(e.fitted(), e.explanation);
+  BOOST_TEST(!e.asymptotic);
+  BOOST_TEST(e.safety_factor == 3.0);
+}
+
+// Where the limit is known exactly: the two-grain collision's restitution as dt -> 0 is the
+// analytic one (MODEL.md section 5). For every scheme, a ladder of 100 to 1600 steps per
+// collision extrapolates to it within the finest level's GCI.
+BOOST_AUTO_TEST_CASE(the_two_grain_collision_extrapolates_to_the_analytic_restitution_within_its_gci) {
+  for (const std::string scheme : {"euler", "trapezoid", "velocity-leapfrog", "position-leapfrog",
+                                   "velocity-leapfrog-predicted", "position-leapfrog-predicted"}) {
+    std::vector<LadderLevel> levels;
+    double expected = 0;
+    for (double steps : {1600.0, 800.0, 400.0, 200.0, 100.0}) {
+      drumdem::CollisionSetup setup;
+      setup.scheme = scheme;
+      setup.steps_per_collision = steps;
+      setup.onset_phase = 0.0;
+      const auto outcome = drumdem::collide(setup);
+      levels.push_back({outcome.dt, outcome.restitution, 0.0});
+      expected = outcome.expected_restitution;
+    }
+    const auto e = estimate_convergence(levels);
+    BOOST_TEST_MESSAGE(scheme << ": " << e.explanation << "; limit " << e.limit << " vs " << expected << ", GCI "
+                              << e.gci_fine << ", finest error " << levels[0].value - expected);
+    BOOST_TEST_REQUIRE(e.fitted(), scheme << ": " << e.explanation);
+    BOOST_TEST(std::abs(e.limit - expected) <= e.gci_fine, scheme);
+    BOOST_TEST(std::abs(levels[0].value - expected) <= e.gci_fine, scheme);  // what the GCI is for
+  }
+}
+
+BOOST_AUTO_TEST_SUITE_END()
