@@ -212,7 +212,8 @@ ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
   e.gci_fine = e.safety_factor * std::abs(difference[0]) / (std::pow(r21, e.order) - 1.0);
   std::ostringstream why;
   why << "order " << number(e.order) << " +- " << number(e.order_uncertainty) << " fitted to " << n << " levels"
-      << (e.asymptotic ? ", in the asymptotic range (Fs = 1.25)" : ", not shown to be in the asymptotic range (Fs = 3)");
+      << (e.asymptotic ? ", in the asymptotic range (Fs = 1.25)"
+                       : ", not shown to be in the asymptotic range (Fs = 3)");
   if (e.uncertainties_scaled) why << "; uncertainties scaled by sqrt(chi2/dof) = " << number(std::sqrt(e.chi2_per_dof));
   e.explanation = why.str();
   return e;

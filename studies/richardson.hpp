@@ -38,7 +38,7 @@ struct ConvergenceEstimate {
   double limit = 0, limit_uncertainty = 0;  // f0 = f(h -> 0) and its standard uncertainty
   double coefficient = 0;                   // C, in f(h) = f0 + C h^p
   double chi2_per_dof = 0;                  // of the weighted fit; 0 when it is exactly determined
-  bool uncertainties_scaled = false;  // chi2/dof > 1: the fit's uncertainties scaled by sqrt(chi2/dof)
+  bool uncertainties_scaled = false;        // chi2/dof > 1: the fit's uncertainties scaled by sqrt(chi2/dof)
   // The grid convergence index of the finest level: Fs |f1 - f2| / (r21^p - 1), in the
   // observable's unit, with Fs = 1.25 when the ladder is in its asymptotic range, 3 otherwise.
   double gci_fine = 0;

@@ -1,5 +1,7 @@
 #include "studies/study_analysis.hpp"
 
+#include "studies/richardson.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -223,9 +225,53 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
 
 }  // namespace
 
+json convergence_of(const Study& study, const std::vector<Configuration>& configs) {
+  json out = json::array();
+  if (!study.sweeps("integrator.dt")) return out;
+  for (const auto& [family, members] : curves(configs, "integrator.dt")) {
+    for (const auto& [observable, tolerance] : study.tolerances) {
+      if (observable == "velocity_profile") continue;
+      std::vector<LadderLevel> levels;
+      for (const auto* c : members) {
+        if (!c->completed() || !c->observables.count(observable)) continue;
+        const Measured& m = c->observables.at(observable);
+        if (m.value && std::isfinite(*m.value)) levels.push_back({c->dt, *m.value, m.uncertainty.value_or(0.0)});
+      }
+      const ConvergenceEstimate e = estimate_convergence(levels);
+      json entry = {{"family", family},
+                    {"observable", observable},
+                    {"levels", e.levels},
+                    {"verdict", std::string(to_string(e.verdict))},
+                    {"explanation", e.explanation}};
+      if (e.fitted()) {
+        entry["order"] = e.order;
+        entry["order_uncertainty"] = e.order_uncertainty;
+        entry["limit"] = e.limit;
+        entry["limit_uncertainty"] = e.limit_uncertainty;
+        entry["gci_finest"] = e.gci_fine;
+        entry["safety_factor"] = e.safety_factor;
+        entry["asymptotic"] = e.asymptotic;
+        entry["chi2_per_dof"] = e.chi2_per_dof;
+        entry["certified"] = e.gci_fine <= tolerance;
+        const auto h = e.h_for_error(tolerance);
+        entry["dt_for_tolerance"] = h ? json(*h) : json(nullptr);
+        json errors = json::array();
+        for (const auto& level : levels)
+          errors.push_back({{"dt", level.h},
+                            {"error_against_limit", level.value - e.limit},
+                            {"uncertainty", std::hypot(level.uncertainty, e.limit_uncertainty)}});
+        entry["error_against_limit"] = errors;
+      }
+      out.push_back(entry);
+    }
+  }
+  return out;
+}
+
 StudyAnalysis analyse_study(const Study& study, const std::vector<nlohmann::json>& points) {
   StudyAnalysis a;
   a.configurations = configurations(study, points);
+  a.convergence = convergence_of(study, a.configurations);
   const Configuration* ref = find_reference(study, a.configurations);
   if (!ref) return a;
   a.reference_index = static_cast<std::size_t>(ref - a.configurations.data());

@@ -67,6 +67,11 @@ struct StudyAnalysis {
   // Per dt family; empty unless integrator.dt is swept and there is a reference. JSON because
   // study.json and the terminal summary take it as it is.
   nlohmann::ordered_json selection = nlohmann::ordered_json::array();
+  // Per dt family and observable (velocity_profile aside: it is a difference, not a value), the
+  // Richardson estimate of the dt -> 0 limit (studies/richardson.hpp): verdict, observed order,
+  // limit, GCI of the finest dt, the dt the fit predicts for the tolerance, and each dt's error
+  // against the limit. Empty unless integrator.dt is swept.
+  nlohmann::ordered_json convergence = nlohmann::ordered_json::array();
 
   const Configuration* reference() const { return reference_index ? &configurations[*reference_index] : nullptr; }
 };

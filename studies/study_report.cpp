@@ -300,6 +300,7 @@ void write_study_json(const Study& study, const std::vector<nlohmann::json>& poi
   }
   j["configurations"] = cs;
   j["dt_selection"] = analysis.selection;
+  j["convergence"] = analysis.convergence;
   j["points"] = points;
   write_file_atomically(out / "study.json", j.dump(1) + "\n");
 }
@@ -471,6 +472,42 @@ void reference_run_section(std::ostream& md, const Study& study, const Configura
         "(run.json, frames, analysis/measurements.json); one row per run in points.csv.\n";
 }
 
+// The dt -> 0 limit of each observable, estimated from the study's own ladder: what the error
+// against the finest run leaves out.
+void convergence_section(std::ostream& md, const StudyAnalysis& analysis) {
+  if (analysis.convergence.empty()) return;
+  md << "## Discretisation error: the dt -> 0 limit (Richardson extrapolation)\n\n"
+     << "Per family and observable, a weighted fit of f(dt) = f0 + C dt^p to every completed dt gives the "
+        "observed order p and the extrapolated limit f0 with their standard uncertainties; the GCI "
+        "(grid convergence index, Roache; Celik et al. 2008) of the finest dt is Fs |f1 - f2| / (r^p - 1), "
+        "Fs = 1.25 in the asymptotic range, 3 otherwise. *certified*: the finest dt's GCI is within the "
+        "tolerance. *dt for tolerance*: where the fitted |C| dt^p equals the tolerance.\n\n"
+     << "| family | observable | verdict | p | limit f0 | GCI of finest dt | asymptotic | certified | dt for "
+        "tolerance |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : analysis.convergence) {
+    md << "| " << c["family"].get<std::string>() << " | " << c["observable"].get<std::string>() << " | "
+       << c["verdict"].get<std::string>();
+    if (c.contains("order"))
+      md << " | " << format_significant(c["order"].get<double>(), 3) << " +- "
+         << format_significant(c["order_uncertainty"].get<double>(), 2) << " | "
+         << format_significant(c["limit"].get<double>()) << " +- "
+         << format_significant(c["limit_uncertainty"].get<double>(), 2) << " | "
+         << format_significant(c["gci_finest"].get<double>(), 3) << " | "
+         << (c["asymptotic"].get<bool>() ? "yes" : "no") << " | " << (c["certified"].get<bool>() ? "yes" : "**no**")
+         << " | "
+         << (c["dt_for_tolerance"].is_null() ? std::string("n/a") : short_number(c["dt_for_tolerance"].get<double>()))
+         << " |\n";
+    else
+      md << " | | | | | | |\n";
+  }
+  md << "\nWhere the verdict is not *converging*, the reason:\n\n";
+  for (const auto& c : analysis.convergence)
+    if (!c.contains("order"))
+      md << "- " << c["family"].get<std::string>() << ", " << c["observable"].get<std::string>() << ": "
+         << c["explanation"].get<std::string>() << "\n";
+  md << "\n";
+}
+
 void write_report_md(const Study& study, const StudyAnalysis& analysis, const Verification* verification,
                      const StudyReportSettings& settings, const std::filesystem::path& out) {
   const Configuration* ref = analysis.reference();
@@ -481,6 +518,7 @@ void write_report_md(const Study& study, const StudyAnalysis& analysis, const Ve
     md << "**No reference**: no configuration matching [reference] completed; errors cannot be computed.\n\n";
   else if (!analysis.selection.empty())
     timestep_section(md, study, analysis, settings);
+  convergence_section(md, analysis);
   if (verification) verification_section(md, study, *verification);
   if (ref && study.sweeps("integrator.dt")) work_precision_section(md, study, analysis);
   if (ref) {
