@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -159,6 +160,159 @@ std::map<std::string, std::vector<const Configuration*>> dt_families(const std::
   return families;
 }
 
+double tolerance_of(const Study& study, const std::string& observable) {
+  for (const auto& [name, tolerance] : study.tolerances)
+    if (name == observable) return tolerance;
+  return NAN;
+}
+
+// One observable along a dt family (finest first): the levels that completed with a value, the
+// configurations they come from, and what Richardson extrapolation makes of them.
+struct ObservableLadder {
+  std::vector<LadderLevel> levels;
+  std::vector<const Configuration*> configs;
+  ConvergenceEstimate estimate;
+  // The GCI of level k taken as the fine level of the ladder above it: Fs |f(k+1) - f(k)| /
+  // (r^p - 1); none for the coarsest level.
+  std::optional<double> gci_at(std::size_t k) const {
+    if (!estimate.fitted() || k + 1 >= levels.size()) return std::nullopt;
+    const double r = levels[k + 1].h / levels[k].h;
+    return estimate.safety_factor * std::abs(levels[k + 1].value - levels[k].value) / (std::pow(r, estimate.order) - 1);
+  }
+};
+
+std::map<std::string, ObservableLadder> ladders_of(const Study& study,
+                                                   const std::vector<const Configuration*>& members) {
+  std::map<std::string, ObservableLadder> out;
+  for (const auto& [observable, tolerance] : study.tolerances) {
+    if (observable == "velocity_profile") continue;  // a difference from the reference, not a value
+    ObservableLadder& ladder = out[observable];
+    for (const auto* c : members) {
+      if (!c->completed() || !c->observables.count(observable)) continue;
+      const Measured& m = c->observables.at(observable);
+      if (!m.value || !std::isfinite(*m.value)) continue;
+      ladder.levels.push_back({c->dt, *m.value, m.uncertainty.value_or(0.0)});
+      ladder.configs.push_back(c);
+    }
+    ladder.estimate = estimate_convergence(ladder.levels);
+  }
+  return out;
+}
+
+// A thesis-length run's wall time at dt, scaled from a measured run by the number of steps.
+double cost_for_thesis_run(const Configuration& measured, double dt) {
+  return measured.wall_seconds / measured.steps * (thesis_duration / dt);
+}
+
+// The dt selection against the extrapolated limit (see StudyAnalysis::selection).
+json selection_against_limit(const Study& study, const std::vector<const Configuration*>& members) {
+  const auto ladders = ladders_of(study, members);
+  json out;
+  std::string fitted, unfitted;
+  bool certified = true;
+  std::string uncertified;
+  double dt_to_certify = std::numeric_limits<double>::infinity();
+  for (const auto& [name, ladder] : ladders) {
+    if (!ladder.estimate.fitted()) {
+      unfitted += (unfitted.empty() ? "" : ", ") + name + " (" + std::string(to_string(ladder.estimate.verdict)) + ")";
+      continue;
+    }
+    fitted += (fitted.empty() ? "" : ", ") + name;
+    const double tol = tolerance_of(study, name);
+    if (ladder.estimate.gci_fine > tol) {
+      certified = false;
+      uncertified += (uncertified.empty() ? "" : "; ") + name + ": GCI " +
+                     format_significant(ladder.estimate.gci_fine, 3) + " > tolerance " + format_significant(tol);
+    }
+    // The finest dt whose GCI, Fs |C| dt^p, would be within the tolerance.
+    const double e = ladder.estimate.safety_factor * std::abs(ladder.estimate.coefficient);
+    if (e > 0) dt_to_certify = std::min(dt_to_certify, std::pow(tol / e, 1.0 / ladder.estimate.order));
+  }
+  if (fitted.empty()) return json(nullptr);
+  out["fitted"] = fitted;
+  if (!unfitted.empty()) out["compared_with_the_finest_run_instead"] = unfitted;
+  // Largest dt such that it and every finer one are within every tolerance of the limit (of
+  // the finest run, for an observable whose ladder is not fitted).
+  const Configuration* chosen = nullptr;
+  std::string stopped_by;
+  for (const auto* c : members) {
+    if (!c->completed()) {
+      stopped_by = "dt = " + format_significant(c->dt) + " s " + std::string(to_string(c->status));
+      break;
+    }
+    for (const auto& [name, tol] : study.tolerances) {
+      const auto it = ladders.find(name);
+      if (it == ladders.end() || !it->second.estimate.fitted()) {
+        if (!c->within.at(name))
+          stopped_by = "dt = " + format_significant(c->dt) + " s: " + name + " (against the finest run)";
+      } else {
+        const ConvergenceEstimate& e = it->second.estimate;
+        const Measured& m = c->observables.at(name);
+        const double error = *m.value - e.limit, u = std::hypot(m.uncertainty.value_or(0), e.limit_uncertainty);
+        if (std::abs(error) > tol + 2 * u)
+          stopped_by = "dt = " + format_significant(c->dt) + " s: " + name + " off its limit by " +
+                       format_significant(error, 3) + " +- " + format_significant(u, 2) + " (tolerance " +
+                       format_significant(tol) + ")";
+      }
+      if (!stopped_by.empty()) break;
+    }
+    if (!stopped_by.empty()) break;
+    chosen = c;
+  }
+  out["recommended_dt"] = chosen ? json(chosen->dt) : json(nullptr);
+  if (chosen) out["wall_seconds_for_50_s"] = chosen->wall_seconds / chosen->simulated_time * thesis_duration;
+  if (!stopped_by.empty()) out["limited_by"] = stopped_by;
+  out["certified"] = certified;
+  if (!certified) {
+    out["not_certified_by"] = uncertified;
+    out["dt_to_certify"] = dt_to_certify;
+    out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(*members.front(), dt_to_certify);
+  }
+  return out;
+}
+
+json convergence_of(const Study& study, const std::vector<Configuration>& configs) {
+  json out = json::array();
+  if (!study.sweeps("integrator.dt")) return out;
+  for (const auto& [family, members] : dt_families(configs)) {
+    for (const auto& [observable, ladder] : ladders_of(study, members)) {
+      const ConvergenceEstimate& e = ladder.estimate;
+      json entry = {{"family", family},
+                    {"observable", observable},
+                    {"levels", e.levels},
+                    {"verdict", std::string(to_string(e.verdict))},
+                    {"explanation", e.explanation}};
+      if (e.fitted()) {
+        const double tolerance = tolerance_of(study, observable);
+        entry["order"] = e.order;
+        entry["order_uncertainty"] = e.order_uncertainty;
+        entry["limit"] = e.limit;
+        entry["limit_uncertainty"] = e.limit_uncertainty;
+        entry["gci_finest"] = e.gci_fine;
+        entry["safety_factor"] = e.safety_factor;
+        entry["asymptotic"] = e.asymptotic;
+        entry["chi2_per_dof"] = e.chi2_per_dof;
+        entry["certified"] = e.gci_fine <= tolerance;
+        const auto h = e.h_for_error(tolerance);
+        entry["dt_for_tolerance"] = h ? json(*h) : json(nullptr);
+        json errors = json::array();
+        for (std::size_t k = 0; k < ladder.levels.size(); ++k) {
+          const LadderLevel& level = ladder.levels[k];
+          const auto gci = ladder.gci_at(k);
+          errors.push_back({{"dt", level.h},
+                            {"value", level.value},
+                            {"error_against_limit", level.value - e.limit},
+                            {"uncertainty", std::hypot(level.uncertainty, e.limit_uncertainty)},
+                            {"gci", gci ? json(*gci) : json(nullptr)}});
+        }
+        entry["levels_against_limit"] = errors;
+      }
+      out.push_back(entry);
+    }
+  }
+  return out;
+}
+
 json selection_of(const Study& study, const std::vector<Configuration>& configs) {
   json selection = json::array();
   if (!study.sweeps("integrator.dt")) return selection;
@@ -195,6 +349,7 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
     if (!chosen) {
       f["recommended_dt"] = nullptr;
       f["why"] = "no dt of this family stays within the tolerances (" + stopped_by + ")";
+      f["against_limit"] = selection_against_limit(study, members);
       selection.push_back(f);
       continue;
     }
@@ -218,55 +373,13 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
     f["thesis_cost_how"] = how;
     f["saving_factor"] = thesis_cost / cost;
     f["coarsest_tried"] = members.back()->dt;
+    f["against_limit"] = selection_against_limit(study, members);
     selection.push_back(f);
   }
   return selection;
 }
 
 }  // namespace
-
-json convergence_of(const Study& study, const std::vector<Configuration>& configs) {
-  json out = json::array();
-  if (!study.sweeps("integrator.dt")) return out;
-  for (const auto& [family, members] : curves(configs, "integrator.dt")) {
-    for (const auto& [observable, tolerance] : study.tolerances) {
-      if (observable == "velocity_profile") continue;
-      std::vector<LadderLevel> levels;
-      for (const auto* c : members) {
-        if (!c->completed() || !c->observables.count(observable)) continue;
-        const Measured& m = c->observables.at(observable);
-        if (m.value && std::isfinite(*m.value)) levels.push_back({c->dt, *m.value, m.uncertainty.value_or(0.0)});
-      }
-      const ConvergenceEstimate e = estimate_convergence(levels);
-      json entry = {{"family", family},
-                    {"observable", observable},
-                    {"levels", e.levels},
-                    {"verdict", std::string(to_string(e.verdict))},
-                    {"explanation", e.explanation}};
-      if (e.fitted()) {
-        entry["order"] = e.order;
-        entry["order_uncertainty"] = e.order_uncertainty;
-        entry["limit"] = e.limit;
-        entry["limit_uncertainty"] = e.limit_uncertainty;
-        entry["gci_finest"] = e.gci_fine;
-        entry["safety_factor"] = e.safety_factor;
-        entry["asymptotic"] = e.asymptotic;
-        entry["chi2_per_dof"] = e.chi2_per_dof;
-        entry["certified"] = e.gci_fine <= tolerance;
-        const auto h = e.h_for_error(tolerance);
-        entry["dt_for_tolerance"] = h ? json(*h) : json(nullptr);
-        json errors = json::array();
-        for (const auto& level : levels)
-          errors.push_back({{"dt", level.h},
-                            {"error_against_limit", level.value - e.limit},
-                            {"uncertainty", std::hypot(level.uncertainty, e.limit_uncertainty)}});
-        entry["error_against_limit"] = errors;
-      }
-      out.push_back(entry);
-    }
-  }
-  return out;
-}
 
 StudyAnalysis analyse_study(const Study& study, const std::vector<nlohmann::json>& points) {
   StudyAnalysis a;

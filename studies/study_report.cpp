@@ -315,6 +315,29 @@ void write_figures(const Study& study, const StudyAnalysis& analysis, const Veri
   if (verification) verification_work_precision_figure(*verification, out);
 }
 
+// The selection measured against the dt -> 0 limit, for --select-dt and the report.
+void against_limit_summary(std::ostream& s, const json& f) {
+  if (!f.contains("against_limit") || f["against_limit"].is_null()) {
+    s << "    against the dt -> 0 limit: no observable's ladder could be extrapolated (see report.md)\n";
+    return;
+  }
+  const json& a = f["against_limit"];
+  s << "    against the dt -> 0 limit (" << a["fitted"].get<std::string>() << "): ";
+  if (a["recommended_dt"].is_null())
+    s << "no dt within tolerance";
+  else
+    s << "largest dt within tolerance " << format_significant(a["recommended_dt"].get<double>()) << " s";
+  if (a.contains("limited_by")) s << "; next coarser: " << a["limited_by"].get<std::string>();
+  if (a["certified"].get<bool>())
+    s << "; certified (the finest dt's GCI is within every tolerance)";
+  else
+    s << "; NOT certified (" << a["not_certified_by"].get<std::string>() << "): a finest dt of "
+      << format_significant(a["dt_to_certify"].get<double>(), 3) << " s would certify it, a "
+      << short_number(thesis_duration) << "-s run there costing about "
+      << format_significant(a["wall_seconds_for_50_s_at_dt_to_certify"].get<double>() / 60.0, 3) << " min";
+  s << "\n";
+}
+
 void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis,
                       const StudyReportSettings& settings) {
   md << "## Recommended timestep\n\n"
@@ -335,6 +358,14 @@ void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis&
        << format_significant(f["wall_seconds_for_50_s_at_thesis_dt"].get<double>() / 60.0, 3) << " min ("
        << f["thesis_cost_how"].get<std::string>() << ") | " << format_significant(f["saving_factor"].get<double>(), 3)
        << "x | " << (f.contains("limited_by") ? f["limited_by"].get<std::string>() : "all tried dts pass") << " |\n";
+  }
+  md << "\nThe same selection measured against each observable's dt -> 0 limit (extrapolated from this "
+        "family's own dts, next section) rather than against the finest run:\n\n";
+  for (const auto& f : analysis.selection) {
+    std::ostringstream line;
+    against_limit_summary(line, f);
+    md << "- *" << f["family"].get<std::string>()
+       << "*: " << line.str().substr(line.str().find("against the dt -> 0 limit"));
   }
   for (const auto& f : analysis.selection)
     if (f.contains("noise_limited"))
@@ -472,6 +503,47 @@ void reference_run_section(std::ostream& md, const Study& study, const Configura
         "(run.json, frames, analysis/measurements.json); one row per run in points.csv.\n";
 }
 
+// What the report opens with: for the dynamic angle and theta_mid, where each family's dt -> 0
+// limit lies, how fast the runs approach it, and how far the thesis's dt and the recommended
+// one are from it.
+void glance_section(std::ostream& md, const StudyAnalysis& analysis) {
+  if (analysis.convergence.empty()) return;
+  auto gci_at = [](const json& entry, double dt) -> std::string {
+    for (const auto& level : entry["levels_against_limit"])
+      if (std::abs(level["dt"].get<double>() - dt) <= 1e-9 * dt)
+        return level["gci"].is_null() ? "n/a (coarsest dt)" : format_significant(level["gci"].get<double>(), 2);
+    return "n/a (not run)";
+  };
+  std::ostringstream rows;
+  for (const auto& c : analysis.convergence) {
+    const std::string observable = c["observable"].get<std::string>();
+    if (observable != "angle_global_deg" && observable != "angle_mid_deg") continue;
+    if (!c.contains("order")) {
+      rows << "| " << c["family"].get<std::string>() << " | " << observable << " | " << c["verdict"].get<std::string>()
+           << " | | | | |\n";
+      continue;
+    }
+    std::optional<double> recommended;
+    for (const auto& f : analysis.selection)
+      if (f["family"] == c["family"] && f.contains("against_limit") && !f["against_limit"].is_null() &&
+          !f["against_limit"]["recommended_dt"].is_null())
+        recommended = f["against_limit"]["recommended_dt"].get<double>();
+    rows << "| " << c["family"].get<std::string>() << " | " << observable << " | "
+         << format_significant(c["limit"].get<double>()) << " +- "
+         << format_significant(c["limit_uncertainty"].get<double>(), 2) << " | "
+         << format_significant(c["order"].get<double>(), 3) << " +- "
+         << format_significant(c["order_uncertainty"].get<double>(), 2) << " | " << gci_at(c, thesis_dt) << " | "
+         << (recommended ? short_number(*recommended) + " s: " + gci_at(c, *recommended) : std::string("none")) << " | "
+         << (c["certified"].get<bool>() ? "yes" : "no") << " |\n";
+  }
+  if (rows.str().empty()) return;
+  md << "## At a glance: the dynamic angle and theta_mid against their dt -> 0 limit\n\n"
+     << "| family | observable | limit (deg) | observed order | GCI at dt = " << short_number(thesis_dt)
+     << " s (deg) | recommended dt (against the limit): its GCI (deg) | finest dt certified |\n"
+     << "|---|---|---|---|---|---|---|\n"
+     << rows.str() << "\nMethod and every observable: section *Discretisation error* below.\n\n";
+}
+
 // The dt -> 0 limit of each observable, estimated from the study's own ladder: what the error
 // against the finest run leaves out.
 void convergence_section(std::ostream& md, const StudyAnalysis& analysis) {
@@ -514,6 +586,7 @@ void write_report_md(const Study& study, const StudyAnalysis& analysis, const Ve
   std::ostringstream md;
   md << "# Study: " << study.name << "\n\n";
   if (!study.description.empty()) md << study.description << "\n\n";
+  glance_section(md, analysis);
   if (!ref)
     md << "**No reference**: no configuration matching [reference] completed; errors cannot be computed.\n\n";
   else if (!analysis.selection.empty())
@@ -537,6 +610,7 @@ std::string selection_summary(const json& selection) {
     s << "  " << f["family"].get<std::string>() << ": ";
     if (f["recommended_dt"].is_null()) {
       s << f["why"].get<std::string>() << "\n";
+      against_limit_summary(s, f);
       continue;
     }
     s << "largest dt within tolerance " << format_significant(f["recommended_dt"].get<double>()) << " s; a "
@@ -547,6 +621,7 @@ std::string selection_summary(const json& selection) {
     if (f.contains("limited_by")) s << "; next coarser: " << f["limited_by"].get<std::string>();
     if (f.contains("noise_limited")) s << "; noise-limited: " << f["noise_limited"].get<std::string>();
     s << "\n";
+    against_limit_summary(s, f);
   }
   return s.str();
 }

@@ -8,6 +8,11 @@
 #include <random>
 
 #include "studies/richardson.hpp"
+#include "studies/study_analysis.hpp"
+#include "studies/study_file.hpp"
+#include "test_support.hpp"
+
+#include <nlohmann/json.hpp>
 #include "verification/two_grain_collision.hpp"
 
 using drumdem::ConvergenceVerdict;
@@ -136,6 +141,52 @@ BOOST_AUTO_TEST_CASE(the_two_grain_collision_extrapolates_to_the_analytic_restit
     BOOST_TEST(std::abs(e.limit - expected) <= e.gci_fine, scheme);
     BOOST_TEST(std::abs(levels[0].value - expected) <= e.gci_fine, scheme);  // what the GCI is for
   }
+}
+
+// The study's analysis on a dt ladder whose observable follows 24 - 3 (dt / 4e-5)^0.5 deg exactly
+// (half an order: the slow approach that makes the finest run a poor reference). Against the
+// finest run, dt = 1e-5 s looks within a tolerance of 0.8 deg (its error against 2.5e-6 s is
+// 0.75); against the extrapolated limit it is 1.5 deg off, and only 2.5e-6 s (0.75 off) is within.
+// The finest dt's GCI, 1.25 x 0.311 / (2^0.5 - 1) = 0.94 deg, exceeds the tolerance: the study
+// says it cannot certify, and predicts the dt that would: (0.8 / (1.25 |C|))^2 with
+// |C| = 3 / sqrt(4e-5), 1.82e-6 s.
+BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_limit) {
+  const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+                           "[sweep]\n\"integrator.dt\" = [2.5e-6, 5e-6, 1e-5, 2e-5, 4e-5]\n"
+                           "[reference]\n\"integrator.dt\" = 2.5e-6\n[tolerance]\nangle_global_deg = 0.8\n";
+  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points) {
+    const double dt = p.settings.front().second.number;
+    points.push_back({{"status", "completed"},
+                      {"observables", {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}}},
+                      {"uncertainties", {{"angle_global_deg", 0.0}}},
+                      {"wall_seconds", 1.0},
+                      {"simulated_time", 1.0},
+                      {"steps", 1.0 / dt},
+                      {"dt", dt},
+                      {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}});
+  }
+  const auto analysis = drumdem::analyse_study(study, points);
+  BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
+  const auto& c = analysis.convergence[0];
+  BOOST_TEST_REQUIRE(c["verdict"] == "converging", c.dump(1));
+  BOOST_TEST(std::abs(c["order"].get<double>() - 0.5) < 1e-6);
+  BOOST_TEST(std::abs(c["limit"].get<double>() - 24.0) < 1e-6);
+  BOOST_TEST(std::abs(c["gci_finest"].get<double>() -
+                      1.25 * 3 * (std::sqrt(0.125) - std::sqrt(0.0625)) / (std::sqrt(2.0) - 1)) < 1e-6);
+  BOOST_TEST(c["certified"] == false);
+  BOOST_TEST_REQUIRE(analysis.selection.size() == 1u);
+  const auto& f = analysis.selection[0];
+  BOOST_TEST(f["recommended_dt"].get<double>() == 1e-5);  // against the finest run
+  const auto& a = f["against_limit"];
+  BOOST_TEST(a["recommended_dt"].get<double>() == 2.5e-6, a.dump(1));
+  BOOST_TEST(a["certified"] == false);
+  const double C = 3.0 / std::sqrt(4e-5);
+  BOOST_TEST(std::abs(a["dt_to_certify"].get<double>() / std::pow(0.8 / (1.25 * C), 2.0) - 1) < 1e-6);
+  BOOST_TEST(contains(a["limited_by"].get<std::string>(), "dt = 5e-06 s: angle_global_deg off its limit by -1.06"),
+             a["limited_by"]);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
