@@ -8,6 +8,7 @@
 #include <functional>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -58,6 +59,189 @@ fs::path write_run(const std::string& name, const std::vector<Grains>& frames, b
 }
 
 double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
+double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+// The same packing as pile(), its lattice shifted by (shift_x, shift_y), still clipped to the
+// disk of radius R - r and below the surface.
+Grains shifted_pile(const std::function<double(double)>& height, double shift_x, double shift_y) {
+  Grains g;
+  const double s = 2 * r, h = s * std::sqrt(3.0) / 2;
+  for (int row = -1; - R + r + row * h + shift_y < R; ++row) {
+    const double y = -R + r + row * h + shift_y;
+    for (int k = -1; - R + (row % 2 ? r : 0) + shift_x + k * s < R; ++k) {
+      const double x = -R + (row % 2 ? r : 0) + shift_x + k * s;
+      if (x * x + y * y < (R - r) * (R - r) && y <= height(x)) g.add(x, y, 0, 0, 0, r, 4e-6, 0.5);
+    }
+  }
+  return g;
+}
+
+// Frames of one pile whose lattice shifts by a different fraction of a spacing in each (x by
+// the golden ratio's fractional multiples, y by k/count of a row): their mean column heights
+// follow the pile's mean surface, as a run's many frames do, instead of one lattice's
+// staircase, whose zigzag alone lengthens the perimeter (a straight 30-degree pile from one
+// lattice measures 0.703 for its exact 0.747).
+std::vector<Grains> lattice_phases(const std::function<double(double)>& height, int count) {
+  const double golden = (std::sqrt(5.0) - 1) / 2, row = r * std::sqrt(3.0);
+  std::vector<Grains> frames;
+  for (int k = 0; k < count; ++k)
+    frames.push_back(shifted_pile(height, std::fmod(k * golden, 1.0) * 2 * r, row * k / count));
+  return frames;
+}
+
+// A pile surface y = f(x) with what the expected measurements need in closed form: the
+// least-squares line of the continuous curve over [p, q] and its antiderivative.
+struct ExactSurface {
+  std::string name;
+  std::function<double(double)> height, slope, antiderivative;
+  std::function<double(double, double)> fitted_slope, mean_height;  // over [p, q]
+};
+
+// y = c0 + a x - k x^2, a dome (convex pile) for k > 0: a least-squares line over [p, q] has the
+// chord's slope a - k (p + q); the mean of x^2 over [m - w, m + w] is m^2 + w^2 / 3.
+ExactSurface dome(const std::string& name, double c0, double a, double k) {
+  return {name,
+          [=](double x) { return c0 + a * x - k * x * x; },
+          [=](double x) { return a - 2 * k * x; },
+          [=](double x) { return c0 * x + a * x * x / 2 - k * x * x * x / 3; },
+          [=](double p, double q) { return a - k * (p + q); },
+          [=](double p, double q) {
+            const double m = (p + q) / 2, w = (q - p) / 2;
+            return c0 + a * m - k * (m * m + w * w / 3);
+          }};
+}
+
+// y = a x - c x^3, an S (flatter at both ends) for c > 0: over [m - w, m + w], with x = m + t,
+// cov(x^3, t) / var(t) = 3 m^2 + <t^4>/<t^2> = 3 m^2 + 3 w^2 / 5, and <x^3> = m^3 + m w^2.
+ExactSurface s_curve(const std::string& name, double a, double c) {
+  return {name,
+          [=](double x) { return a * x - c * x * x * x; },
+          [=](double x) { return a - 3 * c * x * x; },
+          [=](double x) { return a * x * x / 2 - c * x * x * x * x / 4; },
+          [=](double p, double q) {
+            const double m = (p + q) / 2, w = (q - p) / 2;
+            return a - c * (3 * m * m + 3 * w * w / 5);
+          },
+          [=](double p, double q) {
+            const double m = (p + q) / 2, w = (q - p) / 2;
+            return a * m - c * (m * m * m + m * w * w);
+          }};
+}
+
+// Bisection for the one sign change of f in [lo, hi].
+double root(const std::function<double(double)>& f, double lo, double hi) {
+  const bool low_negative = f(lo) < 0;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = (lo + hi) / 2;
+    ((f(mid) < 0) == low_negative ? lo : hi) = mid;
+  }
+  return (lo + hi) / 2;
+}
+
+// Composite 5-point Gauss-Legendre quadrature on 200 panels: exact to round-off for the smooth
+// integrands here, and computed nothing like the measurement's polygon.
+double integral(const std::function<double(double)>& f, double p, double q) {
+  static const double node[] = {0.0, 0.5384693101056831, 0.9061798459386640};
+  static const double weight[] = {0.5688888888888889, 0.4786286704993665, 0.2369268850561891};
+  const int panels = 200;
+  const double width = (q - p) / panels;
+  double sum = 0;
+  for (int k = 0; k < panels; ++k) {
+    const double centre = p + (k + 0.5) * width, half = width / 2;
+    sum += weight[0] * f(centre);
+    for (int j = 1; j < 3; ++j) sum += weight[j] * (f(centre - half * node[j]) + f(centre + half * node[j]));
+  }
+  return sum * width / 2;
+}
+
+// 4 pi A / L^2 of the part of the disk of radius R below the curve, the curve meeting the circle
+// once at x < 0 and once at x > 0 (checked): A from the antiderivatives of f and of the circle's
+// half-height sqrt(R^2 - x^2) (x s + R^2 asin(x / R)) / 2, L = the curve's length (quadrature)
+// plus the wall's arc below it.
+double exact_isoperimetric_ratio(const ExactSurface& surface) {
+  const auto& f = surface.height;
+  auto half_height = [](double x) { return std::sqrt(std::max(0.0, R * R - x * x)); };
+  auto circle_area = [&](double x) { return (x * half_height(x) + R * R * std::asin(x / R)) / 2; };
+  auto outside = [&](double x) { return x * x + f(x) * f(x) - R * R; };
+  const double left = root(outside, -R, 0), right = root(outside, 0, R);
+  for (int k = 1; k < 1000; ++k) {  // no other crossing
+    const double x = -R + 2 * R * k / 1000;
+    BOOST_TEST_REQUIRE((outside(x) < 0) == (x > left && x < right), surface.name << " at x = " << x);
+  }
+  double area = surface.antiderivative(right) - surface.antiderivative(left) + circle_area(right) - circle_area(left);
+  // Beyond a crossing on the upper arc the curve is above the disk: the whole column is pile.
+  if (f(left) > 0) area += 2 * (circle_area(left) - circle_area(-R));
+  if (f(right) > 0) area += 2 * (circle_area(R) - circle_area(right));
+  double arc = std::atan2(f(right), right) - std::atan2(f(left), left);  // down through the bottom
+  if (arc < 0) arc += 2 * std::numbers::pi;
+  const double length =
+      integral([&](double x) { return std::sqrt(1 + std::pow(surface.slope(x), 2)); }, left, right) + R * arc;
+  return 4 * std::numbers::pi * area / (length * length);
+}
+
+// The kept columns' span, and where the surface points lie in it: cut where the curve leaves
+// the disk of radius R - r that holds the grain centres (a convex pile meets the lower wall
+// inside the kept span, and the columns beyond are empty).
+struct ColumnSpan {
+  int first, last;
+  double from() const { return -R + first * 2 * r; }  // the columns' extent, m
+  double to() const { return -R + (last + 1) * 2 * r; }
+};
+struct Extent {
+  double from, to;  // m
+};
+Extent points_extent(const ExactSurface& surface, const ColumnSpan& span) {
+  auto outside = [&](double x) { return x * x + std::pow(surface.height(x), 2) - (R - r) * (R - r); };
+  return {std::max(span.from(), root(outside, -R, 0)), std::min(span.to(), root(outside, 0, R))};
+}
+
+// The span the definition of surface.hpp keeps for the continuous curve: the least-squares line
+// through the points meets the circle of radius R - d at x1 < x2, and the kept columns are those
+// whose centre lies in [x1 + d, x2 - d]; iterated to its fixed point. The line runs through the
+// surface grains' centres, which lie on average half a lattice row (0.43 mm) below the curve:
+// without that depth the chord moves by as much, and the S's span gains a column.
+ColumnSpan expected_span(const ExactSurface& surface) {
+  const double d = 2 * r, centre_depth = r * std::sqrt(3.0) / 2;
+  ColumnSpan span{1, static_cast<int>(std::ceil(2 * R / d)) - 2};
+  for (int pass = 0; pass < 50; ++pass) {
+    const Extent e = points_extent(surface, span);
+    const double a = surface.fitted_slope(e.from, e.to);
+    const double b = surface.mean_height(e.from, e.to) - centre_depth - a * (e.from + e.to) / 2;
+    // x^2 + (a x + b)^2 = (R - d)^2
+    const double qa = 1 + a * a, qb = 2 * a * b, qc = b * b - (R - d) * (R - d);
+    const double disc = std::sqrt(qb * qb - 4 * qa * qc);
+    const double x1 = (-qb - disc) / (2 * qa), x2 = (-qb + disc) / (2 * qa);
+    span = {static_cast<int>(std::ceil((x1 + d + R) / d - 0.5)), static_cast<int>(std::floor((x2 - d + R) / d - 0.5))};
+  }
+  return span;
+}
+
+void check_span(const SurfaceAnalysis& s, const ExactSurface& surface) {
+  const ColumnSpan expected = expected_span(surface);
+  BOOST_TEST_MESSAGE(surface.name << ": kept columns " << s.first_column << ".." << s.last_column << ", expected "
+                                  << expected.first << ".." << expected.last);
+  BOOST_TEST(s.first_column == expected.first, surface.name);
+  BOOST_TEST(s.last_column == expected.last, surface.name);
+}
+
+struct ExpectedAngles {
+  double global, bottom, mid, top;  // degrees
+};
+// Over the measured span (checked on its own by check_span: the angles of a curved end depend
+// on a column more or less, 1.4 degrees at the S's bottom). Local fits split the points by
+// count; the columns are equally wide and (over the lattice phases) equally filled, so by count
+// is by length: quarter, half, quarter of the points' extent.
+ExpectedAngles expected_angles(const ExactSurface& surface, const ColumnSpan& span) {
+  const Extent e = points_extent(surface, span);
+  const double quarter = (e.to - e.from) / 4;
+  auto angle = [&](double p, double q) { return degrees(std::atan(surface.fitted_slope(p, q))); };
+  return {angle(e.from, e.to), angle(e.from, e.from + quarter), angle(e.from + quarter, e.to - quarter),
+          angle(e.to - quarter, e.to)};
+}
+
+const ExactSurface straight_surface = dome("straight 30 deg", 0, std::tan(30 * std::numbers::pi / 180), 0);
+const ExactSurface convex_surface = dome("convex", 0.004, std::tan(30 * std::numbers::pi / 180), 8.0);
+const ExactSurface s_shaped_surface = s_curve("S-shaped", std::tan(30 * std::numbers::pi / 180), 150.0);
 
 }  // namespace
 
@@ -105,16 +289,29 @@ BOOST_AUTO_TEST_CASE(straight_surface_angles_are_recovered) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(s_shaped_surface_gives_ordered_local_angles) {
-  // Slope 20 deg at the centre, flatter at the bottom (left), steeper at the top (right):
-  // y = tan(20) x + c x^3 has slope tan(20) + 3 c x^2 ... use a convex profile instead:
-  // y = tan(20) x + k x^2, slope grows with x.
-  const double a = std::tan(radians(20.0)), k = 4.0;
-  const auto dir = write_run("convex", {pile([&](double x) { return a * x + k * x * x; })});
-  const SurfaceAnalysis s = analyse_surface(read_run(dir, 0));
-  BOOST_TEST(s.bottom.angle_degrees() < s.mid.angle_degrees() - 2.0);
-  BOOST_TEST(s.mid.angle_degrees() < s.top.angle_degrees() - 2.0);
-  BOOST_TEST(std::abs(s.mid.angle_degrees() - 20.0) < 2.0);  // the centre slope
+// The angles of curved piles against the least-squares lines of their continuous curves over
+// the span the definition keeps (both computed in closed form above, independently of the
+// measurement's discrete fits).
+BOOST_AUTO_TEST_CASE(curved_surface_angles_match_their_exact_values) {
+  for (const ExactSurface& surface : {straight_surface, convex_surface, s_shaped_surface}) {
+    const SurfaceAnalysis s = analyse_surface(read_run(write_run("angles", lattice_phases(surface.height, 16)), 0));
+    check_span(s, surface);
+    const ExpectedAngles expected = expected_angles(surface, {s.first_column, s.last_column});
+    BOOST_TEST_CONTEXT(surface.name) {
+      BOOST_TEST_MESSAGE(surface.name << ": angle errors, deg: global " << s.global.angle_degrees() - expected.global
+                                      << ", bottom " << s.bottom.angle_degrees() - expected.bottom << ", mid "
+                                      << s.mid.angle_degrees() - expected.mid << ", top "
+                                      << s.top.angle_degrees() - expected.top << " (exact " << expected.global << ", "
+                                      << expected.bottom << ", " << expected.mid << ", " << expected.top << ")");
+      // Measured errors (16 lattice phases): at most 0.11 deg (the S's bottom quarter), from the
+      // grains' staircase under the curve; the bound is about three times that.
+      const double tolerance = 0.3;
+      BOOST_TEST(std::abs(s.global.angle_degrees() - expected.global) < tolerance);
+      BOOST_TEST(std::abs(s.bottom.angle_degrees() - expected.bottom) < tolerance);
+      BOOST_TEST(std::abs(s.mid.angle_degrees() - expected.mid) < tolerance);
+      BOOST_TEST(std::abs(s.top.angle_degrees() - expected.top) < tolerance);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(an_oscillating_surface_gives_its_fluctuations) {
@@ -197,6 +394,72 @@ BOOST_AUTO_TEST_CASE(isoperimetric_ratio_of_known_shapes) {
   const double area = R * R * (std::numbers::pi / 3 - std::sqrt(3.0) / 4),
                length = R * (2 * std::numbers::pi / 3 + std::sqrt(3.0));
   BOOST_TEST(std::abs(isoperimetric_ratio(low, R) - 4 * std::numbers::pi * area / (length * length)) < 0.01);
+}
+
+// The pile is closed where its own surface meets the wall. Closed where the global line meets
+// it instead, the convex pile measured 0.67 for its exact 0.84: below the straight pile's value,
+// the trend of the ratio with curvature reversed.
+BOOST_AUTO_TEST_CASE(isoperimetric_ratio_of_curved_piles_matches_the_exact_value) {
+  // Each bound about three times that pile's measured error: -0.0033 straight and -0.0031
+  // convex, mostly the surface grains' centres lying half a row below the curve (the polygon
+  // runs through centres: an area short by about 0.43 mm times the surface's length); -0.0006
+  // for the S, where that shortfall and the ends' extrapolation nearly cancel.
+  const std::vector<std::pair<ExactSurface, double>> piles = {
+      {straight_surface, 0.01}, {convex_surface, 0.01}, {s_shaped_surface, 0.002}};
+  for (const auto& [surface, tolerance] : piles) {
+    const SurfaceAnalysis s = analyse_surface(read_run(write_run("ratio", lattice_phases(surface.height, 16)), 0));
+    const double measured = isoperimetric_ratio(s, R), exact = exact_isoperimetric_ratio(surface);
+    BOOST_TEST_MESSAGE(surface.name << ": isoperimetric ratio " << measured << ", exact " << exact << ", error "
+                                    << measured - exact);
+    BOOST_TEST(std::abs(measured - exact) < tolerance, surface.name << ": " << measured << " against " << exact);
+  }
+}
+
+// The fluctuations of curved piles. A convex pile whose tilt swings by 10% and an S whose
+// curvature swings by 50%, as sin(2 pi k / 8) over 16 frames: each frame's theta_mid is the least-squares angle of its
+// curve over the central half of the span (closed form), sigma their standard deviation. A pile moving up and down
+// rigidly, its lattice with it: each column's highest grain moves by exactly the offset, so <sigma> / d is the offsets'
+// standard deviation over d.
+BOOST_AUTO_TEST_CASE(curved_surface_fluctuations_match_their_exact_values) {
+  const double slope = std::tan(radians(30)), golden = (std::sqrt(5.0) - 1) / 2;
+  using Family = std::function<ExactSurface(double)>;  // the surface at a phase sin(2 pi k / 8)
+  const std::vector<std::pair<ExactSurface, Family>> families = {
+      {convex_surface, [&](double swing) { return dome("convex frame", 0.004, slope * (1 + 0.1 * swing), 8.0); }},
+      {s_shaped_surface, [&](double swing) { return s_curve("S frame", slope, 150.0 * (1 + 0.5 * swing)); }}};
+  for (const auto& [mean_surface, family] : families) {
+    std::vector<Grains> swinging, heaving;
+    std::vector<ExactSurface> frames;
+    std::vector<double> offsets;
+    for (int k = 0; k < 16; ++k) {
+      frames.push_back(family(std::sin(2 * std::numbers::pi * k / 8)));
+      swinging.push_back(
+          shifted_pile(frames.back().height, std::fmod(k * golden, 1.0) * 2 * r, r * std::sqrt(3.0) * k / 16));
+      const double offset = 1.5 * 2 * r * std::sin(2 * std::numbers::pi * k / 8);
+      offsets.push_back(offset);
+      heaving.push_back(shifted_pile([&](double x) { return mean_surface.height(x) + offset; }, 0, offset));
+    }
+    const SurfaceAnalysis s = analyse_surface(read_run(write_run("swinging", swinging), 0));
+    check_span(s, mean_surface);
+    std::vector<double> expected_mid;  // each frame's points split by count: its own extent
+    for (const auto& frame : frames)
+      expected_mid.push_back(expected_angles(frame, {s.first_column, s.last_column}).mid);
+    BOOST_TEST_REQUIRE(s.mid_angle_per_frame.size() == 16u);
+    const double sigma = standard_deviation(s.mid_angle_per_frame), expected_sigma = standard_deviation(expected_mid);
+    BOOST_TEST_MESSAGE(mean_surface.name << ", swinging: sigma theta_mid " << sigma << " deg, exact " << expected_sigma
+                                         << ", error " << sigma - expected_sigma);
+    // Measured errors 0.052 deg (convex) and 0.039 deg (S); the bound is about three times them.
+    BOOST_TEST(std::abs(sigma - expected_sigma) < 0.15, mean_surface.name);
+
+    const SurfaceAnalysis h = analyse_surface(read_run(write_run("heaving", heaving), 0));
+    const double expected_fluctuation = standard_deviation(offsets) / (2 * r);
+    BOOST_TEST_MESSAGE(mean_surface.name << ", heaving: <sigma>/d " << h.fluctuation_over_d << ", exact "
+                                         << expected_fluctuation << ", error "
+                                         << h.fluctuation_over_d - expected_fluctuation << "; sigma theta_mid "
+                                         << standard_deviation(h.mid_angle_per_frame));
+    // Exact but for round-off (5e-14 measured); one grain a row off in one column of one frame
+    // would move it by about 1e-3.
+    BOOST_TEST(std::abs(h.fluctuation_over_d - expected_fluctuation) < 1e-10, mean_surface.name);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(bad_inputs_are_clear_errors) {

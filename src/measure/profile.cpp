@@ -1,10 +1,13 @@
 #include "measure/profile.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <stdexcept>
+
+#include <gsl/gsl_multifit.h>
 
 #include "measure/statistics.hpp"
 
@@ -91,6 +94,61 @@ VelocityProfile velocity_profile(const RunFrames& run, const SurfaceAnalysis& su
   return p;
 }
 
+namespace {
+
+struct Point {
+  double x, y;
+};
+
+// Least-squares polynomial of degree min(2, points - 1) in t = x - origin (GSL); coefficients
+// of 1, t, t^2, the missing ones zero.
+std::array<double, 3> fit_parabola(const std::vector<Point>& points, double origin) {
+  const std::size_t n = points.size(), terms = std::min<std::size_t>(3, n);
+  std::array<double, 3> coefficients{0, 0, 0};
+  gsl_matrix* design = gsl_matrix_alloc(n, terms);
+  gsl_vector* y = gsl_vector_alloc(n);
+  gsl_vector* c = gsl_vector_alloc(terms);
+  gsl_matrix* covariance = gsl_matrix_alloc(terms, terms);
+  gsl_multifit_linear_workspace* work = gsl_multifit_linear_alloc(n, terms);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = points[k].x - origin;
+    for (std::size_t j = 0; j < terms; ++j) gsl_matrix_set(design, k, j, std::pow(t, static_cast<double>(j)));
+    gsl_vector_set(y, k, points[k].y);
+  }
+  double chi_squared = 0;
+  gsl_multifit_linear(design, y, c, covariance, &chi_squared, work);
+  for (std::size_t j = 0; j < terms; ++j) coefficients[j] = gsl_vector_get(c, j);
+  gsl_multifit_linear_free(work);
+  gsl_matrix_free(covariance);
+  gsl_vector_free(c);
+  gsl_vector_free(y);
+  gsl_matrix_free(design);
+  return coefficients;
+}
+
+// Where the surface, continued from its end column `from` outwards (direction -1 or +1 in x)
+// with the shape of the parabola fitted to that end, meets the wall. The continuation starts
+// inside the drum and is outside at x = +-R, so bisection always brackets the crossing.
+Point surface_meets_wall(const std::vector<Point>& end_columns, int direction, double R) {
+  const Point from = end_columns.front();
+  const auto p = fit_parabola(end_columns, from.x);
+  auto at = [&](double t) { return Point{from.x + t, from.y + p[1] * t + p[2] * t * t}; };
+  auto outside = [&](double t) {
+    const Point q = at(t);
+    return q.x * q.x + q.y * q.y >= R * R;
+  };
+  double inside_t = 0, outside_t = direction * R - from.x;
+  for (int k = 0; k < 200 && std::abs(outside_t - inside_t) > 1e-15 * R; ++k) {
+    const double t = 0.5 * (inside_t + outside_t);
+    (outside(t) ? outside_t : inside_t) = t;
+  }
+  const Point q = at(outside_t);
+  const double scale = R / std::hypot(q.x, q.y);  // on the circle to round-off
+  return {q.x * scale, q.y * scale};
+}
+
+}  // namespace
+
 double isoperimetric_ratio(const SurfaceAnalysis& surface, double R) {
   std::map<int, std::pair<double, double>> columns;  // column -> (sum x, sum y)
   std::map<int, int> counts;
@@ -100,18 +158,26 @@ double isoperimetric_ratio(const SurfaceAnalysis& surface, double R) {
     c.second += pt.y;
     ++counts[pt.column];
   }
-  std::vector<std::pair<double, double>> polygon;
-  // Ends: the fitted line meeting the wall.
-  const double a = surface.global.slope, b = surface.global.intercept;
-  const double qa = 1 + a * a, qb = 2 * a * b, qc = b * b - R * R;
-  const double disc = std::sqrt(std::max(0.0, qb * qb - 4 * qa * qc));
-  const double x1 = (-qb - disc) / (2 * qa), x2 = (-qb + disc) / (2 * qa);
-  polygon.push_back({x1, a * x1 + b});
-  for (const auto& [column, s] : columns) polygon.push_back({s.first / counts[column], s.second / counts[column]});
-  polygon.push_back({x2, a * x2 + b});
+  std::vector<Point> heights;  // mean surface point of each kept column, by x
+  for (const auto& [column, s] : columns) heights.push_back({s.first / counts[column], s.second / counts[column]});
+  if (heights.empty()) throw std::runtime_error("no surface points: no isoperimetric ratio");
+  // Each end is closed where the pile's own surface meets the wall, not where the global line
+  // does: on a curved surface the two are centimetres apart. The surface stops a diameter or
+  // more short of the wall (the kept span), so the end quarter's parabola carries it there; a
+  // line through the same columns misses the end's curvature (on the test piles of
+  // tests/test_measure.cpp it errs by -0.009 convex and +0.008 S-shaped, the parabola by -0.003,
+  // mostly the grain centres' depth below the surface, and -0.0006).
+  const std::size_t end_size = std::min(heights.size(), std::max<std::size_t>(3, heights.size() / 4));
+  const std::vector<Point> left(heights.begin(), heights.begin() + static_cast<long>(end_size));
+  const std::vector<Point> right(heights.rbegin(), heights.rbegin() + static_cast<long>(end_size));
+  std::vector<Point> polygon;
+  const Point start = surface_meets_wall(left, -1, R), end = surface_meets_wall(right, +1, R);
+  polygon.push_back(start);
+  polygon.insert(polygon.end(), heights.begin(), heights.end());
+  polygon.push_back(end);
   // The wall's arc from the right end, down through the bottom, back to the left end.
-  const double from = std::atan2(a * x2 + b, x2),
-               to = std::atan2(a * x1 + b, x1) - 2 * std::numbers::pi * (std::atan2(a * x1 + b, x1) > from ? 1 : 0);
+  const double from = std::atan2(end.y, end.x),
+               to = std::atan2(start.y, start.x) - 2 * std::numbers::pi * (std::atan2(start.y, start.x) > from ? 1 : 0);
   const int steps = 720;
   for (int k = 1; k < steps; ++k) {
     const double t = from + (to - from) * k / steps;
@@ -119,10 +185,10 @@ double isoperimetric_ratio(const SurfaceAnalysis& surface, double R) {
   }
   double area = 0, length = 0;
   for (std::size_t k = 0; k < polygon.size(); ++k) {
-    const auto& p = polygon[k];
-    const auto& q = polygon[(k + 1) % polygon.size()];
-    area += p.first * q.second - q.first * p.second;
-    length += std::hypot(q.first - p.first, q.second - p.second);
+    const Point& p = polygon[k];
+    const Point& q = polygon[(k + 1) % polygon.size()];
+    area += p.x * q.y - q.x * p.y;
+    length += std::hypot(q.x - p.x, q.y - p.y);
   }
   area = std::abs(area) / 2;
   return 4 * std::numbers::pi * area / (length * length);

@@ -24,8 +24,12 @@
 //    count), the profile has an inflection there and that depth is the plug-flow depth;
 //    otherwise there is no plug flow (null).
 //  - Isoperimetric ratio 4 pi A / L^2 of the pile's cross-section: the polygon made of the
-//    mean surface height of each kept column, closed at both ends by the fitted line meeting
-//    the wall and below by the wall's arc.
+//    mean surface point of each kept column, closed at each end where the surface itself meets
+//    the wall (the end column's point continued outwards with the shape of the least-squares
+//    parabola through the mean points of that end's quarter of the kept columns, at least
+//    three), and below by the wall's arc. Not where the global line meets the wall: on a
+//    curved surface that point lies far from the surface's end, and the polygon gains a
+//    spurious edge (a convex test pile whose exact ratio is 0.84 measured 0.67).
 #include <optional>
 #include <vector>
 
