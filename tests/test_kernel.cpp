@@ -3,6 +3,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <set>
 
@@ -305,29 +306,54 @@ BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
   BOOST_TEST(std::hypot(g.x[0], g.y[0]) > 0.05 - 5e-4 - 2e-5);  // still on the wall
 }
 
+// Two skins must give the same trajectory bit for bit, and must have been two different lists:
+// a skin setting the kernel ignored would pass the comparison with one list built the same way
+// twice, so the builds are counted.
 BOOST_AUTO_TEST_CASE(neighbour_skin_does_not_change_a_single_bit) {
   Scene s = pair_scene(0.9, 0.6, 10.0);
   s.gravity = 9.81;
   s.drum = DrumSpec{0.01, 60.0};
   s.fill = FillSpec{150, 5e-4, 0.1, 4e-6, 0, 0.5};
   s.integrator.dt = 5e-6;
+  struct Outcome {
+    Grains grains;
+    Accelerations carried;  // the scheme's acceleration, carried into the next step
+    std::uint64_t builds;
+  };
   auto run = [&](double skin_fraction) {
-    Grains g = initial_grains(s);
+    Outcome out{initial_grains(s), {}, 0};
     with_force_kernel(s, [&](auto& kernel) {
       auto settings = kernel.settings();
       settings.skin_fraction = skin_fraction;
       std::decay_t<decltype(kernel)> tuned(kernel.grain_law(), kernel.wall_law(), settings);
       VelocityLeapfrog scheme;
-      scheme.start(g, tuned, 0.0);
-      for (int step = 0; step < 4000; ++step) scheme.step(g, tuned, step * s.integrator.dt, s.integrator.dt);
+      scheme.start(out.grains, tuned, 0.0);
+      for (int step = 0; step < 4000; ++step) scheme.step(out.grains, tuned, step * s.integrator.dt, s.integrator.dt);
+      out.carried = scheme.acc;
+      out.builds = tuned.neighbours().builds();
       return 0;
     });
-    return g;
+    return out;
   };
-  const Grains a = run(0.05), b = run(0.5);
+  const Outcome thin = run(0.05), thick = run(0.5);
+  BOOST_TEST_MESSAGE("neighbour-list builds: " << thin.builds << " with skin 0.05 R, " << thick.builds
+                                               << " with 0.5 R");
+  BOOST_TEST(thin.builds > 2 * thick.builds);
+  const Grains &a = thin.grains, &b = thick.grains;
+  BOOST_TEST_REQUIRE(a.size() == b.size());
   BOOST_TEST(a.x == b.x);
+  BOOST_TEST(a.y == b.y);
+  BOOST_TEST(a.vx == b.vx);
   BOOST_TEST(a.vy == b.vy);
   BOOST_TEST(a.omega == b.omega);
+  BOOST_TEST(a.radius == b.radius);
+  BOOST_TEST(a.mass == b.mass);
+  BOOST_TEST(a.inertia == b.inertia);
+  BOOST_TEST(a.inverse_mass == b.inverse_mass);
+  BOOST_TEST(a.inverse_inertia == b.inverse_inertia);
+  BOOST_TEST(thin.carried.ax == thick.carried.ax);
+  BOOST_TEST(thin.carried.ay == thick.carried.ay);
+  BOOST_TEST(thin.carried.alpha == thick.carried.alpha);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
