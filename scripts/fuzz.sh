@@ -10,7 +10,8 @@
 # and no more: toml11 under AddressSanitizer reads valid TOML as slowly as 30 us a byte (32 kB of
 # dotted table headers: 1 s), so longer inputs would time out without a bug. A finding leaves
 # its input in build-fuzz/artifacts/ and fails the job: add that input to
-# tests/fuzz-regressions/ (replayed by ctest) and fix the bug. A longer campaign:
+# tests/fuzz-regressions/ with its NAME.expected (see the README there; replayed by ctest) and
+# fix the bug. A longer campaign:
 # bash scripts/fuzz.sh 3600
 set -euo pipefail
 cd "$(dirname "$0")/.."

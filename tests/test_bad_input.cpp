@@ -12,7 +12,10 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <iterator>
 
+#include "integrators/integrators.hpp"
+#include "scene/initial_state.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_text.hpp"
 #include "studies/study_file.hpp"
@@ -67,7 +70,20 @@ void check_command(const std::string& subcommand, const fs::path& file) {
       shell(limit + "timeout 30 \"$DRUMDEM\" " + subcommand + " '" + file.string() + "' --out '" + out.string() + "'");
   BOOST_TEST(r.status == 2, file.filename() << ": exit status " << r.status << "\n" << r.output);
   BOOST_TEST(first_line_of(r.output) == "drumdem: error: " + expected, file.filename());
-  BOOST_TEST(!fs::exists(out / "run.json"), file.filename() << " wrote a run before refusing");
+  // Whatever the command would write (a run: run.json, frames, checkpoint; a study: study.json,
+  // points/, reports) goes under --out: a refused file leaves nothing there, not even the folder.
+  std::string written;
+  if (fs::exists(out))
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      written += " " + e.path().lexically_relative(out).string();
+  BOOST_TEST(!fs::exists(out),
+             file.filename() << " wrote before refusing:" << (written.empty() ? " an empty --out folder" : written));
+}
+
+// Entries in a folder, whatever their names: the catalogue's own listing filters by extension,
+// and a count from it could not notice a file it skipped.
+std::size_t entries(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
 }  // namespace
@@ -87,53 +103,91 @@ BOOST_AUTO_TEST_CASE(every_bad_study_gets_its_exact_error_from_drumdem_study, *b
   for (const auto& f : files("studies")) check_command("study", f);
 }
 
+// Every bad scene is refused in-process by the stage of drumdem run that refuses it before
+// writing anything (app/run_scene.cpp): the parser, the scheme's name (which the run prefixes
+// with the file), or the grains' placement. A file accepted by all three fails, and so does a
+// file in the folder that the listing skipped.
 BOOST_AUTO_TEST_CASE(the_scene_parser_refuses_each_in_process_without_allocating_absurd_sizes) {
   const long before = max_rss_kb();
-  int refused_by_parser = 0;
+  std::size_t refused = 0, refused_by_parser = 0;
   for (const auto& f : files("scenes")) {
+    std::string message = "(accepted)";
+    try {
+      const drumdem::Scene scene = drumdem::load_scene(f);
+      try {
+        drumdem::make_integrator(scene.integrator.scheme);
+      } catch (const drumdem::SceneError& e) {
+        throw drumdem::SceneError(f.string() + ": " + e.what());
+      }
+      drumdem::initial_grains(scene);
+    } catch (const drumdem::SceneError& e) {
+      message = first_line_of(e.what());
+      ++refused;
+    }
+    BOOST_TEST(message == expected_error(f), f.filename());
     try {
       drumdem::load_scene(f);
-      // Parses, but is refused later (grain placement, integrator name): the command test covers it.
-    } catch (const drumdem::SceneError& e) {
-      BOOST_TEST(first_line_of(e.what()) == expected_error(f), f.filename());
+    } catch (const drumdem::SceneError&) {
       ++refused_by_parser;
     }
   }
-  BOOST_TEST(refused_by_parser >= 30);
+  BOOST_TEST_MESSAGE(refused << " bad scenes refused in-process, " << refused_by_parser << " of them by the parser");
+  BOOST_TEST(refused == entries(catalogue / "scenes"));
   BOOST_TEST(max_rss_kb() - before < 200 * 1024,
              "the parser grew the process by " << (max_rss_kb() - before) / 1024 << " MiB");
 }
 
 BOOST_AUTO_TEST_CASE(the_study_parser_refuses_each_in_process) {
+  std::size_t refused = 0;
   for (const auto& f : files("studies")) {
     try {
       drumdem::load_study(f);
       BOOST_TEST(false, f.filename() << " was accepted");
     } catch (const drumdem::StudyError& e) {
       BOOST_TEST(first_line_of(e.what()) == expected_error(f), f.filename());
+      ++refused;
     }
   }
+  BOOST_TEST(refused == entries(catalogue / "studies"));
 }
 
 BOOST_AUTO_TEST_SUITE_END()
 
 BOOST_AUTO_TEST_SUITE(fuzz_regressions)
 
+// Each input X once crashed or hung a fuzz target; X.expected says what the parser must do with
+// it now: "refused: " and the first line of its SceneError ({file} for the input's path), or
+// "accepted" for an input that is valid TOML and a valid scene. Every other file in the folder
+// but the README must be such an input, and there must be at least one.
 BOOST_AUTO_TEST_CASE(fuzz_regressions_are_refused_cleanly) {
-  int replayed = 0;
-  for (const auto& e : fs::directory_iterator(catalogue.parent_path() / "fuzz-regressions")) {
-    if (e.path().extension() == ".md") continue;
-    std::string escaped;
+  const fs::path folder = catalogue.parent_path() / "fuzz-regressions";
+  std::size_t replayed = 0, expectations = 0;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    if (e.path().filename() == "README.md") continue;
+    if (e.path().extension() == ".expected") {
+      ++expectations;
+      continue;
+    }
+    fs::path expectation_file = e.path();
+    expectation_file += ".expected";
+    BOOST_TEST_REQUIRE(fs::exists(expectation_file), e.path().filename() << " has no " << expectation_file.filename());
+    const std::string expected = replace_all(first_line_of(slurp(expectation_file)), "{file}", e.path().string());
+    std::string outcome = "accepted", escaped;
     try {
       drumdem::load_scene_from_string(slurp(e.path()), {}, e.path().string());
-    } catch (const drumdem::SceneError&) {
+    } catch (const drumdem::SceneError& refusal) {
+      outcome = "refused: " + first_line_of(refusal.what());
     } catch (const std::exception& other) {
       escaped = other.what();
     }
     BOOST_TEST(escaped.empty(), e.path().filename() << " raised something other than SceneError: " << escaped);
+    BOOST_TEST(outcome == expected, e.path().filename() << ": " << outcome);
     ++replayed;
   }
   BOOST_TEST_MESSAGE(replayed << " fuzz regression inputs replayed");
+  BOOST_TEST(replayed >= 1u);
+  BOOST_TEST(replayed == expectations, "each input has its .expected and each .expected its input");
+  BOOST_TEST(replayed + expectations + 1 == entries(folder), "files in " << folder << " that are neither");
 }
 
 BOOST_AUTO_TEST_SUITE_END()
