@@ -31,4 +31,13 @@ drumdem_test(test_study study test_main.cpp test_study.cpp)
 drumdem_test(test_bad_input unit test_main.cpp test_bad_input.cpp)
 if(MPI_CXX_FOUND)
   target_compile_definitions(test_study PRIVATE DRUMDEM_WITH_MPI)
+else()
+  # The two-rank test is compiled only with MPI. Without it, a stand-in of the same name says so
+  # and exits with ctest's skip code, so that a build without MPI reports the test as skipped
+  # ("Not Run ... Skipped" in the summary) instead of passing without it.
+  set(mpi_test test_study/study/two_mpi_ranks_give_the_same_results_as_one_process)
+  message(STATUS "MPI not found: ${mpi_test} will be reported as skipped")
+  add_test(NAME ${mpi_test}
+           COMMAND sh -c "echo 'skipped: MPI not found (drumdem built without MPI): no distributed study to compare'; exit 77")
+  set_tests_properties(${mpi_test} PROPERTIES SKIP_RETURN_CODE 77 LABELS "study;integration")
 endif()
