@@ -124,7 +124,7 @@ BOOST_AUTO_TEST_CASE(the_scene_parser_refuses_each_in_process_without_allocating
       message = first_line_of(e.what());
       ++refused;
     }
-    BOOST_TEST(message == expected_error(f), f.filename());
+    BOOST_TEST(message == expected_error(f), f.filename() << ": " << message);
     try {
       drumdem::load_scene(f);
     } catch (const drumdem::SceneError&) {
