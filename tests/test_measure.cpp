@@ -80,7 +80,7 @@ Grains shifted_pile(const std::function<double(double)>& height, double shift_x,
 // the golden ratio's fractional multiples, y by k/count of a row): their mean column heights
 // follow the pile's mean surface, as a run's many frames do, instead of one lattice's
 // staircase, whose zigzag alone lengthens the perimeter (a straight 30-degree pile from one
-// lattice measures 0.703 for its exact 0.747).
+// lattice measures 0.704 for its exact 0.747).
 std::vector<Grains> lattice_phases(const std::function<double(double)>& height, int count) {
   const double golden = (std::sqrt(5.0) - 1) / 2, row = r * std::sqrt(3.0);
   std::vector<Grains> frames;
