@@ -426,7 +426,9 @@ BOOST_AUTO_TEST_CASE(curved_surface_fluctuations_match_their_exact_values) {
   const std::vector<std::pair<ExactSurface, Family>> families = {
       {convex_surface, [&](double swing) { return dome("convex frame", 0.004, slope * (1 + 0.1 * swing), 8.0); }},
       {s_shaped_surface, [&](double swing) { return s_curve("S frame", slope, 150.0 * (1 + 0.5 * swing)); }}};
-  for (const auto& [mean_surface, family] : families) {
+  for (const auto& entry : families) {
+    const ExactSurface& mean_surface = entry.first;  // named, not bound: clang 14 cannot capture a binding
+    const Family& family = entry.second;
     std::vector<Grains> swinging, heaving;
     std::vector<ExactSurface> frames;
     std::vector<double> offsets;
