@@ -415,13 +415,26 @@ BOOST_AUTO_TEST_CASE(isoperimetric_ratio_of_curved_piles_matches_the_exact_value
   }
 }
 
-// The fluctuations of curved piles. A convex pile whose tilt swings by 10% and an S whose
-// curvature swings by 50%, as sin(2 pi k / 8) over 16 frames: each frame's theta_mid is the least-squares angle of its
-// curve over the central half of the span (closed form), sigma their standard deviation. A pile moving up and down
-// rigidly, its lattice with it: each column's highest grain moves by exactly the offset, so <sigma> / d is the offsets'
-// standard deviation over d.
+// The fluctuations of curved piles, over 16 frames k in which something swings as
+// sin(2 pi k / 8), whose sample standard deviation is sqrt(8 / 15) (its squares sum to 8):
+//  - a convex pile whose tilt swings by 10% and an S whose curvature swings by 50%: each
+//    frame's theta_mid is the least-squares angle of its curve over the central half of its
+//    points (closed form), sigma their standard deviation;
+//  - the pile moving up and down rigidly by 1.5 d, its lattice with it: each column's highest
+//    grain moves by exactly the offset, so <sigma> / d = 1.5 sqrt(8 / 15);
+//  - the pile sheared, y -> y + s x with s swinging by 0.05: each column's highest grain stays
+//    the highest (rows are 0.87 mm apart, a column's grains move apart by at most 0.05 d) and
+//    moves by s x, so a column's sigma is 0.05 sqrt(8 / 15) |x|, averaged over the central half
+//    of the kept columns at their centres (which is what catches a mean over all of them).
 BOOST_AUTO_TEST_CASE(curved_surface_fluctuations_match_their_exact_values) {
-  const double slope = std::tan(radians(30)), golden = (std::sqrt(5.0) - 1) / 2;
+  const double slope = std::tan(radians(30)), golden = (std::sqrt(5.0) - 1) / 2, shear = 0.05;
+  auto sample_deviation = [](const std::vector<double>& v) {  // written out, not the code's own
+    const double n = static_cast<double>(v.size());
+    double sum = 0, squares = 0;
+    for (double x : v) sum += x;
+    for (double x : v) squares += (x - sum / n) * (x - sum / n);
+    return std::sqrt(squares / (n - 1));
+  };
   using Family = std::function<ExactSurface(double)>;  // the surface at a phase sin(2 pi k / 8)
   const std::vector<std::pair<ExactSurface, Family>> families = {
       {convex_surface, [&](double swing) { return dome("convex frame", 0.004, slope * (1 + 0.1 * swing), 8.0); }},
@@ -429,16 +442,18 @@ BOOST_AUTO_TEST_CASE(curved_surface_fluctuations_match_their_exact_values) {
   for (const auto& entry : families) {
     const ExactSurface& mean_surface = entry.first;  // named, not bound: clang 14 cannot capture a binding
     const Family& family = entry.second;
-    std::vector<Grains> swinging, heaving;
+    std::vector<Grains> swinging, heaving, sheared;
     std::vector<ExactSurface> frames;
-    std::vector<double> offsets;
     for (int k = 0; k < 16; ++k) {
-      frames.push_back(family(std::sin(2 * std::numbers::pi * k / 8)));
+      const double phase = std::sin(2 * std::numbers::pi * k / 8);
+      frames.push_back(family(phase));
       swinging.push_back(
           shifted_pile(frames.back().height, std::fmod(k * golden, 1.0) * 2 * r, r * std::sqrt(3.0) * k / 16));
-      const double offset = 1.5 * 2 * r * std::sin(2 * std::numbers::pi * k / 8);
-      offsets.push_back(offset);
+      const double offset = 1.5 * 2 * r * phase;
       heaving.push_back(shifted_pile([&](double x) { return mean_surface.height(x) + offset; }, 0, offset));
+      sheared.push_back(pile(mean_surface.height));
+      for (std::size_t i = 0; i < sheared.back().size(); ++i)
+        sheared.back().y[i] += shear * phase * sheared.back().x[i];
     }
     const SurfaceAnalysis s = analyse_surface(read_run(write_run("swinging", swinging), 0));
     check_span(s, mean_surface);
@@ -446,14 +461,14 @@ BOOST_AUTO_TEST_CASE(curved_surface_fluctuations_match_their_exact_values) {
     for (const auto& frame : frames)
       expected_mid.push_back(expected_angles(frame, {s.first_column, s.last_column}).mid);
     BOOST_TEST_REQUIRE(s.mid_angle_per_frame.size() == 16u);
-    const double sigma = standard_deviation(s.mid_angle_per_frame), expected_sigma = standard_deviation(expected_mid);
+    const double sigma = standard_deviation(s.mid_angle_per_frame), expected_sigma = sample_deviation(expected_mid);
     BOOST_TEST_MESSAGE(mean_surface.name << ", swinging: sigma theta_mid " << sigma << " deg, exact " << expected_sigma
                                          << ", error " << sigma - expected_sigma);
     // Measured errors 0.052 deg (convex) and 0.039 deg (S); the bound is about three times them.
     BOOST_TEST(std::abs(sigma - expected_sigma) < 0.15, mean_surface.name);
 
     const SurfaceAnalysis h = analyse_surface(read_run(write_run("heaving", heaving), 0));
-    const double expected_fluctuation = standard_deviation(offsets) / (2 * r);
+    const double expected_fluctuation = 1.5 * std::sqrt(8.0 / 15);
     BOOST_TEST_MESSAGE(mean_surface.name << ", heaving: <sigma>/d " << h.fluctuation_over_d << ", exact "
                                          << expected_fluctuation << ", error "
                                          << h.fluctuation_over_d - expected_fluctuation << "; sigma theta_mid "
@@ -461,6 +476,21 @@ BOOST_AUTO_TEST_CASE(curved_surface_fluctuations_match_their_exact_values) {
     // Exact but for round-off (5e-14 measured); one grain a row off in one column of one frame
     // would move it by about 1e-3.
     BOOST_TEST(std::abs(h.fluctuation_over_d - expected_fluctuation) < 1e-10, mean_surface.name);
+
+    const SurfaceAnalysis t = analyse_surface(read_run(write_run("sheared", sheared), 0));
+    check_span(t, mean_surface);
+    const int kept = t.last_column - t.first_column + 1;
+    double sum = 0;
+    int central = 0;
+    for (int c = t.first_column + kept / 4; c <= t.last_column - kept / 4; ++c, ++central)
+      sum += std::abs(-R + (c + 0.5) * 2 * r);
+    const double expected_sheared = shear * std::sqrt(8.0 / 15) * sum / central / (2 * r);
+    BOOST_TEST_MESSAGE(mean_surface.name << ", sheared: <sigma>/d " << t.fluctuation_over_d << ", exact "
+                                         << expected_sheared << ", error " << t.fluctuation_over_d - expected_sheared);
+    // Measured errors -0.0013 (convex) and +0.0008 (S), from the highest grains lying up to r/2
+    // off their column's centre; the bound is about three times them. Over all kept columns
+    // instead of the central half, <sigma> would come out about twice as large.
+    BOOST_TEST(std::abs(t.fluctuation_over_d - expected_sheared) < 0.004, mean_surface.name);
   }
 }
 
