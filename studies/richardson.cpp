@@ -207,6 +207,8 @@ ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
     const double allowed = 2.0 * std::hypot(noise[k + 1], noise[k] * std::abs(predicted / difference[k]));
     if (std::abs(difference[k + 1] - predicted) > std::max(allowed, 0.1 * std::abs(predicted))) e.asymptotic = false;
   }
+  // An order known to no better than a quarter of itself is not an order three levels agree on.
+  if (e.order_uncertainty > 0.25 * e.order) e.asymptotic = false;
   e.safety_factor = e.asymptotic ? 1.25 : 3.0;
   const double r21 = levels[1].h / levels[0].h;
   e.gci_fine = e.safety_factor * std::abs(difference[0]) / (std::pow(r21, e.order) - 1.0);

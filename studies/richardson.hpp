@@ -44,7 +44,7 @@ struct ConvergenceEstimate {
   double gci_fine = 0;
   double safety_factor = 3;
   // Each successive difference is the one below it times r^p, within twice its uncertainty or
-  // 10 %, whichever is larger.
+  // 10 %, whichever is larger, and the order is known to a quarter of itself or better.
   bool asymptotic = false;
 
   bool fitted() const { return verdict == ConvergenceVerdict::converging; }

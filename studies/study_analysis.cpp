@@ -301,6 +301,7 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
           const auto gci = ladder.gci_at(k);
           errors.push_back({{"dt", level.h},
                             {"value", level.value},
+                            {"value_uncertainty", level.uncertainty},
                             {"error_against_limit", level.value - e.limit},
                             {"uncertainty", std::hypot(level.uncertainty, e.limit_uncertainty)},
                             {"gci", gci ? json(*gci) : json(nullptr)}});

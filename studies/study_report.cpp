@@ -305,8 +305,60 @@ void write_study_json(const Study& study, const std::vector<nlohmann::json>& poi
   write_file_atomically(out / "study.json", j.dump(1) + "\n");
 }
 
+// Per observable with a fitted ladder, convergence_OBSERVABLE.png: for each dt family, the
+// measured values against dt with the fitted f0 + C dt^p and the limit's 2-sigma band (left), and
+// |f - f0| against dt on log-log axes with the fitted slope and slopes 1 and 2 for reference
+// (right).
+void convergence_figures(const StudyAnalysis& analysis, const std::filesystem::path& out) {
+  std::map<std::string, std::vector<const json*>> by_observable;
+  for (const auto& c : analysis.convergence)
+    if (c.contains("order")) by_observable[c["observable"].get<std::string>()].push_back(&c);
+  for (const auto& [observable, entries] : by_observable) {
+    const std::string stem = "convergence_" + observable;
+    std::ofstream data(out / (stem + ".dat"));
+    data << "# dt value its_uncertainty |value - limit| uncertainty_with_the_limit's; one block per family\n";
+    std::ostringstream gp;
+    gp << "set terminal pngcairo size 1200," << 420 * entries.size() << " noenhanced font ',10'\nset output '" << stem
+       << ".png'\nset multiplot layout " << entries.size() << ",2 title \"" << gp_title(observable)
+       << ": convergence as dt -> 0 (fit f0 + C dt^p; band: the limit +- 2 sigma)\"\nset grid\nset key top left\n";
+    for (std::size_t b = 0; b < entries.size(); ++b) {
+      const json& c = *entries[b];
+      data << "# " << c["family"].get<std::string>() << "\n";
+      for (const auto& level : c["levels_against_limit"])
+        data << level["dt"].get<double>() << " " << level["value"].get<double>() << " "
+             << level["value_uncertainty"].get<double>() << " " << std::abs(level["error_against_limit"].get<double>())
+             << " " << level["uncertainty"].get<double>() << "\n";
+      data << "\n\n";
+      const double f0 = c["limit"].get<double>(), u0 = c["limit_uncertainty"].get<double>(),
+                   p = c["order"].get<double>();
+      const auto& finest = c["levels_against_limit"][0];
+      const double C = (finest["value"].get<double>() - f0) / std::pow(finest["dt"].get<double>(), p);
+      const std::string family = gp_title(c["family"].get<std::string>());
+      const double coarsest = c["levels_against_limit"].back()["dt"].get<double>();
+      gp << "f" << b << "(x) = " << f0 << " + " << C << " * x**" << p << "\n"
+         << "unset logscale\nset logscale x\nset xrange [" << finest["dt"].get<double>() / 4 << ":" << coarsest * 1.5
+         << "]\nset format x '%g'\nset xlabel 'dt (s)'\nset ylabel '" << gp_title(observable)
+         << "'\nset object 1 rect from graph 0, first " << f0 - 2 * u0 << " to graph 1, first " << f0 + 2 * u0
+         << " fc rgb '#dddddd' fs solid 0.5 noborder behind\n"
+         << "plot '" << stem << ".dat' index " << b << " using 1:2:3 with yerrorbars pt 7 title \"" << family << "\", f"
+         << b << "(x) lw 2 title sprintf('fit: p = %.2f', " << p << "), " << f0
+         << " dt 2 lc rgb 'black' title 'limit'\nunset object 1\n"
+         << "set logscale xy\nset ylabel '|value - limit|'\n"
+         << "plot '" << stem << ".dat' index " << b << " using 1:4:5 with yerrorbars pt 7 title \"" << family
+         << "\", abs(" << C << ") * x**" << p << " lw 2 title sprintf('fitted slope %.2f', " << p << "), abs(" << C
+         << ") * " << finest["dt"].get<double>() << "**" << p << " * (x / " << finest["dt"].get<double>()
+         << ") dt 3 lc rgb 'gray50' title 'slope 1', abs(" << C << ") * " << finest["dt"].get<double>() << "**" << p
+         << " * (x / " << finest["dt"].get<double>() << ")**2 dt 4 lc rgb 'gray30' title 'slope 2'\n";
+    }
+    gp << "unset multiplot\n";
+    data.close();  // gnuplot reads it next
+    run_gnuplot(out / (stem + ".gp"), gp.str());
+  }
+}
+
 void write_figures(const Study& study, const StudyAnalysis& analysis, const Verification* verification,
                    const std::filesystem::path& out) {
+  convergence_figures(analysis, out);
   if (const Configuration* ref = analysis.reference()) {
     if (study.sweeps("integrator.dt")) work_precision_figure(study, analysis.configurations, *ref, out);
     sensitivity_figure(study, analysis.configurations, *ref, out);
