@@ -181,8 +181,8 @@ struct ObservableLadder {
   }
 };
 
-std::map<std::string, ObservableLadder> ladders_of(const Study& study,
-                                                   const std::vector<const Configuration*>& members) {
+std::map<std::string, ObservableLadder> ladders_of(const Study& study, const std::vector<const Configuration*>& members,
+                                                   const std::string& key = "integrator.dt") {
   std::map<std::string, ObservableLadder> out;
   for (const auto& [observable, tolerance] : study.tolerances) {
     if (observable == "velocity_profile") continue;  // a difference from the reference, not a value
@@ -191,7 +191,8 @@ std::map<std::string, ObservableLadder> ladders_of(const Study& study,
       if (!c->completed() || !c->observables.count(observable)) continue;
       const Measured& m = c->observables.at(observable);
       if (!m.value || !std::isfinite(*m.value)) continue;
-      ladder.levels.push_back({c->dt, *m.value, m.uncertainty.value_or(0.0)});
+      ladder.levels.push_back(
+          {key == "integrator.dt" ? c->dt : axis_value(*c, key), *m.value, m.uncertainty.value_or(0.0)});
       ladder.configs.push_back(c);
     }
     ladder.estimate = estimate_convergence(ladder.levels);
@@ -273,11 +274,13 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
 
 json convergence_of(const Study& study, const std::vector<Configuration>& configs) {
   json out = json::array();
-  if (!study.sweeps("integrator.dt")) return out;
-  for (const auto& [family, members] : dt_families(configs)) {
-    for (const auto& [observable, ladder] : ladders_of(study, members)) {
+  const std::string key = refinement_key(study);
+  if (key.empty()) return out;
+  for (const auto& [family, members] : curves(configs, key)) {
+    for (const auto& [observable, ladder] : ladders_of(study, members, key)) {
       const ConvergenceEstimate& e = ladder.estimate;
-      json entry = {{"family", family},
+      json entry = {{"refined", key},
+                    {"family", family},
                     {"observable", observable},
                     {"levels", e.levels},
                     {"verdict", std::string(to_string(e.verdict))},
@@ -381,6 +384,12 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
 }
 
 }  // namespace
+
+std::string refinement_key(const Study& study) {
+  for (const char* key : {"integrator.dt", "contact.delta_max"})
+    if (study.sweeps(key)) return key;
+  return "";
+}
 
 StudyAnalysis analyse_study(const Study& study, const std::vector<nlohmann::json>& points) {
   StudyAnalysis a;

@@ -67,10 +67,11 @@ struct StudyAnalysis {
   // Per dt family; empty unless integrator.dt is swept and there is a reference. JSON because
   // study.json and the terminal summary take it as it is.
   nlohmann::ordered_json selection = nlohmann::ordered_json::array();
-  // Per dt family and observable (velocity_profile aside: it is a difference, not a value), the
-  // Richardson estimate of the dt -> 0 limit (studies/richardson.hpp): verdict, observed order,
-  // limit, GCI of the finest dt, the dt the fit predicts for the tolerance, and each dt's error
-  // against the limit. Empty unless integrator.dt is swept.
+  // Per family along the refined key (refinement_key: dt, or delta_max) and per observable
+  // (velocity_profile aside: it is a difference, not a value), the Richardson estimate of the
+  // limit as the key -> 0 (studies/richardson.hpp): verdict, observed order, limit, GCI of the
+  // finest level, the level the fit predicts for the tolerance, and each level's error against
+  // the limit. Empty when nothing refining is swept.
   nlohmann::ordered_json convergence = nlohmann::ordered_json::array();
 
   const Configuration* reference() const { return reference_index ? &configurations[*reference_index] : nullptr; }
@@ -103,6 +104,10 @@ const Configuration* cheapest_within_tolerance(const std::vector<Configuration>&
 std::map<std::string, const Configuration*> cheapest_within_tolerance_per_family(
     const std::vector<Configuration>& configs, const std::string& observable);
 
+// The swept key a study refines towards 0, whose limit Richardson extrapolation estimates:
+// integrator.dt, else contact.delta_max (the rigid limit, at fixed steps per collision), else ""
+// (restitution, friction, rpm... are parameters, not refinements).
+std::string refinement_key(const Study& study);
 // The x axis of the sensitivity figures: integrator.dt when swept, otherwise the first numeric
 // swept key ("" when there is none).
 std::string axis_key(const Study& study);

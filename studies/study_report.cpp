@@ -320,7 +320,10 @@ void convergence_figures(const StudyAnalysis& analysis, const std::filesystem::p
     std::ostringstream gp;
     gp << "set terminal pngcairo size 1200," << 420 * entries.size() << " noenhanced font ',10'\nset output '" << stem
        << ".png'\nset multiplot layout " << entries.size() << ",2 title \"" << gp_title(observable)
-       << ": convergence as dt -> 0 (fit f0 + C dt^p; band: the limit +- 2 sigma)\"\nset grid\nset key top left\n";
+       << ": convergence as " << gp_title(entries.front()->at("refined").get<std::string>())
+       << " -> 0 (fit f0 + C h^p; band: the limit +- 2 sigma)\"\nset grid\nset key top left\n";
+    const std::string axis = gp_title(entries.front()->at("refined").get<std::string>()) +
+                             (entries.front()->at("refined") == "integrator.dt" ? " (s)" : " (m)");
     for (std::size_t b = 0; b < entries.size(); ++b) {
       const json& c = *entries[b];
       data << "# " << c["family"].get<std::string>() << "\n";
@@ -337,7 +340,7 @@ void convergence_figures(const StudyAnalysis& analysis, const std::filesystem::p
       const double coarsest = c["levels_against_limit"].back()["dt"].get<double>();
       gp << "f" << b << "(x) = " << f0 << " + " << C << " * x**" << p << "\n"
          << "unset logscale\nset logscale x\nset xrange [" << finest["dt"].get<double>() / 4 << ":" << coarsest * 1.5
-         << "]\nset format x '%g'\nset xlabel 'dt (s)'\nset ylabel '" << gp_title(observable)
+         << "]\nset format x '%g'\nset xlabel '" << axis << "'\nset ylabel '" << gp_title(observable)
          << "'\nset object 1 rect from graph 0, first " << f0 - 2 * u0 << " to graph 1, first " << f0 + 2 * u0
          << " fc rgb '#dddddd' fs solid 0.5 noborder behind\n"
          << "plot '" << stem << ".dat' index " << b << " using 1:2:3 with yerrorbars pt 7 title \"" << family << "\", f"
@@ -559,7 +562,7 @@ void reference_run_section(std::ostream& md, const Study& study, const Configura
 // limit lies, how fast the runs approach it, and how far the thesis's dt and the recommended
 // one are from it.
 void glance_section(std::ostream& md, const StudyAnalysis& analysis) {
-  if (analysis.convergence.empty()) return;
+  if (analysis.convergence.empty() || analysis.convergence.front()["refined"] != "integrator.dt") return;
   auto gci_at = [](const json& entry, double dt) -> std::string {
     for (const auto& level : entry["levels_against_limit"])
       if (std::abs(level["dt"].get<double>() - dt) <= 1e-9 * dt)
@@ -600,14 +603,17 @@ void glance_section(std::ostream& md, const StudyAnalysis& analysis) {
 // against the finest run leaves out.
 void convergence_section(std::ostream& md, const StudyAnalysis& analysis) {
   if (analysis.convergence.empty()) return;
-  md << "## Discretisation error: the dt -> 0 limit (Richardson extrapolation)\n\n"
-     << "Per family and observable, a weighted fit of f(dt) = f0 + C dt^p to every completed dt gives the "
-        "observed order p and the extrapolated limit f0 with their standard uncertainties; the GCI "
-        "(grid convergence index, Roache; Celik et al. 2008) of the finest dt is Fs |f1 - f2| / (r^p - 1), "
-        "Fs = 1.25 in the asymptotic range, 3 otherwise. *certified*: the finest dt's GCI is within the "
-        "tolerance. *dt for tolerance*: where the fitted |C| dt^p equals the tolerance.\n\n"
-     << "| family | observable | verdict | p | limit f0 | GCI of finest dt | asymptotic | certified | dt for "
-        "tolerance |\n|---|---|---|---|---|---|---|---|---|\n";
+  const std::string key = analysis.convergence.front()["refined"].get<std::string>();
+  const std::string h = key.substr(key.find('.') + 1);
+  md << "## Discretisation error: the " << h << " -> 0 limit (Richardson extrapolation)\n\n"
+     << "Per family and observable, a weighted fit of f(h) = f0 + C h^p (h = " << key
+     << ") to every completed level gives the observed order p and the extrapolated limit f0 with their standard "
+        "uncertainties; the GCI (grid convergence index, Roache; Celik et al. 2008) of the finest level is "
+        "Fs |f1 - f2| / (r^p - 1), Fs = 1.25 in the asymptotic range, 3 otherwise. *certified*: the finest "
+        "level's GCI is within the tolerance. *"
+     << h << " for tolerance*: where the fitted |C| h^p equals the tolerance.\n\n"
+     << "| family | observable | verdict | p | limit f0 | GCI of finest " << h << " | asymptotic | certified | " << h
+     << " for tolerance |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : analysis.convergence) {
     md << "| " << c["family"].get<std::string>() << " | " << c["observable"].get<std::string>() << " | "
        << c["verdict"].get<std::string>();

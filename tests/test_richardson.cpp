@@ -189,4 +189,35 @@ BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_
              a["limited_by"]);
 }
 
+// The stiffness ladder (delta_max -> 0 is the rigid limit) gets the same treatment; no dt
+// selection, since dt is not swept.
+BOOST_AUTO_TEST_CASE(a_stiffness_study_extrapolates_to_the_rigid_limit) {
+  const std::string text =
+      std::string("name = \"stiff\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+      "/scenes/thesis-drum-delta-max.toml\"\nverification = \"none\"\n"
+      "[sweep]\n\"contact.delta_max\" = [7.0710678118654755e-5, 1e-4, 1.4142135623730951e-4, 2e-4]\n"
+      "[reference]\n\"contact.delta_max\" = 1.4142135623730951e-4\n[tolerance]\nangle_mid_deg = 1.0\n";
+  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points) {
+    const double delta = p.settings.front().second.number;
+    points.push_back({{"status", "completed"},
+                      {"observables", {{"angle_mid_deg", 30.0 + 2e4 * delta}}},
+                      {"uncertainties", {{"angle_mid_deg", 0.01}}},
+                      {"wall_seconds", 1.0},
+                      {"simulated_time", 1.0},
+                      {"steps", 1000.0},
+                      {"dt", 5e-6},
+                      {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}});
+  }
+  const auto analysis = drumdem::analyse_study(study, points);
+  BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
+  const auto& c = analysis.convergence[0];
+  BOOST_TEST(c["refined"] == "contact.delta_max");
+  BOOST_TEST_REQUIRE(c["verdict"] == "converging", c.dump(1));
+  BOOST_TEST(std::abs(c["order"].get<double>() - 1.0) < 1e-6);
+  BOOST_TEST(std::abs(c["limit"].get<double>() - 30.0) < 1e-6);
+  BOOST_TEST(analysis.selection.empty());
+}
+
 BOOST_AUTO_TEST_SUITE_END()
