@@ -25,7 +25,7 @@ std::uint64_t fnv1a(std::string_view bytes) {
   return h;
 }
 
-std::uint64_t byteswap(std::uint64_t v) {
+[[maybe_unused]] std::uint64_t byteswap(std::uint64_t v) {  // used on big-endian machines only
   std::uint64_t out = 0;
   for (int k = 0; k < 8; ++k) out |= ((v >> (8 * k)) & 0xFFu) << (8 * (7 - k));
   return out;
