@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
 namespace drumdem {
@@ -108,46 +109,19 @@ std::string number(double v) {
   return s.str();
 }
 
-}  // namespace
-
-ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
-  std::sort(levels.begin(), levels.end(), [](const auto& a, const auto& b) { return a.h < b.h; });
+// Fits f0 + C h^p to the levels (finest first, resolved, monotone: checked by the caller) and
+// judges whether they are in the asymptotic range.
+ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
   ConvergenceEstimate e;
-  e.levels = static_cast<int>(levels.size());
-  if (levels.size() < 3) {
-    e.explanation = "a ladder of " + std::to_string(levels.size()) + " level(s); the order needs at least three";
-    return e;
-  }
-  // Successive differences, finest first, and the noise they carry.
   const std::size_t n = levels.size();
+  e.levels = e.levels_used = static_cast<int>(n);
   std::vector<double> difference(n - 1), noise(n - 1);
-  int resolved = 0;
   for (std::size_t k = 0; k + 1 < n; ++k) {
     difference[k] = levels[k + 1].value - levels[k].value;
     noise[k] = std::hypot(levels[k].uncertainty, levels[k + 1].uncertainty);
-    resolved += std::abs(difference[k]) > 2 * noise[k];
   }
-  if (resolved < 2) {
-    e.verdict = ConvergenceVerdict::noise_dominated;
-    e.explanation = std::to_string(resolved) + " of " + std::to_string(n - 1) +
-                    " successive differences exceed twice their uncertainty: the ladder cannot tell an order "
-                    "(more seeds, longer runs or coarser levels would)";
-    return e;
-  }
-  // Oscillatory: resolved differences of both signs.
-  bool positive = false, negative = false;
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    if (std::abs(difference[k]) <= 2 * noise[k]) continue;
-    (difference[k] > 0 ? positive : negative) = true;
-  }
-  if (positive && negative) {
-    e.verdict = ConvergenceVerdict::oscillatory;
-    e.explanation = "successive differences change sign: the observable oscillates as h is refined, no order fits";
-    return e;
-  }
-
   // The fit, in scaled variables; started from the constant-ratio three-level order of the two
-  // largest resolved differences in a row.
+  // coarsest differences in a row of one sign.
   FitData data;
   const double h1 = levels[0].h, f1 = levels[0].value;
   double scale = 0;
@@ -214,11 +188,76 @@ ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
   e.gci_fine = e.safety_factor * std::abs(difference[0]) / (std::pow(r21, e.order) - 1.0);
   std::ostringstream why;
   why << "order " << number(e.order) << " +- " << number(e.order_uncertainty) << " fitted to " << n << " levels"
-      << (e.asymptotic ? ", in the asymptotic range (Fs = 1.25)"
-                       : ", not shown to be in the asymptotic range (Fs = 3)");
+      << (e.asymptotic                           ? ", in the asymptotic range (Fs = 1.25)"
+          : e.order_uncertainty > 0.25 * e.order ? ", the order known to no better than a quarter of itself (Fs = 3)"
+                                                 : ", not shown to be in the asymptotic range (Fs = 3)");
   if (e.uncertainties_scaled) why << "; uncertainties scaled by sqrt(chi2/dof) = " << number(std::sqrt(e.chi2_per_dof));
   e.explanation = why.str();
   return e;
+}
+
+}  // namespace
+
+ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
+  std::sort(levels.begin(), levels.end(), [](const auto& a, const auto& b) { return a.h < b.h; });
+  ConvergenceEstimate e;
+  e.levels = static_cast<int>(levels.size());
+  if (levels.size() < 3) {
+    e.explanation = "a ladder of " + std::to_string(levels.size()) + " level(s); the order needs at least three";
+    return e;
+  }
+  // Successive differences, finest first, and the noise they carry.
+  const std::size_t n = levels.size();
+  std::vector<double> difference(n - 1), noise(n - 1);
+  int resolved = 0;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    difference[k] = levels[k + 1].value - levels[k].value;
+    noise[k] = std::hypot(levels[k].uncertainty, levels[k + 1].uncertainty);
+    resolved += std::abs(difference[k]) > 2 * noise[k];
+  }
+  if (resolved < 2) {
+    e.verdict = ConvergenceVerdict::noise_dominated;
+    e.explanation = std::to_string(resolved) + " of " + std::to_string(n - 1) +
+                    " successive differences exceed twice their uncertainty: the ladder cannot tell an order "
+                    "(more seeds, longer runs or coarser levels would)";
+    return e;
+  }
+  // Oscillatory: resolved differences of both signs.
+  bool positive = false, negative = false;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (std::abs(difference[k]) <= 2 * noise[k]) continue;
+    (difference[k] > 0 ? positive : negative) = true;
+  }
+  if (positive && negative) {
+    e.verdict = ConvergenceVerdict::oscillatory;
+    e.explanation = "successive differences change sign: the observable oscillates as h is refined, no order fits";
+    return e;
+  }
+
+  // The asymptotic range is where the finest levels are: with the coarsest levels a ladder can
+  // follow another power (the drum's angle does), and one power law fitted through all of them
+  // then misses the limit. So the fit starts with every level and drops the coarsest while one
+  // power law does not fit them: rejected at the 0.1 % level by its chi2 when the levels carry
+  // uncertainties, outside the asymptotic range (as judged in fit_finest) when they do not. Down
+  // to the finest three, which a power law fits exactly; if those give no fit, the widest fit
+  // that did converge is kept, its uncertainties scaled by its chi2.
+  const bool weighted = std::all_of(levels.begin(), levels.end(), [](const auto& l) { return l.uncertainty > 0; });
+  ConvergenceEstimate best;
+  std::optional<ConvergenceEstimate> widest_fit;
+  for (std::size_t m = n; m >= 3; --m) {
+    best = fit_finest(std::vector<LadderLevel>(levels.begin(), levels.begin() + static_cast<std::ptrdiff_t>(m)));
+    if (best.fitted() && !widest_fit) widest_fit = best;
+    const int dof = static_cast<int>(m) - 3;
+    const bool power_law_fits =
+        weighted ? dof == 0 || gsl_cdf_chisq_Q(best.chi2_per_dof * dof, dof) >= 1e-3 : best.asymptotic;
+    if (best.fitted() && power_law_fits) break;
+    if (m == 3 && !best.fitted() && widest_fit) best = *widest_fit;
+  }
+  best.levels = static_cast<int>(n);
+  if (best.levels_used < best.levels && best.fitted())
+    best.explanation += "; the " + std::to_string(best.levels - best.levels_used) +
+                        " coarsest level(s) left out (one power law does not fit them with the finer ones)";
+  return best;
 }
 
 }  // namespace drumdem

@@ -32,13 +32,16 @@ std::string_view to_string(ConvergenceVerdict verdict);
 struct ConvergenceEstimate {
   ConvergenceVerdict verdict = ConvergenceVerdict::too_few_levels;
   std::string explanation;  // one sentence for a report: why this verdict
-  int levels = 0;
+  int levels = 0;           // in the ladder
+  int levels_used = 0;      // by the fit: the finest ones, those in the asymptotic range
   // Set when converging.
   double order = 0, order_uncertainty = 0;  // p and its standard uncertainty
-  double limit = 0, limit_uncertainty = 0;  // f0 = f(h -> 0) and its standard uncertainty
-  double coefficient = 0;                   // C, in f(h) = f0 + C h^p
-  double chi2_per_dof = 0;                  // of the weighted fit; 0 when it is exactly determined
-  bool uncertainties_scaled = false;        // chi2/dof > 1: the fit's uncertainties scaled by sqrt(chi2/dof)
+  // f0 = f(h -> 0) and its standard uncertainty: the statistical one, from the levels' noise. What
+  // the fitted form itself may miss (higher powers) is what the GCI bounds.
+  double limit = 0, limit_uncertainty = 0;
+  double coefficient = 0;             // C, in f(h) = f0 + C h^p
+  double chi2_per_dof = 0;            // of the weighted fit; 0 when it is exactly determined
+  bool uncertainties_scaled = false;  // chi2/dof > 1: the fit's uncertainties scaled by sqrt(chi2/dof)
   // The grid convergence index of the finest level: Fs |f1 - f2| / (r21^p - 1), in the
   // observable's unit, with Fs = 1.25 when the ladder is in its asymptotic range, 3 otherwise.
   double gci_fine = 0;
@@ -54,7 +57,8 @@ struct ConvergenceEstimate {
   std::optional<double> h_for_error(double tolerance) const;
 };
 
-// The levels in any order (sorted here, finest first); three at least, h all distinct.
+// The levels in any order (sorted here, finest first); three at least, h all distinct. The fit
+// uses the finest levels that are in the asymptotic range (three at least): levels_used.
 ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels);
 
 }  // namespace drumdem

@@ -105,16 +105,23 @@ BOOST_AUTO_TEST_CASE(oscillatory_noise_dominated_divergent_and_short_ladders_are
   BOOST_TEST(estimate_convergence(ladder(23.8, 3e-5, -1.0, 0.001, rng)).verdict == ConvergenceVerdict::divergent);
   BOOST_TEST(estimate_convergence(ladder(23.8, C, 1.0, 0.0, rng, 1.0, 2)).verdict ==
              ConvergenceVerdict::too_few_levels);
-  // Not in the asymptotic range: a second power enters at the coarse end (f0 + C h + D h^3).
+  // A second power at the coarse end (f0 + C h + D h^2, the quadratic term 4 times the linear
+  // one at the coarsest level, a quarter of it at the finest): one power law cannot fit all five
+  // levels, so the coarsest are left out, and the finest levels extrapolate to f0.
   std::vector<LadderLevel> mixed;
+  std::normal_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < 5; ++k) {
-    const double h = 1e-5 * std::pow(2.0, k);
-    mixed.push_back({h, 23.8 + C * h + 2e15 * h * h * h, 0.0});
+    const double x = std::pow(2.0, k);
+    mixed.push_back({1e-5 * x, 24.0 + 0.4 * x + 0.1 * x * x + 0.002 * unit(rng), 0.002});
   }
   const auto e = estimate_convergence(mixed);
+  BOOST_TEST_MESSAGE("mixed powers: " << e.explanation << "; limit " << e.limit << " +- " << e.limit_uncertainty
+                                      << ", GCI " << e.gci_fine);
   BOOST_TEST_REQUIRE(e.fitted(), e.explanation);
-  BOOST_TEST(!e.asymptotic);
-  BOOST_TEST(e.safety_factor == 3.0);
+  BOOST_TEST(e.levels == 5);
+  BOOST_TEST(e.levels_used < 5);
+  BOOST_TEST(contains(e.explanation, "coarsest level(s) left out"), e.explanation);
+  BOOST_TEST(std::abs(e.limit - 24.0) <= e.gci_fine, e.limit);
 }
 
 // Where the limit is known exactly: the two-grain collision's restitution as dt -> 0 is the
