@@ -171,6 +171,9 @@ nlohmann::ordered_json verification_json(const Verification& v, bool quick) {
     x["pairwise_orders"] = pairwise;
     x["expected_order"] = l.expected_order;
     x["why"] = l.why;
+    x["order_margin"] = order_margin;
+    if (!l.exact.empty()) x["exact"] = l.exact;
+    if (!l.verdict.empty()) x["verdict"] = l.verdict;
     x["pass"] = l.pass;
     ladders.push_back(x);
   }
@@ -181,7 +184,7 @@ nlohmann::ordered_json verification_json(const Verification& v, bool quick) {
                       {"name", c.name},
                       {"scheme", c.scheme},
                       {"measured", c.measured},
-                      {"reference", c.reference},
+                      {"bound_applied", c.reference},
                       {"criterion", c.criterion},
                       {"note", c.note},
                       {"pass", c.pass}});
@@ -195,7 +198,7 @@ void print_verification_table(const Verification& v) {
     std::printf("%-11s %-18s %-28s %5.2f %5s %11.3e %11.3e %7s %5.1f %s\n", l.problem.c_str(), l.metric.c_str(),
                 l.scheme.c_str(), l.restitution, phase_text(l.onset_phase).c_str(), error_near(l, 80), l.error.back(),
                 l.fit.valid() ? fmt(l.fit.order, "%.2f").c_str() : "r-off", l.expected_order, l.pass ? "pass" : "FAIL");
-  std::printf("\n%-10s %-28s %-90s %12s %12s %s\n", "group", "integrator", "check", "measured", "reference", "result");
+  std::printf("\n%-10s %-28s %-90s %12s %12s %s\n", "group", "integrator", "check", "measured", "bound", "result");
   for (const auto& c : v.checks)
     std::printf("%-10s %-28s %-90s %12.6g %12.6g %s\n", c.group.c_str(), c.scheme.c_str(), c.name.c_str(), c.measured,
                 c.reference, c.pass ? "pass" : "FAIL");
@@ -278,14 +281,18 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
   r << "## Expected orders, and why\n\n| integrator | problem | eps | expected | why |\n|---|---|---|---|---|\n";
   std::set<std::string> seen;
   for (const auto& l : v.ladders) {
-    const std::string key = l.scheme + l.problem + (l.restitution < 1 ? "d" : "e");
+    const std::string key = l.scheme + l.problem + (l.restitution < 1 ? "d" : "e") + l.why;
     if (!seen.insert(key).second) continue;
     r << "| " << l.scheme << " | " << l.problem << " | " << (l.restitution < 1 ? "< 1" : "1") << " | "
       << l.expected_order << " | " << l.why << " |\n";
   }
   r << "\nA ladder passes when its least-squares order over the fit window (the finest five levels, N = 320 to 5120) "
        "is at "
-    << "least the expected order minus 0.3. Orders well above the expectation are real (see the table): for the "
+    << "least the expected order minus " << order_margin
+    << "; a NaN or missing error fails, and errors at round-off with no order to fit pass only where the ladder "
+       "states why the scheme is exact there (none does today). The expected orders are stated in "
+       "`verification/catalogue.cpp`, not read from the integrator headers (a test holds the two to agree). "
+    << "Orders well above the expectation are real (see the table): for the "
        "elastic "
     << "collision the leapfrogs' restitution converges at order 3 to 4 (their energy error is bounded and returns to "
     << "near zero after a symmetric contact), and the predicted variants reach order 2 in restitution although their "
@@ -342,7 +349,7 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
                                                                 {"cohesion", "Cohesion"}};
   for (const auto& [group, title] : titles) {
     r << "\n## " << title
-      << "\n\n| integrator | check | measured | reference | criterion | note | result "
+      << "\n\n| integrator | check | measured | bound applied | criterion | note | result "
          "|\n|---|---|---|---|---|---|---|\n";
     for (const auto& c : v.checks)
       if (c.group == group)
@@ -350,11 +357,13 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
           << fmt(c.reference, "%.6g") << " | " << c.criterion << " | " << c.note << " | "
           << (c.pass ? "pass" : "**FAIL**") << " |\n";
   }
-  r << "\nStability: the reference is the linear stability limit of each scheme *as implemented*: its own `step()` "
-       "applied to "
-       "the damped oscillator a = -w0^2 x - 2 beta v, and the spectral radius of the resulting amplification matrix; "
-       "the "
-       "measurement bisects on w0*dt with a grain pressed on the drum wall by gravity, through the force kernel.\n";
+  r << "\nStability: the bound is the linear stability limit derived on paper from each scheme's update formulas "
+       "(Euler 2 zeta; the thesis's trapezoid min(4 zeta, 1/zeta); the leapfrogs the central-difference bound "
+       "2(sqrt(1+zeta^2) - zeta); the predicted variants the smallest Jury bound of their cubic, "
+       "2(sqrt(1+4 zeta^2) - 2 zeta) in the catalogue's range; derivation in verification/stability_checks.cpp); "
+       "the note gives the spectral radius of the scheme's own `step()` on the damped oscillator as the explanation. "
+       "The measurement bisects on w0*dt with a grain pressed on the drum wall by gravity, through the force "
+       "kernel.\n";
   write_file_atomically(dir / "report.md", r.str());
 }
 

@@ -3,8 +3,10 @@
 // `build/app/drumdem verify --write-golden tests/golden/verification.json`).
 #include <boost/test/unit_test.hpp>
 
+#include <cmath>
 #include <fstream>
 
+#include "verification/convergence.hpp"
 #include "verification/golden.hpp"
 
 using namespace drumdem;
@@ -29,6 +31,34 @@ BOOST_AUTO_TEST_CASE(the_comparison_catches_a_worse_error_and_a_lower_order) {
   worse.ladders[1].fit.order -= 0.2;
   const auto found = regressions(worse, golden);
   BOOST_TEST(found.size() == 2u);
+}
+
+// An error that vanishes or turns NaN, or an order that stops being fitted, is a change to
+// explain, not an improvement.
+BOOST_AUTO_TEST_CASE(an_error_that_vanishes_is_a_regression_not_an_improvement) {
+  Verification v;
+  Ladder l;
+  l.problem = "in-contact";
+  l.metric = "gap at t_c/2";
+  l.scheme = "position-leapfrog";
+  l.restitution = 0.5;
+  l.onset_phase = -1;
+  for (int k = 0; k < 10; ++k) l.record(10 << k, 1e-3 / (1 << k), 1e-3 / (1 << k));
+  l.fit = fit_order(l.dt, l.error, 1e-12, 5);
+  v.ladders.push_back(l);
+  const nlohmann::json golden = golden_from(v);
+  BOOST_TEST(regressions(v, golden).empty());
+  Verification better = v;
+  better.ladders[0].error[3] *= 0.5;  // N = 80: a real improvement
+  BOOST_TEST(regressions(better, golden).empty());
+  for (double now : {0.0, 1e-16, static_cast<double>(NAN)}) {
+    Verification changed = v;
+    changed.ladders[0].error[3] = now;
+    BOOST_TEST_CONTEXT("error at N = 80 now " << now) { BOOST_TEST(regressions(changed, golden).size() == 1u); }
+  }
+  Verification unfitted = v;
+  unfitted.ladders[0].fit = OrderFit{};
+  BOOST_TEST(regressions(unfitted, golden).size() == 1u);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -19,6 +19,10 @@ struct Ladder {
   OrderFit fit;
   double expected_order = 0;
   std::string why;  // the reason for the expected order
+  // Why the scheme is exact on this ladder, where its errors may sit at round-off with no
+  // order to fit; empty (every ladder today): errors at round-off are not a pass.
+  std::string exact;
+  std::string verdict;  // why it failed, when it did: "", "NaN or missing error", ...
   bool pass = false;
 
   void record(double steps, double step_size, double err) {
@@ -28,12 +32,15 @@ struct Ladder {
   }
 };
 
-// One scalar check against a reference, with its criterion.
+// One scalar check against a bound, with its criterion.
 struct Check {
   std::string group;  // stability, energy, friction, cohesion, clipping, ...
   std::string name;
   std::string scheme;
   double measured = 0;
+  // The value `measured` is compared with, as the criterion applies it (the report's "bound
+  // applied" column): a limit it must stay below, or the value it must match within the
+  // criterion's tolerance.
   double reference = 0;
   std::string criterion;  // what must hold, in words
   std::string note;
@@ -62,8 +69,37 @@ struct VerificationOptions {
 
 Verification run_verification(const VerificationOptions& options);
 
+// The largest stable w0*dt of `scheme` on the damped oscillator with damping ratio zeta,
+// derived on paper from the scheme's update formulas (the derivation is in
+// stability_checks.cpp), not from its step(); 0 where it is unstable at every dt. `formula`
+// names the closed form. Throws std::invalid_argument for an unknown scheme.
+double derived_stability_limit(const std::string& scheme, double zeta, std::string& formula);
+
+// The global orders the catalogue expects of each scheme on a smooth problem, stated here with
+// their reasons before any measurement. The integrator headers declare the same numbers
+// (order_conservative, order_velocity_dependent) for the run loop and the docs; a test checks
+// that the two agree, so lowering a header's constant relaxes neither the catalogue nor the
+// order pinning.
+struct StatedOrders {
+  const char* scheme;
+  int conservative;        // no velocity-dependent force
+  int velocity_dependent;  // with the dashpot, on the smooth in-contact problem
+  const char* why_conservative;
+  const char* why_velocity_dependent;
+};
+const std::vector<StatedOrders>& stated_orders();
+// Throws std::invalid_argument for a scheme the catalogue states nothing about.
+const StatedOrders& stated_orders_of(const std::string& scheme);
+
+// A ladder passes when its fitted order is at least the expected one minus this: about twice
+// the largest shortfall measured on the catalogue's ladders (0.92 +- 0.02 against 1, the
+// 20-grain cluster with position-leapfrog-predicted; 0.923 for its peak overlap at eps 0.9,
+// onset 0.9 into a step). A scheme one order lower than stated misses by 1.
+inline constexpr double order_margin = 0.15;
+
 // The expected order of a ladder, and why (stated before measuring, from the scheme's design).
+// onset_phase: where the contact begins within a step, -1 where it does not apply.
 double expected_order(const std::string& scheme, const std::string& problem, const std::string& metric,
-                      double restitution, std::string& why);
+                      double restitution, double onset_phase, std::string& why);
 
 }  // namespace drumdem

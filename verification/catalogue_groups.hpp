@@ -27,9 +27,17 @@ inline bool is_leapfrog(const std::string& scheme) { return scheme.find("leapfro
 Ladder make_ladder(const std::string& problem, const std::string& metric, const std::string& scheme, double eps,
                    double phase);
 
+// Errors at or below this are round-off: they end a ladder's fit window.
+inline constexpr double round_off_floor = 1e-12;
+
 // Fits the ladder's order (its skip_coarse coarsest levels left out), states the expected
 // order, judges it, and appends it to v.ladders.
 void add_ladder(Verification& v, Ladder ladder, int skip_coarse);
+
+// Why a fitted ladder fails, empty when it passes: a NaN, infinite, negative or missing error
+// fails; a valid fit passes at the expected order minus order_margin; no valid fit (round-off
+// over the window) passes only where ladder.exact states why.
+std::string judge_ladder(const Ladder& ladder, int skip_coarse);
 
 // One grain against the drum wall, the grains left to the caller: scheme, drum radius (m),
 // gravity (m/s^2), restitution, friction coefficient, dt (s).

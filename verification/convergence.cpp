@@ -1,5 +1,6 @@
 #include "verification/convergence.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gsl/gsl_fit.h>
@@ -9,12 +10,17 @@ namespace drumdem {
 OrderFit fit_order(const std::vector<double>& dt, const std::vector<double>& error, double floor, int skip_coarse) {
   OrderFit fit;
   const int n = static_cast<int>(dt.size());
+  if (static_cast<int>(error.size()) != n) return fit;
   for (int k = 0; k + 1 < n; ++k)
     fit.pairwise.push_back(
         error[k] > 0 && error[k + 1] > 0 ? std::log(error[k] / error[k + 1]) / std::log(dt[k] / dt[k + 1]) : NAN);
-  // The window: from skip_coarse to the last point above the floor.
+  // The window: from skip_coarse to the last point above the floor. A NaN (or infinite)
+  // error anywhere gives no fit: "error[k] > floor" is false for a NaN and would otherwise end
+  // the window quietly, leaving a fit over the points before it.
   fit.first = std::min(skip_coarse, n - 1);
   fit.last = fit.first - 1;
+  for (int k = 0; k < n; ++k)
+    if (!std::isfinite(error[k])) return fit;
   for (int k = fit.first; k < n && error[k] > floor; ++k) fit.last = k;
   if (!fit.valid()) return fit;
   std::vector<double> lx, ly;

@@ -15,8 +15,9 @@ struct OrderFit {
   bool valid() const { return last - first >= 1; }
 };
 
-// Errors at or below floor (round-off) are left out of the window, as are the points before
-// `skip_coarse` (pre-asymptotic).
+// Errors at or below floor (round-off) end the window, the points before `skip_coarse`
+// (pre-asymptotic) are left out of it; a NaN or infinite error anywhere, or fewer errors than
+// steps, gives no fit (valid() false).
 OrderFit fit_order(const std::vector<double>& dt, const std::vector<double>& error, double floor = 1e-13,
                    int skip_coarse = 1);
 

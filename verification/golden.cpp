@@ -52,11 +52,20 @@ std::vector<std::string> regressions(const Verification& v, const nlohmann::json
     for (double n : golden_reference_steps) {
       const std::string field = "error_N" + std::to_string(static_cast<int>(n));
       const double was = g.at(field).get<double>(), now = error_at(l, n);
+      const std::string at = key + ": error at N = " + std::to_string(static_cast<int>(n));
       if (!(now <= was * (1.0 + error_tolerance) + 1e-15))
-        out.push_back(key + ": error at N = " + std::to_string(static_cast<int>(n)) + " grew from " +
-                      std::to_string(was) + " to " + std::to_string(now));
+        out.push_back(at + " grew from " + std::to_string(was) + " to " + std::to_string(now));
+      // An error that vanishes is more often a measurement that stopped measuring (a metric
+      // short-circuited, a comparison with itself) than a scheme that became exact.
+      else if (now <= golden_vanished_error && was > golden_vanished_error)
+        out.push_back(at + " fell from " + std::to_string(was) + " to " + std::to_string(now) +
+                      ": a change to explain (regenerate the golden file with the reason), not an improvement");
     }
-    if (!g.at("order").is_null() && l.fit.valid() && l.fit.order < g.at("order").get<double>() - order_tolerance)
+    const bool had_order = !g.at("order").is_null();
+    if (had_order && !l.fit.valid())
+      out.push_back(key + ": fitted order " + std::to_string(g.at("order").get<double>()) +
+                    " is now no fit at all (errors at round-off or not finite)");
+    if (had_order && l.fit.valid() && l.fit.order < g.at("order").get<double>() - order_tolerance)
       out.push_back(key + ": fitted order fell from " + std::to_string(g.at("order").get<double>()) + " to " +
                     std::to_string(l.fit.order));
   }

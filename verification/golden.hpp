@@ -18,6 +18,9 @@ namespace drumdem {
 inline constexpr double golden_error_tolerance = 0.01;
 inline constexpr double golden_order_tolerance = 0.05;
 inline constexpr double golden_reference_steps[] = {80.0, 1280.0};
+// An error at or below this that was above it in the golden file has vanished: a regression
+// to explain, not an improvement (the smallest stored error is 3.6e-13).
+inline constexpr double golden_vanished_error = 1e-14;
 
 std::string ladder_key(const Ladder& l);
 nlohmann::ordered_json golden_from(const Verification& v);
