@@ -290,6 +290,34 @@ BOOST_AUTO_TEST_CASE(dury_fit_recovers_a_known_c) {
   BOOST_TEST(std::abs(ratio - 2.0) < 0.05);
 }
 
+// Anchored on numbers computed by hand from MODEL.md's cubic, not by dury_angle_deg: choose the
+// slope y' and solve the cubic for omega instead, omega = (y'^3 - y'^2 t0 + y' - t0) / (c R^2).
+BOOST_AUTO_TEST_CASE(dury_model_and_fit_match_hand_computed_points) {
+  // Bo = 0: t0 = mu = 0.6; y' = 1 (45 deg): c omega R^2 = 1 - 0.6 + 1 - 0.6 = 0.8, so with
+  // c = 100 s/m^2 and R = 0.05 m, omega = 0.8 / 0.25 = 3.2 rad/s.
+  BOOST_TEST(dury_angle_deg(100.0, {3.2, 0.05, 0, 0.6, 0}) == 45.0, boost::test_tools::tolerance(1e-9));
+  // Bo = 10: f = (sqrt(pi)/2) 10 / 21 = 0.4220128216, t0 = 0.6 (1 + f) = 0.8532076930.
+  BOOST_TEST(dury_static_tangent(10, 0.6) == 0.8532076930, boost::test_tools::tolerance(1e-9));
+  // y' = 2 (63.434949 deg): c omega R^2 = 8 - 4 t0 + 2 - t0 = 10 - 5 t0 = 5.733961535, so
+  // omega = 5.733961535 / 0.25 = 22.93584614 rad/s at c = 100.
+  BOOST_TEST(dury_angle_deg(100.0, {22.93584614, 0.05, 10, 0.6, 0}) == 63.43494882, boost::test_tools::tolerance(1e-8));
+  // A fit to points made the same way recovers c = 40 s/m^2: each point's omega from its
+  // chosen slope, its angle atan(y') in degrees, with no call into the model.
+  const double c = 40.0, radius = 0.05, mu = 0.6;
+  std::vector<DuryPoint> points;
+  for (double bond : {0.0, 2.0, 10.0}) {
+    const double k = bond < 1 ? 1.0 : 2.0;
+    const double t0 = mu * (1 + 0.5 * std::sqrt(std::numbers::pi) * bond / (1 + k * bond));
+    for (double slope : {1.2, 1.5, 2.0, 2.5}) {
+      const double omega = (slope * slope * slope - slope * slope * t0 + slope - t0) / (c * radius * radius);
+      points.push_back({omega, radius, bond, mu, std::atan(slope) * 180 / std::numbers::pi});
+    }
+  }
+  const DuryFit fit = fit_dury(points, 1.0);
+  BOOST_TEST(fit.c == c, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(fit.residual_rms_deg < 1e-6);
+}
+
 BOOST_AUTO_TEST_CASE(series_gathers_runs_and_fits_the_model, *boost::unit_test::label("integration")) {
   std::vector<fs::path> runs;
   for (double rpm : {20.0, 40.0, 60.0}) {

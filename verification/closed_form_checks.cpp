@@ -4,7 +4,9 @@
 // are the analytic results that pin those effects as the integrators and the kernel see them.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "core/grains.hpp"
@@ -20,14 +22,32 @@ namespace drumdem::catalogue {
 // Closed forms with friction and cohesion, 2D disks (I = m R^2 / 2), on a flat wall (a drum of
 // radius 1000 m: its curvature over a contact is below 1e-6).
 
+namespace {
+// The largest |e - e*| each scheme may make on the clipped oblique impact at 200 steps per
+// collision (eps 0.5): 2.5 times the error measured on the development machine, given beside
+// each. First order for every scheme here (the clipped force still jumps at onset).
+double clipped_restitution_error_bound(const std::string& scheme) {
+  if (scheme == "euler") return 2.5 * 0.0148;
+  if (scheme == "trapezoid") return 2.5 * 0.0073;
+  if (scheme == "velocity-leapfrog") return 2.5 * 1.03e-4;
+  if (scheme == "position-leapfrog") return 2.5 * 2.02e-3;
+  if (scheme == "velocity-leapfrog-predicted") return 2.5 * 3.5e-4;
+  if (scheme == "position-leapfrog-predicted") return 2.5 * 1.55e-3;
+  throw std::invalid_argument("no clipped restitution error bound for scheme '" + scheme + "'");
+}
+}  // namespace
+
 void friction_checks(Verification& v, const VerificationOptions&) {
   const LinearContact wall = linear_contact(stiffness, 0.5, grain_mass);
   const double dt = wall.collision_time() / 200.0;
   for (const auto& scheme : integrator_names()) {
     // Oblique impact in gross sliding, with the attraction clipped so that |F_n| = F_n: the
     // tangential impulse is then exactly mu times the normal one at every evaluation, so
-    // v_t' = v_t - mu (1 + e) v_n and omega' = -2 mu (1 + e) v_n / R hold to round-off with the
-    // measured e, which is compared with the clipped closed form.
+    // v_t' = v_t - mu (1 + e) v_n and omega' = -2 mu (1 + e) v_n / R with e the outgoing
+    // normal restitution. The reference takes e from the requested eps = 0.5 (the clipped
+    // closed form e*), not from the run: the scheme's own restitution error |e - e*| then
+    // enters as mu v_n |e - e*| in v_t' and 2 mu v_n |e - e*| / R in omega', and is bounded
+    // per scheme by clipped_restitution_error_bound.
     {
       const double mu = 0.1, vn = 0.1, vt = 1.0;
       Scene s = wall_scene(scheme, flat, 0.0, 0.5, mu, dt);
@@ -45,18 +65,28 @@ void friction_checks(Verification& v, const VerificationOptions&) {
       const double out_n = g.vx[0] * nx + g.vy[0] * ny;
       const double out_t = g.vx[0] * ny - g.vy[0] * nx;  // along (ny, -nx) = +x at the bottom
       const double e = out_n / vn;
-      const double expected_vt = vt - mu * (1 + e) * vn;
-      // The tangential impulse gives the spin exactly: delta omega = R F_t dt / I = 2 delta v_t / R.
-      const double expected_spin = -2 * (vt - out_t) / grain_radius;
-      v.checks.push_back({"friction", "oblique sliding impact: v_t' vs v_t - mu(1+e)v_n", scheme, out_t, expected_vt,
-                          "relative difference < 1e-5 (the 1000 m wall turns the normal by ~5e-7 rad)",
-                          "clipped dashpot, eps 0.5, mu 0.1, v_t 1, v_n 0.1 m/s, 200 steps per collision",
-                          std::abs(out_t - expected_vt) < 1e-5 * std::abs(expected_vt)});
-      v.checks.push_back({"friction", "oblique sliding impact: omega' vs -2 (v_t - v_t') / R (= -2 mu (1+e) v_n / R)",
-                          scheme, g.omega[0], expected_spin, "relative difference < 1e-5", "",
-                          std::abs(g.omega[0] - expected_spin) < 1e-5 * std::abs(expected_spin)});
+      const double clipped = wall.clipped_restitution();
+      const double allowed = clipped_restitution_error_bound(scheme);
+      const double expected_vt = vt - mu * (1 + clipped) * vn;
+      const double expected_spin = -2 * mu * (1 + clipped) * vn / grain_radius;
+      // The 1000 m wall turns the normal by ~5e-7 rad over the contact: 1e-5 relative.
+      const double vt_bound = mu * vn * allowed + 1e-5 * std::abs(expected_vt);
+      const double spin_bound = 2 * mu * vn * allowed / grain_radius + 1e-5 * std::abs(expected_spin);
+      char note[200];
+      std::snprintf(note, sizeof note,
+                    "clipped dashpot, eps 0.5 (e* = %.6f), mu 0.1, v_t 1, v_n 0.1 m/s, 200 steps per collision; the "
+                    "scheme's |e - e*| = %.3g (bound %.3g)",
+                    clipped, std::abs(e - clipped), allowed);
+      const std::string criterion_vt = "|difference| <= mu v_n " + std::to_string(allowed).substr(0, 7) +
+                                       " + 1e-5 |v_t'| = " + std::to_string(vt_bound).substr(0, 8);
+      const std::string criterion_spin = "|difference| <= 2 mu v_n " + std::to_string(allowed).substr(0, 7) +
+                                         " / R + 1e-5 |omega'| = " + std::to_string(spin_bound).substr(0, 8);
+      v.checks.push_back({"friction", "oblique sliding impact: v_t' vs v_t - mu(1+e*)v_n, e* from the requested eps",
+                          scheme, out_t, expected_vt, criterion_vt, note, std::abs(out_t - expected_vt) <= vt_bound});
+      v.checks.push_back(
+          {"friction", "oblique sliding impact: omega' vs -2 mu (1+e*) v_n / R, e* from the requested eps", scheme,
+           g.omega[0], expected_spin, criterion_spin, "", std::abs(g.omega[0] - expected_spin) <= spin_bound});
       if (is_leapfrog(scheme)) {
-        const double clipped = wall.clipped_restitution();
         v.checks.push_back(
             {"clipping", "normal restitution with the attraction clipped vs closed form e*", scheme, e, clipped,
              "within 0.5% at 200 steps per collision",
@@ -106,7 +136,7 @@ void friction_checks(Verification& v, const VerificationOptions&) {
             0.5 * grain_mass * (g.vx[0] * g.vx[0] + g.vy[0] * g.vy[0]) + 0.5 * g.inertia[0] * g.omega[0] * g.omega[0];
         worst = std::max(worst, after / before - 1.0);
       }
-      v.checks.push_back({"energy", "oblique impacts 0..85 deg: largest relative energy change", scheme, worst, 0.0,
+      v.checks.push_back({"energy", "oblique impacts 0..85 deg: largest relative energy change", scheme, worst, 1e-12,
                           "never increases (<= 1e-12)", "eps 0.9, mu 0.3, 100 steps per collision", worst <= 1e-12});
     }
     // Where static friction would hold: a disk on the wall at 15 degrees (tan 15 = 0.27 < mu = 0.6).
