@@ -13,6 +13,15 @@
 
 namespace drumdem::catalogue {
 
+namespace {
+// How far the measured per-collision energy growth of Euler and the trapezoid may stray from
+// det^(t_c/dt), as a fraction of its excess over 1: measured 0.12% (Euler, 1.21801 against
+// 1.21775) and 0.05% (trapezoid, 1.10367 against 1.10362; the steps straddling onset and end
+// are partly in flight), times 2.5.
+constexpr double energy_growth_tolerance = 0.003;
+const std::string energy_growth_tolerance_text = "0.3%";
+}  // namespace
+
 // Long elastic run: one grain bouncing radially in a drum barely larger than itself, no
 // gravity, eps = 1: energy after ~1e5 wall collisions (fewer in quick mode).
 void energy_checks(Verification& v, const VerificationOptions& o) {
@@ -47,17 +56,29 @@ void energy_checks(Verification& v, const VerificationOptions& o) {
     if (is_leapfrog(scheme)) {
       k.name = "elastic energy error over " + std::to_string(collisions) + " collisions: last 1000 vs first 1000";
       k.measured = late;
-      k.reference = early;
-      k.criterion = "bounded: max error in the last 1000 collisions <= 2x that of the first 1000 (no drift)";
-      k.pass = count >= collisions && late <= 2.0 * early + 1e-12;
+      k.reference = 2.0 * early + 1e-12;
+      k.criterion =
+          "bounded: max error in the last 1000 collisions <= 2x that of the first 1000 + 1e-12 (the bound applied; no "
+          "drift)";
+      k.note = "first 1000 collisions: " + std::to_string(early) + "; ";
+      k.pass = count >= collisions && late <= k.reference;
     } else {
-      k.name = "elastic energy after " + std::to_string(count) + " collisions / initial";
-      k.measured = final_ratio;
-      k.reference = 1.0;
-      k.criterion = "grows (the scheme gains energy at every collision)";
-      k.pass = final_ratio > 1.0;
+      // In contact the step map's determinant is the energy's growth per step: 1 + h^2 for
+      // Euler, 1 + h^2 / 2 for the thesis's trapezoid (stability_checks.cpp), h = w0 dt =
+      // pi / 50; in flight both are exact. So a collision multiplies the energy by about
+      // det^(t_c / dt) = det^50: 1.218 and 1.104.
+      const double h = c.natural_frequency() * s.integrator.dt;
+      const double det = scheme == "euler" ? 1 + h * h : 1 + 0.5 * h * h;
+      const double predicted = std::pow(det, c.collision_time() / s.integrator.dt);
+      const double per_collision = std::pow(final_ratio, 1.0 / static_cast<double>(std::max(count, 1L)));
+      k.name = "elastic energy growth per collision, over " + std::to_string(count) + " collisions";
+      k.measured = per_collision;
+      k.reference = predicted;
+      k.criterion = "grows, by det(M)^(t_c/dt) per collision within " + energy_growth_tolerance_text +
+                    " of its excess over 1 (the bound applied)";
+      k.pass = final_ratio > 1.0 && std::abs(per_collision - predicted) <= energy_growth_tolerance * (predicted - 1.0);
     }
-    k.note = std::to_string(count) + " collisions at 50 steps per collision";
+    k.note += std::to_string(count) + " collisions at 50 steps per collision";
     v.checks.push_back(k);
   }
 }
