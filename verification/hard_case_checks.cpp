@@ -3,10 +3,13 @@
 // twenty grains, and the failures that matter in a production run (blow-up, overlap, energy
 // gained in a pile that can only lose it) show only with many lasting contacts.
 //
-// Each must stay numerically stable (no NaN, no overlap above 10% of a radius, no
-// grain leaving the drum) and its kinetic energy must not grow where the system only loses
-// energy. Run with the four leapfrog schemes; Euler and the trapezoid are unstable on an
-// undamped contact at every dt (the growth checks in stability_checks.cpp).
+// Each starts from a settled pile (fill.settle: the lattice fill first falls and comes to
+// rest), must stay numerically stable (no NaN, no overlap above 10% of a radius, no grain
+// leaving the drum), and where the system only loses energy its mechanical energy late in the
+// run must not exceed that of the settled state it started from. Starting from the lattice
+// itself would compare with the energy of grains still falling, which any growth hides under. Run with the four
+// leapfrog schemes; Euler and the trapezoid are unstable on an undamped contact at every dt (the growth checks in
+// stability_checks.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,8 +32,9 @@ namespace {
 struct HardCase {
   std::string name;
   Scene scene;
-  bool dissipative;  // energy can only be lost: the late kinetic energy must not exceed the early one
+  bool dissipative;  // energy can only be lost: the late energy must not exceed the settled start's
   double duration;   // s
+  double settle;     // s of fill.settle before t = 0
 };
 
 }  // namespace
@@ -51,28 +55,35 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
     s.integrator.dt = linear_contact(k, eps, 2e-6).collision_time() / 50;
     return s;
   };
+  // The fill falls about 5 mm (30 ms) and comes to rest within 0.2 s; the stiff case's settling
+  // runs at its own dt, sqrt(1000) times smaller, so it settles for less.
+  const double settle = 0.2;
   std::vector<HardCase> cases = {
-      {"dense resting pile, stopped drum", drum_scene(0, 0.9, 0.6, 200, 0), true, duration},
-      {"near-critical damping eps = 0.01", drum_scene(0, 0.01, 0.6, 200, 0), true, duration},
+      {"dense resting pile, stopped drum", drum_scene(0, 0.9, 0.6, 200, 0), true, duration, settle},
+      {"near-critical damping eps = 0.01", drum_scene(0, 0.01, 0.6, 200, 0), true, duration, settle},
       // dt is sqrt(1000) times smaller: the same number of collision times would cost 30x.
-      {"very stiff contacts, k = 2e5 N/m (1000x)", drum_scene(0, 0.9, 0.6, 2e5, 0), true, duration / 20},
+      {"very stiff contacts, k = 2e5 N/m (1000x)", drum_scene(0, 0.9, 0.6, 2e5, 0), true, duration / 20, settle / 4},
       // The lattice fill first settles without cohesion (fill.settle), as a cohesive run does.
       // With the thesis's k = 200 N/m the pile comes to rest with overlaps of 13% of a radius:
       // cohesion pulls each grain into its contacts with up to F_c = 100 m g per neighbour
       // in range, and F_c / k = 2e-5 m = 4% of R per neighbour. That is the model, not the
       // integrator: the case uses k = 2000 N/m, which keeps the same criterion meaningful.
-      {"strong cohesion Bo = 100 (k = 2000 N/m), stopped drum", drum_scene(0, 0.5, 0.6, 2000, 100), true, duration},
-      {"drum at 100 rpm", drum_scene(100, 0.9, 0.6, 200, 0), false, duration},
+      {"strong cohesion Bo = 100 (k = 2000 N/m), stopped drum", drum_scene(0, 0.5, 0.6, 2000, 100), true, duration,
+       settle},
+      {"drum at 100 rpm", drum_scene(100, 0.9, 0.6, 200, 0), false, duration, settle},
   };
-  cases[3].scene.fill->settle = 0.2;
   for (auto& hc : cases) {
     const long steps = std::lround(hc.duration / hc.scene.integrator.dt);
+    hc.scene.fill->settle = hc.settle;
+    // Settled once: the settling stage does not depend on the run's scheme.
+    const Grains settled_start = starting_grains(hc.scene);
+    const double start_energy = mechanical_energy(settled_start, hc.scene);
     for (const std::string scheme :
          {"velocity-leapfrog", "position-leapfrog", "velocity-leapfrog-predicted", "position-leapfrog-predicted"}) {
       hc.scene.integrator.scheme = scheme;
-      Grains g = starting_grains(hc.scene);
+      Grains g = settled_start;
       bool finite = true;
-      double worst_overlap = 0, early = -1e300, late = -1e300, peak_kinetic = 0;
+      double worst_overlap = 0, late = -1e300, peak_kinetic = 0;
       const long probe = std::max(1L, steps / 200);
       drive(hc.scene, g, steps, [&](long step, const Grains& state) {
         if (step % probe) return true;
@@ -85,31 +96,34 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
         }
         worst_overlap = std::max(worst_overlap, max_overlap_fraction(state, hc.scene));
         peak_kinetic = std::max(peak_kinetic, kinetic);
-        const double energy = mechanical_energy(state, hc.scene);
-        if (step <= steps / 5) early = std::max(early, energy);
-        if (step > steps - steps / 5) late = std::max(late, energy);
+        if (step > steps - steps / 5) late = std::max(late, mechanical_energy(state, hc.scene));
         return finite;
       });
-      // The discrete energy of a leapfrog fluctuates by O(dt^2) around the true one: allow 1% of
-      // the peak kinetic energy.
-      const bool energy_ok = !hc.dissipative || late <= early + 0.01 * peak_kinetic;
       Check k;
       k.group = "hard cases";
       k.name = hc.name + ": largest overlap / radius";
       k.scheme = scheme;
       k.measured = worst_overlap;
       k.reference = 0.1;
-      k.criterion =
-          std::string("finite, inside the drum, overlap <= 10% of a radius") +
-          (hc.dissipative ? ", mechanical energy in the last fifth <= first fifth (+1% of peak kinetic)" : "");
-      char note[256];
+      k.criterion = "finite, inside the drum, overlap <= 10% of a radius (the bound applied)";
+      char note[320];
       std::snprintf(note, sizeof note,
-                    "%d grains, %ld steps; mechanical energy first fifth %.4g J, last %.4g J; peak kinetic %.3g J; "
-                    "coordination at end %.2f",
-                    count, steps, early, late, peak_kinetic, coordination(g));
+                    "%d grains settled for %.3g s, then %ld steps; peak kinetic %.3g J; coordination at end %.2f",
+                    count, hc.settle, steps, peak_kinetic, coordination(g));
       k.note = note;
-      k.pass = finite && worst_overlap <= 0.1 && energy_ok;
+      k.pass = finite && worst_overlap <= 0.1;
       v.checks.push_back(k);
+      if (!hc.dissipative) continue;
+      // The discrete energy of a leapfrog fluctuates by O(dt^2) around the true one: allow 1% of
+      // the peak kinetic energy above the settled start.
+      const double allowed = start_energy + 0.01 * peak_kinetic;
+      std::snprintf(note, sizeof note, "mechanical energy at the settled start %.8g J; peak kinetic %.3g J",
+                    start_energy, peak_kinetic);
+      v.checks.push_back({"hard cases", hc.name + ": largest mechanical energy in the last fifth (J)", scheme, late,
+                          allowed,
+                          "<= the settled start's energy + 1% of the peak kinetic energy (the bound applied); "
+                          "the system only loses energy",
+                          note, finite && late <= allowed});
     }
   }
   // A resting grain must not gain energy from the friction sign flipping: a grain on the
@@ -135,7 +149,8 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
     const double chatter = 0.5 * grain_mass * std::pow(mu * 9.81 * step_dt, 2);
     v.checks.push_back(
         {"hard cases", "friction at zero slip: largest kinetic energy in the last 0.1 s / chatter scale", scheme,
-         late / chatter, 1.0, "no growth (last 0.1 s <= first 0.1 s) and below 4x the chatter scale 1/2 m (mu g dt)^2",
+         late / chatter, 4.0,
+         "below 4x the chatter scale 1/2 m (mu g dt)^2 (the bound applied), and no growth: last 0.1 s <= first 0.1 s",
          "1 s at rest on the wall, nudged by 1e-6 m/s; first 0.1 s: " + std::to_string(early / chatter).substr(0, 6) +
              " x chatter scale",
          late <= early * (1 + 1e-9) && late <= 4 * chatter});

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "integrators/integrators.hpp"
@@ -38,10 +39,12 @@ void reference_checks(Verification& v) {
       if (tol == 1e-8) loose = error;
       if (tol == 1e-12) tight = error;
     }
-    v.checks.push_back({"reference",
-                        "CVODE two-grain restitution error at rtol 1e-12, eps = " + std::to_string(eps).substr(0, 3),
-                        "cvode-adams", tight, 1e-8, "below 1e-8, and 100x below its error at rtol 1e-8", sweep,
-                        tight < 1e-8 && tight < loose / 100});
+    const double bound = std::min(1e-8, loose / 100);
+    v.checks.push_back(
+        {"reference", "CVODE two-grain restitution error at rtol 1e-12, eps = " + std::to_string(eps).substr(0, 3),
+         "cvode-adams", tight, bound,
+         "below min(1e-8, its error at rtol 1e-8 / 100) (the bound applied): it falls with the tolerance", sweep,
+         tight < bound});
   }
 
   const std::vector<std::string> names = integrator_names();
@@ -77,8 +80,8 @@ void reference_checks(Verification& v) {
       add_ladder(v, l, 5);
     }
     v.checks.push_back({"reference", "oblique wall impact: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)",
-                        "cvode-adams", reference_spread, finest,
-                        "below 1/10 of the smallest integrator error it judges (the reference column)",
+                        "cvode-adams", reference_spread, 0.1 * finest,
+                        "below 1/10 of the smallest integrator error it judges (the bound applied)",
                         std::to_string(ref.steps) + " CVODE steps, " + std::to_string(ref.events) + " events",
                         reference_spread < 0.1 * finest});
   }
@@ -118,8 +121,8 @@ void reference_checks(Verification& v) {
       add_ladder(v, l, 5);
     }
     v.checks.push_back({"reference", "cohesive pair: CVODE rtol 1e-10 vs 1e-12 (the reference's own error)",
-                        "cvode-adams", reference_spread, finest,
-                        "below 1/10 of the smallest integrator error it judges (the reference column)",
+                        "cvode-adams", reference_spread, 0.1 * finest,
+                        "below 1/10 of the smallest integrator error it judges (the bound applied)",
                         std::to_string(ref.steps) + " CVODE steps", reference_spread < 0.1 * finest});
     v.checks.push_back({"reference", "cohesive pair: contact-state changes located by CVODE over 32 t_c", "cvode-adams",
                         static_cast<double>(ref.events), 2.0, "at least 2 (captured: it bounces and stays in the well)",
@@ -220,7 +223,8 @@ void reference_checks(Verification& v) {
     }
     v.checks.push_back({"reference",
                         mc.name + ": CVODE rtol 1e-11 vs 1e-12 without events (bounds the reference's own error)",
-                        "cvode-adams", spread, finest, "below 1/10 of the smallest integrator error it judges",
+                        "cvode-adams", spread, 0.1 * finest,
+                        "below 1/10 of the smallest integrator error it judges (the bound applied)",
                         "max step t_c/50, no contact events located; with tolerance proportionality the rtol-1e-12 "
                         "reference errs ~10x less than this difference",
                         spread < 0.1 * finest});
@@ -239,13 +243,23 @@ void reference_checks(Verification& v) {
     const Grains reference = arkode_forward_euler(s, start, steps);
     Grains g = start;
     drive(s, g, steps, [](long, const Grains&) { return true; });
-    double worst = 0;
-    for (std::size_t i = 0; i < 2; ++i)
-      worst = std::max({worst, std::abs(g.x[i] - reference.x[i]) / grain_radius,
-                        std::abs(g.vx[i] - reference.vx[i]) / 0.1, std::abs(g.vy[i] - reference.vy[i]) / 0.1});
-    v.checks.push_back({"reference", "drumdem euler vs ARKODE ERKStep forward Euler (fixed step), oblique collision",
-                        "euler", worst, 0.0, "identical to round-off (<= 1e-13 of the scale)",
-                        "100 steps, 50 per collision", worst <= 1e-13});
+    // Every component of every grain, compared for equality: the same operations in the same
+    // order give the same bits, and a scheme that differs in any one of them is not forward Euler.
+    int differing = 0;
+    double largest = 0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      for (const auto& [mine, theirs] :
+           {std::pair{g.x[i], reference.x[i]}, std::pair{g.y[i], reference.y[i]}, std::pair{g.vx[i], reference.vx[i]},
+            std::pair{g.vy[i], reference.vy[i]}, std::pair{g.omega[i], reference.omega[i]}}) {
+        differing += !(mine == theirs);
+        largest = std::max(largest, std::abs(mine - theirs));
+      }
+    v.checks.push_back({"reference",
+                        "drumdem euler vs ARKODE ERKStep forward Euler (fixed step), oblique collision: state "
+                        "components that differ",
+                        "euler", static_cast<double>(differing), 0.0,
+                        "bit for bit: every component (x, y, vx, vy, omega) of both grains equal (the bound applied)",
+                        "100 steps, 50 per collision; largest difference " + std::to_string(largest), differing == 0});
   }
 }
 
