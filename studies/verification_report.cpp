@@ -336,8 +336,9 @@ void write_verification_report(const Verification& v, const std::filesystem::pat
       << (l.fit.valid() ? fmt(l.fit.order, "%.2f") + " ± " + fmt(l.fit.order_stderr, "%.2f") + " (N " +
                               fmt(l.steps_per_collision[l.fit.first], "%.0f") + "–" +
                               fmt(l.steps_per_collision[l.fit.last], "%.0f") + ")"
-                        : std::string("at round-off"))
-      << " | " << pairwise << " | " << l.expected_order << " | " << (l.pass ? "pass" : "**FAIL**") << " |\n";
+                        : std::string("at round-off") + (l.exact.empty() ? "" : " (exact: " + l.exact + ")"))
+      << " | " << pairwise << " | " << l.expected_order << " | "
+      << (l.pass ? std::string("pass") : "**FAIL**: " + l.verdict) << " |\n";
   }
 
   const std::vector<std::pair<std::string, std::string>> titles{{"reference", "SUNDIALS references"},

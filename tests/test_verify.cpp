@@ -30,15 +30,15 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
                                           << l.expected_order);
   for (const auto& c : v.checks)
     BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
-                                        << ", reference " << c.reference << " (" << c.criterion << ")");
+                                        << ", bound applied " << c.reference << " (" << c.criterion << ")");
   // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
   BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u);  // and five CVODE-referenced ladders per scheme
 }
 
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {
-  // What each header declares (order_conservative, order_velocity_dependent) is what the fit
-  // measures on the smooth in-contact problem, within 0.15: elastic for the first, damped for
-  // the second.
+  // What the catalogue states (stated_orders, which each header's order_conservative and
+  // order_velocity_dependent must equal) is what the fit measures on the smooth in-contact
+  // problem, within 0.15: elastic for the first, damped for the second.
   const Verification v = run_verification({false});
   int pinned = 0;
   for (const auto& l : v.ladders) {

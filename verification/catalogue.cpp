@@ -1,7 +1,8 @@
 // The catalogue's public entry points (catalogue.hpp): the expected orders, stated here before
-// any measurement (not read from the integrator headers, which a test holds to agree), and run_verification, which runs
-// the groups in a fixed order (that order is the order of the ladders and checks in the golden file and the reports).
-// The groups themselves live one per file, their shared helpers in catalogue_groups.hpp.
+// any measurement (not read from the integrator headers, which a test holds to agree), and
+// run_verification, which runs the groups in a fixed order (that order is the order of the
+// ladders and checks in the golden file and the reports). The groups themselves live one per
+// file, their shared helpers in catalogue_groups.hpp.
 #include "verification/catalogue.hpp"
 
 #include <algorithm>

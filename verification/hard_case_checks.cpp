@@ -7,9 +7,9 @@
 // rest), must stay numerically stable (no NaN, no overlap above 10% of a radius, no grain
 // leaving the drum), and where the system only loses energy its mechanical energy late in the
 // run must not exceed that of the settled state it started from. Starting from the lattice
-// itself would compare with the energy of grains still falling, which any growth hides under. Run with the four
-// leapfrog schemes; Euler and the trapezoid are unstable on an undamped contact at every dt (the growth checks in
-// stability_checks.cpp).
+// itself would compare with the energy of grains still falling, which any growth hides under.
+// Run with the four leapfrog schemes; Euler and the trapezoid are unstable on an undamped
+// contact at every dt (the growth checks in stability_checks.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
