@@ -57,13 +57,14 @@ double expected_order(const std::string& scheme, const std::string& problem, con
   // measures order 1.0 there, so no cancellation is claimed.
   if (metric == "restitution" && stated.velocity_dependent >= 2 && onset_phase > 0) {
     why =
-        "the O(dt) errors at the dashpot jumps at onset and end are equal and opposite and cancel in the outgoing "
-        "velocity; with the dashpot fed a velocity predicted to O(dt^2), what remains is second order";
+        "restitution, onset inside a step: the O(dt) errors at the dashpot jumps at onset and end are equal and "
+        "opposite and cancel in the outgoing velocity; with the dashpot fed a velocity predicted to O(dt^2), what "
+        "remains is second order";
     return 2;
   }
-  why =
-      "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the "
-      "scheme";
+  why = std::string(stated.velocity_dependent >= 2 && metric == "restitution" ? "onset on a step end: " : "") +
+        "the dashpot force jumps at contact onset and end; a step straddling them errs by O(dt) whatever the "
+        "scheme";
   return std::min(stated.velocity_dependent, 1);
 }
 
