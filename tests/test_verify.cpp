@@ -27,7 +27,7 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
   for (const auto& l : v.ladders)
     BOOST_CHECK_MESSAGE(l.pass, l.problem << " " << l.metric << " " << l.scheme << " eps " << l.restitution << " phase "
                                           << l.onset_phase << ": order " << l.fit.order << ", expected "
-                                          << l.expected_order);
+                                          << l.expected_order << " (" << l.verdict << ")");
   for (const auto& c : v.checks)
     BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
                                         << ", bound applied " << c.reference << " (" << c.criterion << ")");
