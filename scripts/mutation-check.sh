@@ -49,7 +49,7 @@ build() {
     cmake --build --preset release -j"$jobs")
 }
 
-echo "mutation-check: building the scratch copy in $src (first time: a full build)"
+echo "mutation-check: building the scratch copy in $src (a full build the first time, incremental after)"
 if ! build >"$logs/_baseline-build.log" 2>&1; then
   echo "mutation-check: the unmutated scratch copy does not build; see $logs/_baseline-build.log" >&2
   exit 2
