@@ -213,6 +213,7 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
   bool certified = true;
   std::string uncertified;
   double dt_to_certify = std::numeric_limits<double>::infinity();
+  std::string unpredictable;  // uncertified observables whose order is too uncertain to extrapolate
   for (const auto& [name, ladder] : ladders) {
     if (!ladder.estimate.fitted()) {
       unfitted += (unfitted.empty() ? "" : ", ") + name + " (" + std::string(to_string(ladder.estimate.verdict)) + ")";
@@ -225,9 +226,15 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
       uncertified += (uncertified.empty() ? "" : "; ") + name + ": GCI " +
                      format_significant(ladder.estimate.gci_fine, 3) + " > tolerance " + format_significant(tol);
     }
-    // The finest dt whose GCI, Fs |C| dt^p, would be within the tolerance.
+    // The finest dt whose GCI, Fs |C| dt^p, would be within the tolerance; not predicted from an
+    // order known to no better than a quarter of itself (it would be the noise's prediction).
+    if (ladder.estimate.order_uncertainty > 0.25 * ladder.estimate.order) {
+      if (ladder.estimate.gci_fine > tol) unpredictable += (unpredictable.empty() ? "" : ", ") + name;
+      continue;
+    }
     const double e = ladder.estimate.safety_factor * std::abs(ladder.estimate.coefficient);
-    if (e > 0) dt_to_certify = std::min(dt_to_certify, std::pow(tol / e, 1.0 / ladder.estimate.order));
+    if (e > 0 && ladder.estimate.gci_fine > tol)
+      dt_to_certify = std::min(dt_to_certify, std::pow(tol / e, 1.0 / ladder.estimate.order));
   }
   if (fitted.empty()) return json(nullptr);
   out["fitted"] = fitted;
@@ -266,8 +273,17 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
   out["certified"] = certified;
   if (!certified) {
     out["not_certified_by"] = uncertified;
-    out["dt_to_certify"] = dt_to_certify;
-    out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(*members.front(), dt_to_certify);
+    if (!unpredictable.empty() || !std::isfinite(dt_to_certify)) {
+      out["dt_to_certify"] = nullptr;
+      out["dt_to_certify_why"] =
+          unpredictable.empty()
+              ? std::string("no fitted coefficient to extrapolate from")
+              : "the order of " + unpredictable +
+                    " is known to no better than a quarter of itself: more seeds or longer runs first";
+    } else {
+      out["dt_to_certify"] = dt_to_certify;
+      out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(*members.front(), dt_to_certify);
+    }
   }
   return out;
 }
@@ -307,7 +323,9 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
                             {"value_uncertainty", level.uncertainty},
                             {"error_against_limit", level.value - e.limit},
                             {"uncertainty", std::hypot(level.uncertainty, e.limit_uncertainty)},
-                            {"gci", gci ? json(*gci) : json(nullptr)}});
+                            {"gci", gci ? json(*gci) : json(nullptr)},
+                            {"wall_seconds", ladder.configs[k]->wall_seconds},
+                            {"force_evaluations", ladder.configs[k]->force_evaluations}});
         }
         entry["levels_against_limit"] = errors;
       }

@@ -359,9 +359,53 @@ void convergence_figures(const StudyAnalysis& analysis, const std::filesystem::p
   }
 }
 
+// work_precision_limit.png: as work_precision.png, with each run's error measured against its
+// family's extrapolated limit instead of against the reference run.
+void work_precision_limit_figure(const Study& study, const StudyAnalysis& analysis, const std::filesystem::path& out) {
+  const std::string& obs = study.work_precision_observable;
+  std::ofstream data(out / "work_precision_limit.dat");
+  data << "# " << obs
+       << ": wall_seconds force_evaluations |error against the limit| uncertainty dt; one block per family\n";
+  std::string plot_wall, plot_evals;
+  int block = 0;
+  for (const auto& c : analysis.convergence) {
+    if (c["observable"] != obs || !c.contains("levels_against_limit")) continue;
+    data << "# " << c["family"].get<std::string>() << "\n";
+    for (const auto& l : c["levels_against_limit"])
+      data << l["wall_seconds"].get<double>() << " " << l["force_evaluations"].get<double>() << " "
+           << std::abs(l["error_against_limit"].get<double>()) << " " << l["uncertainty"].get<double>() << " "
+           << l["dt"].get<double>() << "\n";
+    data << "\n\n";
+    const std::string sep = plot_wall.empty() ? "" : ", ";
+    const std::string title = gp_title(c["family"].get<std::string>());
+    plot_wall += sep + "'work_precision_limit.dat' index " + std::to_string(block) +
+                 " using 1:3:4 with yerrorlines lw 2 pt 7 title \"" + title + "\"";
+    plot_evals += sep + "'work_precision_limit.dat' index " + std::to_string(block) +
+                  " using 2:3:4 with yerrorlines lw 2 pt 7 title \"" + title + "\"";
+    ++block;
+  }
+  if (plot_wall.empty()) return;
+  double tol = 0;
+  for (const auto& [k, t] : study.tolerances)
+    if (k == obs) tol = t;
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1400,560 noenhanced font ',11'\nset output 'work_precision_limit.png'\n"
+     << "set multiplot layout 1,2 title \"" << gp_title(study.name) << ": error of " << gp_title(obs)
+     << " against its extrapolated dt -> 0 limit\"\n"
+     << "set logscale xy\nset grid\nset key bottom left\nset ylabel '|error against the limit| (" << gp_title(obs)
+     << ")'\nset arrow from graph 0, first " << tol << " to graph 1, first " << tol
+     << " nohead dt 2 lc rgb 'gray40'\nset label 'tolerance' at graph 0.02, first " << tol * 1.15
+     << " tc rgb 'gray40'\nset xlabel 'wall time of the run (s)'\nplot " << plot_wall
+     << "\nset xlabel 'force evaluations'\nplot " << plot_evals << "\nunset multiplot\n";
+  data.close();  // gnuplot reads it next
+  run_gnuplot(out / "work_precision_limit.gp", gp.str());
+}
+
 void write_figures(const Study& study, const StudyAnalysis& analysis, const Verification* verification,
                    const std::filesystem::path& out) {
   convergence_figures(analysis, out);
+  if (study.sweeps("integrator.dt") && !study.work_precision_observable.empty())
+    work_precision_limit_figure(study, analysis, out);
   if (const Configuration* ref = analysis.reference()) {
     if (study.sweeps("integrator.dt")) work_precision_figure(study, analysis.configurations, *ref, out);
     sensitivity_figure(study, analysis.configurations, *ref, out);
@@ -385,6 +429,9 @@ void against_limit_summary(std::ostream& s, const json& f) {
   if (a.contains("limited_by")) s << "; next coarser: " << a["limited_by"].get<std::string>();
   if (a["certified"].get<bool>())
     s << "; certified (the finest dt's GCI is within every tolerance)";
+  else if (a["dt_to_certify"].is_null())
+    s << "; NOT certified (" << a["not_certified_by"].get<std::string>() << "), and no dt that would certify it "
+      << "can be predicted: " << a["dt_to_certify_why"].get<std::string>();
   else
     s << "; NOT certified (" << a["not_certified_by"].get<std::string>() << "): a finest dt of "
       << format_significant(a["dt_to_certify"].get<double>(), 3) << " s would certify it, a "
@@ -601,7 +648,7 @@ void glance_section(std::ostream& md, const StudyAnalysis& analysis) {
 
 // The dt -> 0 limit of each observable, estimated from the study's own ladder: what the error
 // against the finest run leaves out.
-void convergence_section(std::ostream& md, const StudyAnalysis& analysis) {
+void convergence_section(std::ostream& md, const Study& study, const StudyAnalysis& analysis) {
   if (analysis.convergence.empty()) return;
   const std::string key = analysis.convergence.front()["refined"].get<std::string>();
   const std::string h = key.substr(key.find('.') + 1);
@@ -630,6 +677,12 @@ void convergence_section(std::ostream& md, const StudyAnalysis& analysis) {
     else
       md << " | | | | | | |\n";
   }
+  std::set<std::string> drawn;
+  for (const auto& c : analysis.convergence)
+    if (c.contains("order")) drawn.insert(c["observable"].get<std::string>());
+  for (const auto& observable : drawn) md << "\n![" << observable << "](convergence_" << observable << ".png)\n";
+  if (key == "integrator.dt" && drawn.count(study.work_precision_observable))
+    md << "\n![work-precision against the limit](work_precision_limit.png)\n";
   md << "\nWhere the verdict is not *converging*, the reason:\n\n";
   for (const auto& c : analysis.convergence)
     if (!c.contains("order"))
@@ -649,7 +702,7 @@ void write_report_md(const Study& study, const StudyAnalysis& analysis, const Ve
     md << "**No reference**: no configuration matching [reference] completed; errors cannot be computed.\n\n";
   else if (!analysis.selection.empty())
     timestep_section(md, study, analysis, settings);
-  convergence_section(md, analysis);
+  convergence_section(md, study, analysis);
   if (verification) verification_section(md, study, *verification);
   if (ref && study.sweeps("integrator.dt")) work_precision_section(md, study, analysis);
   if (ref) {
