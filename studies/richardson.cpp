@@ -26,6 +26,10 @@ std::string_view to_string(ConvergenceVerdict verdict) {
   return "unknown";
 }
 
+double ConvergenceEstimate::gci_between(const LadderLevel& fine, const LadderLevel& coarse) const {
+  return safety_factor * std::abs(coarse.value - fine.value) / (std::pow(coarse.h / fine.h, order) - 1.0);
+}
+
 double ConvergenceEstimate::error_at(double h) const { return fitted() ? coefficient * std::pow(h, order) : NAN; }
 
 std::optional<double> ConvergenceEstimate::h_for_error(double tolerance) const {
@@ -184,8 +188,7 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
   // An order known to no better than a quarter of itself is not an order three levels agree on.
   if (e.order_uncertainty > 0.25 * e.order) e.asymptotic = false;
   e.safety_factor = e.asymptotic ? 1.25 : 3.0;
-  const double r21 = levels[1].h / levels[0].h;
-  e.gci_fine = e.safety_factor * std::abs(difference[0]) / (std::pow(r21, e.order) - 1.0);
+  e.gci_fine = e.gci_between(levels[0], levels[1]);
   std::ostringstream why;
   why << "order " << number(e.order) << " +- " << number(e.order_uncertainty) << " fitted to " << n << " levels"
       << (e.asymptotic                           ? ", in the asymptotic range (Fs = 1.25)"

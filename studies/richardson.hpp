@@ -51,6 +51,10 @@ struct ConvergenceEstimate {
   bool asymptotic = false;
 
   bool fitted() const { return verdict == ConvergenceVerdict::converging; }
+  // The GCI of `fine` as the finest level of a ladder whose next level is `coarse`:
+  // Fs |f(coarse) - f(fine)| / (r^p - 1), r = h(coarse) / h(fine). gci_fine is that for the two
+  // finest levels.
+  double gci_between(const LadderLevel& fine, const LadderLevel& coarse) const;
   // f(h) - f0 by the fit.
   double error_at(double h) const;
   // The largest h whose fitted |f(h) - f0| is at most tolerance.

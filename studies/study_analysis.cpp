@@ -176,8 +176,7 @@ struct ObservableLadder {
   // (r^p - 1); none for the coarsest level.
   std::optional<double> gci_at(std::size_t k) const {
     if (!estimate.fitted() || k + 1 >= levels.size()) return std::nullopt;
-    const double r = levels[k + 1].h / levels[k].h;
-    return estimate.safety_factor * std::abs(levels[k + 1].value - levels[k].value) / (std::pow(r, estimate.order) - 1);
+    return estimate.gci_between(levels[k], levels[k + 1]);
   }
 };
 

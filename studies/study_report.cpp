@@ -47,6 +47,27 @@ std::string dt_axis(const std::vector<Configuration>& configs) {
   return s.str();
 }
 
+// The two work-precision panels (error against wall time, against force evaluations; log-log,
+// the tolerance drawn) for the plot commands given: STEM.gp drawing STEM.png.
+void draw_work_precision(const Study& study, const std::string& stem, const std::string& against,
+                         const std::string& error_label, const std::string& plot_wall, const std::string& plot_evals,
+                         const std::filesystem::path& out) {
+  const std::string& obs = study.work_precision_observable;
+  double tol = 0;
+  for (const auto& [k, t] : study.tolerances)
+    if (k == obs) tol = t;
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1400,560 noenhanced font ',11'\nset output '" << stem << ".png'\n"
+     << "set multiplot layout 1,2 title \"" << gp_title(study.name) << ": error of " << gp_title(obs) << against
+     << "\"\n"
+     << "set logscale xy\nset grid\nset key bottom left\nset ylabel '" << error_label << " (" << gp_title(obs) << ")'\n"
+     << "set arrow from graph 0, first " << tol << " to graph 1, first " << tol << " nohead dt 2 lc rgb 'gray40'\n"
+     << "set label 'tolerance' at graph 0.02, first " << tol * 1.15 << " tc rgb 'gray40'\n"
+     << "set xlabel 'wall time of the run (s)'\nplot " << plot_wall << "\n"
+     << "set xlabel 'force evaluations'\nplot " << plot_evals << "\nunset multiplot\n";
+  run_gnuplot(out / (stem + ".gp"), gp.str());
+}
+
 void work_precision_figure(const Study& study, const std::vector<Configuration>& configs, const Configuration& ref,
                            const std::filesystem::path& out) {
   const std::string& obs = study.work_precision_observable;
@@ -74,20 +95,9 @@ void work_precision_figure(const Study& study, const std::vector<Configuration>&
     ++block;
   }
   if (plot_wall.empty()) return;
-  double tol = 0;
-  for (const auto& [k, t] : study.tolerances)
-    if (k == obs) tol = t;
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 1400,560 noenhanced font ',11'\nset output 'work_precision.png'\n"
-     << "set multiplot layout 1,2 title \"" << gp_title(study.name) << ": error of " << gp_title(obs)
-     << " against the reference (" << gp_title(settings_text(ref)) << ")\"\n"
-     << "set logscale xy\nset grid\nset key bottom left\nset ylabel '|error| (" << gp_title(obs) << ")'\n"
-     << "set arrow from graph 0, first " << tol << " to graph 1, first " << tol << " nohead dt 2 lc rgb 'gray40'\n"
-     << "set label 'tolerance' at graph 0.02, first " << tol * 1.15 << " tc rgb 'gray40'\n"
-     << "set xlabel 'wall time of the run (s)'\nplot " << plot_wall << "\n"
-     << "set xlabel 'force evaluations'\nplot " << plot_evals << "\nunset multiplot\n";
   data.close();  // gnuplot reads it next
-  run_gnuplot(out / "work_precision.gp", gp.str());
+  draw_work_precision(study, "work_precision", " against the reference (" + gp_title(settings_text(ref)) + ")",
+                      "|error|", plot_wall, plot_evals, out);
 }
 
 void sensitivity_figure(const Study& study, const std::vector<Configuration>& configs, const Configuration& ref,
@@ -385,20 +395,9 @@ void work_precision_limit_figure(const Study& study, const StudyAnalysis& analys
     ++block;
   }
   if (plot_wall.empty()) return;
-  double tol = 0;
-  for (const auto& [k, t] : study.tolerances)
-    if (k == obs) tol = t;
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 1400,560 noenhanced font ',11'\nset output 'work_precision_limit.png'\n"
-     << "set multiplot layout 1,2 title \"" << gp_title(study.name) << ": error of " << gp_title(obs)
-     << " against its extrapolated dt -> 0 limit\"\n"
-     << "set logscale xy\nset grid\nset key bottom left\nset ylabel '|error against the limit| (" << gp_title(obs)
-     << ")'\nset arrow from graph 0, first " << tol << " to graph 1, first " << tol
-     << " nohead dt 2 lc rgb 'gray40'\nset label 'tolerance' at graph 0.02, first " << tol * 1.15
-     << " tc rgb 'gray40'\nset xlabel 'wall time of the run (s)'\nplot " << plot_wall
-     << "\nset xlabel 'force evaluations'\nplot " << plot_evals << "\nunset multiplot\n";
   data.close();  // gnuplot reads it next
-  run_gnuplot(out / "work_precision_limit.gp", gp.str());
+  draw_work_precision(study, "work_precision_limit", " against its extrapolated dt -> 0 limit",
+                      "|error against the limit|", plot_wall, plot_evals, out);
 }
 
 void write_figures(const Study& study, const StudyAnalysis& analysis, const Verification* verification,
