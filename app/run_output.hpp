@@ -73,6 +73,7 @@ class RunOutput : public SimulationObserver {
     pending_.energy_bound = state.energy_bound;
     pending_.grains = state.grains;
     pending_.carried = state.carried;
+    pending_.history = state.history;
     write_checkpoint(checkpoint_path(directory_), pending_);
     last_checkpoint_step_ = state.step;
   }

@@ -151,7 +151,8 @@ RunResult run_scene(const RunOptions& options) {
       times.push_back(k == 0 ? 0.0 : static_cast<double>(step_of_frame(scene, k)) * scene.integrator.dt);
     output.adopt_frames(times);
     resume_state = ResumeState{checkpoint->step,         checkpoint->frames_written, checkpoint->force_evaluations,
-                               checkpoint->wall_seconds, checkpoint->energy_bound,   checkpoint->carried};
+                               checkpoint->wall_seconds, checkpoint->energy_bound,   checkpoint->carried,
+                               checkpoint->history};
   }
 
   try {

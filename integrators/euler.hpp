@@ -18,6 +18,11 @@ struct Euler {
   static constexpr int order_conservative = 1;
   static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding = "force at (x_n, v_n): the velocity at the start of the step";
+  // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
+  // committed force (physics/evaluation.hpp), and the slip that fraction uses.
+  static constexpr double history_lead = 0.0;
+  static constexpr const char* history_feeding =
+      "xi_{n+1} = xi_n + u(x_n, v_n) dt: the spring advances like the positions, with the start-of-step slip (forward Euler, first order)";
   Accelerations acc;
 
   template <class Kernel>
@@ -25,7 +30,7 @@ struct Euler {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt), acc);
+    kernel.compute(g, Evaluation::step(t, dt, history_lead), acc);
     drift(g, dt);
     kick(g, acc, dt);
   }

@@ -20,6 +20,11 @@ struct PositionLeapfrog {
   static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1/2}, v_n): the start-of-step velocity, half a step behind the midpoint";
+  // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
+  // committed force (physics/evaluation.hpp), and the slip that fraction uses.
+  static constexpr double history_lead = 1.0;
+  static constexpr const char* history_feeding =
+      "xi_{n+1/2} = xi_{n-1/2} + u(x_{n+1/2}, v_n) dt before the force: the spring lives at the midpoints and v_n sits at the middle of its interval (second order without a tangential dashpot; the dashpot lags half a step, first order)";
   Accelerations acc;
 
   template <class Kernel>
@@ -28,7 +33,7 @@ struct PositionLeapfrog {
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     drift(g, 0.5 * dt);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt), acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead), acc);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);
   }

@@ -24,6 +24,11 @@ struct PositionLeapfrogPredicted {
   static constexpr int order_velocity_dependent = 2;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1/2}, v_n + a_{n-1/2} dt/2): the midpoint velocity predicted from the previous acceleration";
+  // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
+  // committed force (physics/evaluation.hpp), and the slip that fraction uses.
+  static constexpr double history_lead = 0.5;
+  static constexpr const char* history_feeding =
+      "xi advances by u* dt/2 before and after each midpoint force, u* the slip at the predicted midpoint velocity: the trapezoid rule between consecutive midpoints (second order)";
   Accelerations acc;
   PredictedVelocity predicted;
 
@@ -37,7 +42,7 @@ struct PositionLeapfrogPredicted {
     drift(g, 0.5 * dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt), acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead), acc);
     predicted.swap_into(g);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);

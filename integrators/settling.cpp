@@ -13,8 +13,12 @@ Grains settled(const Scene& scene, Grains grains) {
   // The settling stage depends only on the fill, the contact law and the seed: it always uses
   // position leapfrog at settle_steps_per_collision steps per collision, whatever the run's own
   // scheme and dt, so that every point of a dt or scheme sweep starts from the same pile.
+  // Static friction and rolling resistance are left out too: every friction model of a sweep
+  // starts from the same pile (slip-only Coulomb), with its contact springs at zero.
   Scene settling = scene;
   settling.cohesion = {};
+  settling.contact.friction_model = FrictionModel::coulomb_slip;
+  settling.rolling = {};
   settling.drum->rpm = 0;
   settling.integrator.scheme = "position-leapfrog";
   settling.integrator.dt = derive(scene, grains).grain_grain.collision_time() / settle_steps_per_collision;

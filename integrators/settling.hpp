@@ -8,7 +8,8 @@
 namespace drumdem {
 
 // The grains a run starts from: initial_grains(scene), then, for a fill with settle > 0, that
-// many seconds in the stopped drum without cohesion (same contact law; position leapfrog at
+// many seconds in the stopped drum without cohesion, rolling resistance or static friction (the
+// slip-only Coulomb law at the scene's mu, so every friction model starts from one pile; position leapfrog at
 // t_c / settle_steps_per_collision, independent of the run's scheme and dt), velocities kept.
 // Throws SceneError if the settling itself faults, and SettlingInterrupted when a stop was
 // requested (request_stop) before it finished: a half-settled pile is never handed back.

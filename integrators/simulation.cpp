@@ -115,6 +115,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   if (resume) {
     next_frame = resume->frames_written;
     integrator.acc = resume->carried;
+    kernel.restore_history(resume->history, g.size());
   } else {
     observer.frame(g, next_frame++, 0.0);
     integrator.start(g, kernel, 0.0);
@@ -122,8 +123,9 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   std::uint64_t next_frame_step = next_frame < frames ? step_of_frame(scene, next_frame) : steps + 1;
   auto checkpoint = [&](std::uint64_t step) {
     const double wall = earlier_wall + std::chrono::duration<double>(clock::now() - started).count();
+    const ContactHistory history = kernel.history();
     observer.checkpoint({g, integrator.acc, step, static_cast<double>(step) * dt, next_frame,
-                         earlier_evaluations + kernel.evaluations(), wall, energy_bound});
+                         earlier_evaluations + kernel.evaluations(), wall, energy_bound, history});
     last_checkpoint = clock::now();
   };
   report.steps = report.started_at_step = first_step - 1;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/grains.hpp"
+#include "physics/contact_history.hpp"
 #include "scene/scene.hpp"
 
 namespace drumdem {
@@ -32,6 +33,7 @@ struct LoopState {
   std::uint64_t force_evaluations;
   double wall_seconds;  // all sessions of this run together
   double energy_bound;  // the runaway bound, fixed by the state at t = 0
+  const ContactHistory& history;  // the contacts' springs (empty without static friction)
 };
 
 // Where a resumed run picks up (read from a checkpoint; the grains are passed separately).
@@ -42,6 +44,7 @@ struct ResumeState {
   double wall_seconds = 0;
   double energy_bound = 0;
   Accelerations carried;
+  ContactHistory history;
 };
 
 class SimulationObserver {

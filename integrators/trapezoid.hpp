@@ -19,6 +19,11 @@ struct Trapezoid {
   static constexpr int order_conservative = 1;
   static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding = "force at (x_n, v_n): the velocity at the start of the step";
+  // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
+  // committed force (physics/evaluation.hpp), and the slip that fraction uses.
+  static constexpr double history_lead = 0.0;
+  static constexpr const char* history_feeding =
+      "xi_{n+1} = xi_n + u(x_n, v_n) dt: the start-of-step slip, as for the positions (first order)";
   Accelerations acc;
 
   template <class Kernel>
@@ -26,7 +31,7 @@ struct Trapezoid {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt), acc);
+    kernel.compute(g, Evaluation::step(t, dt, history_lead), acc);
     const double half_dt2 = 0.5 * dt * dt;
     for (std::size_t i = 0; i < g.size(); ++i) {
       g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;

@@ -20,6 +20,11 @@ struct VelocityLeapfrog {
   static constexpr int order_velocity_dependent = 1;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1}, v_{n+1/2}): the half-step velocity, half a step behind";
+  // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
+  // committed force (physics/evaluation.hpp), and the slip that fraction uses.
+  static constexpr double history_lead = 1.0;
+  static constexpr const char* history_feeding =
+      "xi_{n+1} = xi_n + u(x_{n+1}, v_{n+1/2}) dt before f_{n+1}: the half-step slip at the middle of the interval, like the drift (second order without a tangential dashpot; the dashpot lags half a step, first order)";
   Accelerations acc;
 
   template <class Kernel>
@@ -31,7 +36,7 @@ struct VelocityLeapfrog {
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     kick(g, acc, 0.5 * dt);
     drift(g, dt);
-    kernel.compute(g, Evaluation::step(t + dt, dt), acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead), acc);
     kick(g, acc, 0.5 * dt);
   }
 };

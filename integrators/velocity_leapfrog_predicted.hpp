@@ -23,6 +23,11 @@ struct VelocityLeapfrogPredicted {
   static constexpr int order_velocity_dependent = 2;
   static constexpr const char* velocity_feeding =
       "force at (x_{n+1}, v_{n+1/2} + a_n dt/2): the end-of-step velocity predicted from the last acceleration";
+  // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
+  // committed force (physics/evaluation.hpp), and the slip that fraction uses.
+  static constexpr double history_lead = 0.5;
+  static constexpr const char* history_feeding =
+      "xi advances by u* dt/2 before and after each force, u* the slip at the predicted velocity: the trapezoid rule between consecutive evaluations (second order)";
   Accelerations acc;
   PredictedVelocity predicted;
 
@@ -37,7 +42,7 @@ struct VelocityLeapfrogPredicted {
     drift(g, dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, Evaluation::step(t + dt, dt), acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead), acc);
     predicted.swap_into(g);
     kick(g, acc, 0.5 * dt);
   }

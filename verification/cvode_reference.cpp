@@ -23,11 +23,27 @@ struct SwitchedLaw {
   static constexpr bool has_tangential_force = Law::has_tangential_force;
   static constexpr bool has_couple = Law::has_couple;
   static constexpr bool has_torque = Law::has_torque;
+  // The branches are evaluated without contact state: this reference refuses a law that has
+  // some (the check in cvode_reference below) rather than integrate it wrongly.
+  static constexpr bool has_state = false;
+  static constexpr bool needs_rolling_kinematics = false;
+  using State = NoContactState;
+  using friction_type = Frictionless;
+  using rolling_type = NoRollingResistance;
   Law law;
   const Branch* branch;
   // Every pair is evaluated, so the kernel never drops one near a boundary.
   double reach() const { return 1e3; }
   ContactForce evaluate(const ContactGeometry& c) const {
+    if constexpr (Law::has_state) {
+      throw std::logic_error("cvode_reference: the contact law carries contact state");
+    } else {
+      return evaluate_stateless(c);
+    }
+  }
+  ContactForce evaluate_stateless(const ContactGeometry& c) const
+    requires(!Law::has_state)
+  {
     switch (*branch) {
       case Branch::touching:
         return law.touching(c);
@@ -149,7 +165,17 @@ ReferenceResult integrate(P& problem, const Scene& scene, double t_end, double t
 
 }  // namespace
 
+namespace {
+// The contact springs of static friction and rolling resistance are not ODE states here.
+void refuse_contact_state(const Scene& scene, const char* who) {
+  if (scene.contact.friction_model != FrictionModel::coulomb_slip && scene.contact.friction > 0)
+    throw std::runtime_error(std::string(who) +
+                             ": the reference integrates no contact springs; give a scene with the coulomb friction model");
+}
+}  // namespace
+
 ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double t_end, double tolerance) {
+  refuse_contact_state(scene, "cvode_reference");
   const bool pair = !scene.drum && start.size() == 2;
   const bool wall = scene.drum && start.size() == 1;
   if (!pair && !wall)
@@ -173,6 +199,7 @@ ReferenceResult cvode_reference(const Scene& scene, const Grains& start, double 
 
 ReferenceResult cvode_reference_without_events(const Scene& scene, const Grains& start, double t_end, double tolerance,
                                                double max_step) {
+  refuse_contact_state(scene, "cvode_reference_without_events");
   ReferenceResult result;
   with_force_kernel(scene, [&](auto& kernel) {
     using P = Problem<std::decay_t<decltype(kernel)>>;

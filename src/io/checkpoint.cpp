@@ -1,6 +1,7 @@
 #include "io/checkpoint.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -14,7 +15,7 @@ namespace drumdem {
 
 namespace {
 constexpr std::string_view magic_prefix = "drumdem-checkpoint ";
-constexpr int current_version = 2;
+constexpr int current_version = 3;
 
 std::uint64_t fnv1a(std::string_view bytes) {
   std::uint64_t h = 14695981039346656037ull;
@@ -64,8 +65,9 @@ void read_doubles(const char* p, std::vector<double>& values) {
 }
 
 // The per-grain arrays in file order, with the names version 2 records them under; G and A are
-// Grains and Accelerations, const or not. A new kind of state (contact history, say) is a new
-// named section and a new version number; a reader refuses a section it does not know.
+// Grains and Accelerations, const or not. A new kind of state is a new named section and a new
+// version number (version 3 added the contact history after these); a reader refuses a section
+// it does not know.
 template <class G, class A, class F>
 void for_each_array(G& g, A& a, F&& f) {
   f("x", g.x);
@@ -83,6 +85,13 @@ void for_each_array(G& g, A& a, F&& f) {
   f("alpha", a.alpha);
 }
 constexpr std::size_t arrays = 13;
+
+// The bytes after the header: the per-grain arrays, then (version 3) the contact history: the
+// pairs' first and second grains (unsigned 64-bit), their state (fields per pair) and each
+// grain's wall state (fields per grain, or none).
+std::size_t payload_bytes(std::size_t grains, std::size_t fields, std::size_t pairs, std::size_t walls) {
+  return arrays * grains * sizeof(double) + 2 * pairs * sizeof(std::uint64_t) + (pairs + walls) * fields * sizeof(double);
+}
 
 nlohmann::json section_names() {
   nlohmann::json names = nlohmann::json::array();
@@ -112,13 +121,22 @@ std::string checkpoint_bytes(const Checkpoint& c) {
                            {"byte_order", "little-endian"},
                            {"arrays", section_names()},
                            {"grains", n},
-                           {"bytes", arrays * n * sizeof(double)}};
+                           {"contact_fields", c.history.fields},
+                           {"contact_pairs", c.history.pairs()},
+                           {"wall_contacts", c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size()},
+                           {"bytes", payload_bytes(n, c.history.fields.size(), c.history.pairs(),
+                                                   c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size())}};
   if (c.settling_pending) header["settling_pending"] = true;  // absent from every other checkpoint
   std::string out(magic_prefix);
   out += std::to_string(current_version) + "\n";
   out += header.dump();
   out += '\n';
   for_each_array(c.grains, c.carried, [&](const char*, const std::vector<double>& v) { append_doubles(out, v, n); });
+  const ContactHistory& h = c.history;
+  for (const std::int64_t i : h.first) append_little_endian(out, static_cast<std::uint64_t>(i));
+  for (const std::int64_t j : h.second) append_little_endian(out, static_cast<std::uint64_t>(j));
+  append_doubles(out, h.pair_values, h.pair_values.size());
+  append_doubles(out, h.wall_values, h.wall_values.size());
   append_little_endian(out, fnv1a(out));
   return out;
 }
@@ -146,9 +164,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     version = 1;
   else if (version_text == "2")
     version = 2;
+  else if (version_text == "3")
+    version = 3;
   else
     throw bad("is format version '" + version_text.substr(0, 20) +
-              "'; this drumdem reads versions 1 and 2 (written by " + "a newer drumdem? resume it with that one)");
+              "'; this drumdem reads versions 1 to 3 (written by " + "a newer drumdem? resume it with that one)");
   // Version 1 held its numbers in the byte order of the machine that wrote it: every machine
   // drumdem 1 ran on was little-endian, so it reads as version 2's little-endian layout.
   if (version == 1 && std::endian::native != std::endian::little)
@@ -163,7 +183,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   const std::size_t eol = bytes.find('\n', first_eol + 1);
   if (eol == std::string::npos) throw bad("has no header");
   Checkpoint c;
-  std::size_t n = 0;
+  std::size_t n = 0, pairs = 0, walls = 0;
   try {
     const auto h = nlohmann::json::parse(bytes.substr(first_eol + 1, eol - first_eol - 1));
     c.scene_toml = h.at("scene_toml");
@@ -186,11 +206,23 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     // The grain count is compared with the file's own size before anything is sized from it,
     // so a hostile count cannot overflow the byte count or allocate beyond the file.
     if (n > bytes.size() / (arrays * sizeof(double))) throw bad("has the wrong size for its grain count");
-    if (h.at("bytes").get<std::size_t>() != arrays * n * sizeof(double)) throw bad("has an inconsistent header");
+    if (version >= 3) {
+      // Contact history (version 3): the names of a contact's numbers, sized like the grains.
+      c.history.fields = h.at("contact_fields").get<std::vector<std::string>>();
+      if (c.history.fields.size() > 8) throw bad("names more contact fields than any contact law has");
+      pairs = h.at("contact_pairs");
+      walls = h.at("wall_contacts");
+      if (pairs > bytes.size() / (2 * sizeof(std::uint64_t)))
+        throw bad("has the wrong size for its contact count");
+      if (walls != 0 && (walls != n || c.history.fields.empty())) throw bad("has an inconsistent wall contact count");
+      if (pairs != 0 && c.history.fields.empty()) throw bad("has contact pairs without contact fields");
+    }
+    if (h.at("bytes").get<std::size_t>() != payload_bytes(n, c.history.fields.size(), pairs, walls))
+      throw bad("has an inconsistent header");
   } catch (const nlohmann::json::exception& e) {
     throw bad(std::string("has an unreadable header: ") + e.what());
   }
-  if (bytes.size() != eol + 1 + arrays * n * sizeof(double) + sizeof stored)
+  if (bytes.size() != eol + 1 + payload_bytes(n, c.history.fields.size(), pairs, walls) + sizeof stored)
     throw bad("has the wrong size for its grain count");
   c.grains.resize(n);
   c.carried.resize(n);
@@ -199,6 +231,30 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     read_doubles(p, v);
     p += n * sizeof(double);
   });
+  ContactHistory& history = c.history;
+  history.first.resize(pairs);
+  history.second.resize(pairs);
+  for (auto* side : {&history.first, &history.second})
+    for (auto& index : *side) {
+      const std::uint64_t v = read_little_endian(p);
+      p += sizeof v;
+      if (v >= n) throw bad("names a contact with grain " + std::to_string(v) + " of " + std::to_string(n));
+      index = static_cast<std::int64_t>(v);
+    }
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const bool ordered = history.first[k] < history.second[k] &&
+                         (k == 0 || history.first[k - 1] < history.first[k] ||
+                          (history.first[k - 1] == history.first[k] && history.second[k - 1] < history.second[k]));
+    if (!ordered) throw bad("lists its contacts out of canonical order");
+  }
+  history.pair_values.resize(pairs * history.fields.size());
+  read_doubles(p, history.pair_values);
+  p += history.pair_values.size() * sizeof(double);
+  history.wall_values.resize(walls * history.fields.size());
+  read_doubles(p, history.wall_values);
+  for (const auto* values : {&history.pair_values, &history.wall_values})
+    for (const double v : *values)
+      if (!std::isfinite(v)) throw bad("holds a non-finite contact state");
   return c;
 }
 

@@ -3,19 +3,23 @@
 // is the grains (positions, velocities, spins and their constant properties), the acceleration
 // the integrator carries from one step to the next, the step counter and the number of frames
 // written; the scene is kept as the TOML text and overrides it was read from, so a resume
-// rebuilds exactly the same Scene. Nothing else carries over a step: the slip-only Coulomb
-// friction has no contact history, the neighbour list is rebuilt in canonical pair order
-// (forces do not depend on when it was built), and the seeded RNG is used only for the fill,
-// before t = 0.
+// rebuilds exactly the same Scene, and the contacts' springs (static friction, rolling
+// resistance) are kept as the contact history. Nothing else carries over a step: the neighbour
+// list is rebuilt in canonical pair order (forces do not depend on when it was built), and the
+// seeded RNG is used only for the fill, before t = 0.
 //
-// File format (DIR/checkpoint.bin), version 2: the line "drumdem-checkpoint 2", one line of JSON
-// (the header below, with "grains", "bytes", "byte_order": "little-endian" and "arrays", the
-// names of the arrays in file order), then the 13 arrays of IEEE 754 doubles, little-endian
-// whatever machine wrote them (x y vx vy omega radius mass inertia inverse_mass inverse_inertia
-// ax ay alpha), then an FNV-1a 64-bit checksum of everything before it, little-endian. Version 1
-// (no byte_order, no arrays, the writer's byte order) is read on a little-endian machine and
-// refused by name on any other; an unknown version is refused by name. Written atomically: a
-// crash at any instant leaves the previous checkpoint valid.
+// File format (DIR/checkpoint.bin), version 3: the line "drumdem-checkpoint 3", one line of JSON
+// (the header below, with "grains", "bytes", "byte_order": "little-endian", "arrays", the names
+// of the per-grain arrays in file order, and "contact_fields", "contact_pairs", "wall_contacts"),
+// then the 13 arrays of IEEE 754 doubles, little-endian whatever machine wrote them (x y vx vy
+// omega radius mass inertia inverse_mass inverse_inertia ax ay alpha), then the contact history:
+// the pairs' first grains and second grains (unsigned 64-bit, canonical order), their state
+// (contact_fields numbers per pair), each grain's wall state (contact_fields per grain, or none),
+// then an FNV-1a 64-bit checksum of everything before it, little-endian. Version 2 (no contact
+// history) is read as a checkpoint without contact state; version 1 (no byte_order, no arrays,
+// the writer's byte order) is read on a little-endian machine and refused by name on any other;
+// an unknown version is refused by name. Written atomically: a crash at any instant leaves the
+// previous checkpoint valid.
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -23,6 +27,7 @@
 #include <vector>
 
 #include "core/grains.hpp"
+#include "physics/contact_history.hpp"
 
 namespace drumdem {
 
@@ -39,6 +44,7 @@ struct Checkpoint {
   double energy_bound = 0;  // J/kg, the runaway-energy fault bound set at t = 0
   Grains grains;
   Accelerations carried;  // the integrator's acceleration from the last step
+  ContactHistory history;  // the contacts' springs (empty without static friction)
   // Written when a run was stopped while its fill was settling (before t = 0): a resume
   // settles again from the start (the settling is deterministic), so nothing is shortened.
   // The grains are then the unsettled fill; step, frames and evaluations are 0.

@@ -10,6 +10,18 @@ struct ContactGeometry {
   double normal_velocity;  // d(delta)/dt = (v_i - v_partner) . n, m/s
   double slip_x, slip_y;   // tangential part of the contact-point velocity of i relative to the partner, m/s
   double effective_mass;   // m* = m_i m_j / (m_i + m_j) for a pair, m_i for the wall, kg
+  // Filled only for a law with rolling resistance (ContactLaw::needs_rolling_kinematics):
+  double rolling_rate = 0;     // omega_i - omega_partner (wall: omega_i - omega_d), rad/s
+  double rolling_radius = 0;   // R_i R_j / (R_i + R_j) (wall: R_i), m
+  double rolling_inertia = 0;  // of the relative rotation: 1 / (1/I_i + 1/I_j) (wall: I_i), kg m^2
+};
+
+// How far one evaluation moves the springs a contact carries: seconds of slip taken before its
+// force is computed and after (both 0 for an evaluation that is not a committed step; see
+// physics/evaluation.hpp).
+struct HistoryAdvance {
+  double before = 0;  // s
+  double after = 0;   // s
 };
 
 // What a contact law returns: the force on grain i, split along the normal (positive =

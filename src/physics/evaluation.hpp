@@ -7,13 +7,24 @@ namespace drumdem {
 // rolling spring) may advance only on a committed evaluation: the one each step of a scheme
 // makes at the state it goes on from, with that step's dt. A scheme's start-up evaluation, a
 // reference solver's trial states and any diagnostic read the forces without moving that state.
+//
+// A contact's spring is a position-like variable (d xi/dt = u_t, the slip). A committed
+// evaluation advances it by history_lead * dt * u before its force is computed and by the rest
+// of dt * u after, with u the slip this evaluation sees: each scheme picks the split that puts
+// the slip at the middle of the interval the spring spans (its header says which, and the order
+// that gives).
 struct Evaluation {
-  double time = 0;         // s
-  double dt = 0;           // the step this evaluation belongs to, s; 0 when it belongs to none
-  bool committed = false;  // true: per-contact state advances by this evaluation
+  double time = 0;           // s
+  double dt = 0;             // the step this evaluation belongs to, s; 0 when it belongs to none
+  bool committed = false;    // true: per-contact state advances by this evaluation
+  double history_lead = 0;   // fraction of dt the contact springs advance before the force
 
-  static Evaluation step(double time, double dt) { return {time, dt, true}; }
-  static Evaluation trial(double time) { return {time, 0.0, false}; }
+  static Evaluation step(double time, double dt, double history_lead) { return {time, dt, true, history_lead}; }
+  static Evaluation trial(double time) { return {time, 0.0, false, 0.0}; }
+
+  // Seconds of slip the springs take before and after this evaluation's force (0 for a trial).
+  double history_before() const { return committed ? history_lead * dt : 0.0; }
+  double history_after() const { return committed ? (1.0 - history_lead) * dt : 0.0; }
 };
 
 }  // namespace drumdem

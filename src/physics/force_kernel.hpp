@@ -5,14 +5,25 @@
 // wall through the same law, and gravity. Pairs come from a neighbour list built with the
 // linked-cell grid (physics/neighbour_list.hpp). Types of the law are fixed at compile time, so an
 // effect a scene does not use costs nothing here.
+//
+// Contact history (the springs of static friction and rolling resistance) lives here, beside
+// the pairs: one law State per listed pair, indexed by the pair's slot in the neighbour list and
+// carried to the same pair when the list is rebuilt, and one per grain for the wall. Only a
+// committed evaluation (physics/evaluation.hpp) keeps what the law did to it; a contact found
+// open by a committed evaluation has its state zeroed, so a pair that leaves the list has none
+// to lose, and the result does not depend on the skin or on when the list was rebuilt.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "core/grains.hpp"
 #include "physics/cell_grid.hpp"
+#include "physics/contact_history.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/effects/drum_wall.hpp"
 #include "physics/effects/gravity.hpp"
@@ -47,11 +58,11 @@ class ForceKernel {
   ForceKernel(GrainLaw grain_law, WallLaw wall_law, KernelSettings settings)
       : grain_law_(grain_law), wall_law_(wall_law), settings_(settings) {}
 
-  // accelerations <- forces(grains, t) / mass, torques / inertia. No effect keeps per-contact
-  // state yet, so the evaluation's kind does not change the result; the slot each pair is
-  // visited with (its index in the neighbour list, the grain's own index for the wall) is where
-  // such state will live.
-  void compute(const Grains& g, const Evaluation& /*evaluation*/, Accelerations& acc) {
+  static constexpr bool has_history = GrainLaw::has_state || WallLaw::has_state;
+
+  // accelerations <- forces(grains, t) / mass, torques / inertia; on a committed evaluation the
+  // contacts' state advances (see the top of this file).
+  void compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc) {
     const std::size_t n = g.size();
     acc.resize(n);
     ++evaluations_;
@@ -68,14 +79,26 @@ class ForceKernel {
     const double* mass = g.mass.data();
     const double reach = grain_law_.reach();
     const double fault_fraction = settings_.overlap_fault_fraction;
+    [[maybe_unused]] const double* inverse_inertia_of = g.inverse_inertia.data();
+    [[maybe_unused]] const HistoryAdvance advance{evaluation.history_before(), evaluation.history_after()};
+    [[maybe_unused]] const bool keep = evaluation.committed;
 
-    neighbours_.update(g, reach, settings_.max_radius, settings_.skin_fraction * settings_.max_radius, bounds(g));
-    neighbours_.for_each_pair([&](int i, int j, std::size_t /*slot*/) {
+    const bool rebuilt = neighbours_.update(g, reach, settings_.max_radius,
+                                            settings_.skin_fraction * settings_.max_radius, bounds(g));
+    if constexpr (GrainLaw::has_state) {
+      if (rebuilt) neighbours_.carry_over(pair_state_);
+      if (restored_) place_restored_history();
+    }
+    neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
       const double dx = x[i] - x[j], dy = y[i] - y[j];
       const double d2 = dx * dx + dy * dy;
       const double radii = radius[i] + radius[j];
       const double interaction = radii + reach;
-      if (d2 >= interaction * interaction) return;
+      if (d2 >= interaction * interaction) {
+        if constexpr (GrainLaw::has_state)
+          if (keep) pair_state_[slot] = {};
+        return;
+      }
       if (d2 == 0.0) [[unlikely]] {
         record_fault(i, j, -radii, std::min(radius[i], radius[j]));
         return;
@@ -93,8 +116,20 @@ class ForceKernel {
       // Slip of the contact point (MODEL.md §2) minus its normal part (which is vn).
       const double ux = dvx + spin_speed * ny - vn * nx;
       const double uy = dvy - spin_speed * nx - vn * ny;
-      const ContactGeometry c{gap, nx, ny, vn, ux, uy, mass[i] * mass[j] / (mass[i] + mass[j])};
-      const ContactForce f = grain_law_.evaluate(c);
+      ContactGeometry c{gap, nx, ny, vn, ux, uy, mass[i] * mass[j] / (mass[i] + mass[j])};
+      if constexpr (GrainLaw::needs_rolling_kinematics) {
+        c.rolling_rate = omega[i] - omega[j];
+        c.rolling_radius = radius[i] * radius[j] / radii;
+        c.rolling_inertia = 1.0 / (inverse_inertia_of[i] + inverse_inertia_of[j]);
+      }
+      ContactForce f;
+      if constexpr (GrainLaw::has_state) {
+        typename GrainLaw::State state = pair_state_[slot];
+        f = grain_law_.evaluate(c, state, advance);
+        if (keep) pair_state_[slot] = state;
+      } else {
+        f = grain_law_.evaluate(c);
+      }
       const double force_x = f.normal * nx + f.tangential_x;
       const double force_y = f.normal * ny + f.tangential_y;
       fx[i] += force_x;
@@ -116,12 +151,29 @@ class ForceKernel {
     if (settings_.wall) {
       const DrumWall& wall = *settings_.wall;
       const double wall_reach = wall_law_.reach();  // 0 for every production wall law
+      if constexpr (WallLaw::has_state) wall_state_.resize(n);
       for (std::size_t i = 0; i < n; ++i) {
-        if (!wall.touches(x[i] * x[i] + y[i] * y[i], radius[i] + wall_reach)) continue;
-        const ContactGeometry c = wall.geometry(x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i]);
+        if (!wall.touches(x[i] * x[i] + y[i] * y[i], radius[i] + wall_reach)) {
+          if constexpr (WallLaw::has_state)
+            if (keep) wall_state_[i] = {};
+          continue;
+        }
+        ContactGeometry c = wall.geometry(x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i]);
         if (c.gap < -fault_fraction * radius[i]) [[unlikely]]
           record_fault(static_cast<int>(i), -1, c.gap, radius[i]);
-        const ContactForce f = wall_law_.evaluate(c);
+        if constexpr (WallLaw::needs_rolling_kinematics) {
+          c.rolling_rate = omega[i] - wall.angular_velocity;
+          c.rolling_radius = radius[i];
+          c.rolling_inertia = 1.0 / inverse_inertia_of[i];
+        }
+        ContactForce f;
+        if constexpr (WallLaw::has_state) {
+          typename WallLaw::State state = wall_state_[i];
+          f = wall_law_.evaluate(c, state, advance);
+          if (keep) wall_state_[i] = state;
+        } else {
+          f = wall_law_.evaluate(c);
+        }
         fx[i] += f.normal * c.nx + f.tangential_x;
         fy[i] += f.normal * c.ny + f.tangential_y;
         if constexpr (WallLaw::has_tangential_force)
@@ -147,7 +199,114 @@ class ForceKernel {
   const KernelSettings& settings() const { return settings_; }
   const NeighbourList& neighbours() const { return neighbours_; }
 
+  // The contacts' state as it stands after the last committed evaluation: the pairs with a
+  // non-zero state, in canonical order, and every grain's wall state (for a checkpoint).
+  ContactHistory history() const {
+    ContactHistory h;
+    if constexpr (has_history) {
+      typename GrainLaw::State names_of{};
+      GrainLaw::for_each_state_field(names_of, [&](const char* name, double&) { h.fields.emplace_back(name); });
+      if constexpr (GrainLaw::has_state) {
+        neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
+          if (slot >= pair_state_.size()) return;
+          typename GrainLaw::State s = pair_state_[slot];
+          bool any = false;
+          GrainLaw::for_each_state_field(s, [&](const char*, double& v) { any = any || v != 0.0; });
+          if (!any) return;
+          h.first.push_back(i);
+          h.second.push_back(j);
+          GrainLaw::for_each_state_field(s, [&](const char*, double& v) { h.pair_values.push_back(v); });
+        });
+      }
+      if constexpr (WallLaw::has_state) {
+        for (typename WallLaw::State s : wall_state_)
+          WallLaw::for_each_state_field(s, [&](const char*, double& v) { h.wall_values.push_back(v); });
+      }
+    }
+    return h;
+  }
+
+  // Hands the kernel a checkpoint's contact state; it is placed on the pairs at the next
+  // evaluation, once the neighbour list is built. Throws std::invalid_argument when the fields
+  // are not this law's.
+  void restore_history(const ContactHistory& h, std::size_t grains) {
+    std::vector<std::string> fields;
+    if constexpr (has_history) {
+      typename GrainLaw::State names_of{};
+      GrainLaw::for_each_state_field(names_of, [&](const char* name, double&) { fields.emplace_back(name); });
+    }
+    if (h.empty() && h.fields.empty()) return;  // a checkpoint without contact state
+    if (h.fields != fields)
+      throw std::invalid_argument("the checkpoint's contact state (" + join(h.fields) +
+                                  ") is not what this scene's contact law carries (" + join(fields) + ")");
+    if constexpr (WallLaw::has_state) {
+      if (!h.wall_values.empty()) {
+        if (h.wall_values.size() != grains * fields.size())
+          throw std::invalid_argument("the checkpoint's wall contact state does not match its grain count");
+        wall_state_.assign(grains, {});
+        const double* v = h.wall_values.data();
+        for (auto& s : wall_state_) WallLaw::for_each_state_field(s, [&](const char*, double& value) { value = *v++; });
+      }
+    }
+    if constexpr (GrainLaw::has_state) {
+      restored_ = h;
+      pair_state_.clear();
+    }
+  }
+
+  // Elastic energy held by the contacts' springs (tangential and rolling), J.
+  double stored_history_energy(const Grains& g) const {
+    double energy = 0;
+    if constexpr (GrainLaw::has_state)
+      neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
+        if (slot < pair_state_.size())
+          energy += spring_energy(grain_law_, pair_state_[slot], g.radius[i] * g.radius[j] / (g.radius[i] + g.radius[j]));
+      });
+    if constexpr (WallLaw::has_state)
+      for (std::size_t i = 0; i < wall_state_.size() && i < g.size(); ++i)
+        energy += spring_energy(wall_law_, wall_state_[i], g.radius[i]);
+    return energy;
+  }
+
  private:
+  template <class Law>
+  static double spring_energy(const Law& law, const typename Law::State& s, double rolling_radius) {
+    double e = 0;
+    if constexpr (has_contact_state<typename Law::friction_type>) e += law.friction.stored_energy(s.friction);
+    if constexpr (has_contact_state<typename Law::rolling_type>) {
+      ContactGeometry c{};
+      c.rolling_radius = rolling_radius;
+      e += law.rolling.stored_energy(c, s.rolling);
+    }
+    return e;
+  }
+
+  static std::string join(const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out.empty() ? "none" : out;
+  }
+
+  // Puts the restored pairs' state on the slots of the freshly built list (both are in
+  // canonical order, so one merge walk does it).
+  void place_restored_history() {
+    if constexpr (GrainLaw::has_state) {
+      pair_state_.assign(neighbours_.pairs(), {});
+      std::size_t k = 0;
+      const std::size_t width = restored_->fields.size();
+      neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
+        while (k < restored_->first.size() &&
+               (restored_->first[k] < i || (restored_->first[k] == i && restored_->second[k] < j)))
+          ++k;  // a restored pair the list does not hold is not in contact: nothing to place
+        if (k < restored_->first.size() && restored_->first[k] == i && restored_->second[k] == j) {
+          const double* v = restored_->pair_values.data() + k * width;
+          GrainLaw::for_each_state_field(pair_state_[slot], [&](const char*, double& value) { value = *v++; });
+        }
+      });
+      restored_.reset();
+    }
+  }
+
   Box bounds(const Grains& g) const {
     if (settings_.wall) {
       const double r = settings_.wall->radius;
@@ -174,6 +333,9 @@ class ForceKernel {
   WallLaw wall_law_;
   KernelSettings settings_;
   NeighbourList neighbours_;
+  std::vector<typename GrainLaw::State> pair_state_;  // per slot of neighbours_ (a law with state)
+  std::vector<typename WallLaw::State> wall_state_;   // per grain
+  std::optional<ContactHistory> restored_;            // placed at the next evaluation
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
 };

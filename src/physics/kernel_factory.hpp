@@ -1,13 +1,15 @@
 #pragma once
 // Turns a scene into its force kernel, once, outside the time loop: each run-time choice
-// (restitution 1 or not, clipping, mu = 0 or not, cohesion on or off) picks an effect type,
-// and std::visit hands the caller a kernel whose contact law is that composition.
+// (restitution 1 or not, clipping, mu = 0 or not, the friction model, rolling resistance,
+// cohesion on or off) picks an effect type, and std::visit hands the caller a kernel whose
+// contact law is that composition.
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "physics/effects/cohesion.hpp"
 #include "physics/effects/coulomb_friction.hpp"
+#include "physics/effects/cundall_strack_friction.hpp"
 #include "physics/effects/normal_damping.hpp"
 #include "physics/force_kernel.hpp"
 #include "scene/scene.hpp"
@@ -15,8 +17,19 @@
 namespace drumdem {
 
 using DampingChoice = std::variant<NoDamping, LinearDashpot, ClippedLinearDashpot>;
-using FrictionChoice = std::variant<Frictionless, CoulombSlipFriction>;
 using CohesionChoice = std::variant<NoCohesion, QuadraticWellCohesion>;
+
+// The tangential effects come as one choice: rolling resistance is offered on top of static
+// friction only (the scene refuses it otherwise), which keeps the kernels compiled to those
+// the scenes can ask for.
+template <class Friction, class Rolling = NoRollingResistance>
+struct TangentialEffects {
+  Friction friction;
+  Rolling rolling{};
+};
+using FrictionChoice =
+    std::variant<TangentialEffects<Frictionless>, TangentialEffects<CoulombSlipFriction>,
+                 TangentialEffects<CundallStrackFriction>, TangentialEffects<CundallStrackFriction, EpsdRollingResistance>>;
 
 struct EffectChoice {
   DampingChoice damping;
@@ -44,11 +57,13 @@ decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit, Wrap wrap 
   const KernelSettings settings = kernel_settings(scene);
   const NormalSpring spring{scene.contact.stiffness};
   return std::visit(
-      [&](auto damping, auto friction, auto cohesion) -> decltype(auto) {
-        using Grain = ContactLaw<decltype(damping), decltype(friction), decltype(cohesion)>;
-        using Wall = ContactLaw<decltype(damping), decltype(friction), NoCohesion>;
-        auto grain_law = wrap(Grain{spring, damping, friction, cohesion});
-        auto wall_law = wrap(Wall{spring, damping, friction, NoCohesion{}});
+      [&](auto damping, auto tangential, auto cohesion) -> decltype(auto) {
+        using Friction = decltype(tangential.friction);
+        using Rolling = decltype(tangential.rolling);
+        using Grain = ContactLaw<decltype(damping), Friction, decltype(cohesion), Rolling>;
+        using Wall = ContactLaw<decltype(damping), Friction, NoCohesion, Rolling>;
+        auto grain_law = wrap(Grain{spring, damping, tangential.friction, cohesion, tangential.rolling});
+        auto wall_law = wrap(Wall{spring, damping, tangential.friction, NoCohesion{}, tangential.rolling});
         ForceKernel<decltype(grain_law), decltype(wall_law)> kernel(grain_law, wall_law, settings);
         return visit(kernel);
       },

@@ -33,6 +33,9 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
   const double* r = g.radius.data();
   grid_.build(x, y, n, 2.0 * max_radius + reach + skin, box);
 
+  // The old list is kept for carry_over() (per-contact state follows its pair).
+  previous_start_.swap(start_);
+  previous_partner_.swap(partner_);
   std::vector<int> count(n + 1, 0);
   pending_.clear();
   grid_.for_each_candidate_pair([&](int i, int j) {

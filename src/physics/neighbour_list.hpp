@@ -31,6 +31,26 @@ class NeighbourList {
       for (int k = start_[i]; k < start_[i + 1]; ++k) visit(i, partner_[k], static_cast<std::size_t>(k));
   }
 
+  // After a rebuild (update() returned true): moves values kept per slot of the previous list to
+  // the same pairs' slots in the new one; a pair new to the list gets T{}, a pair that left it
+  // takes its value with it. Both lists are in canonical order, so this is one merge walk.
+  template <class T>
+  void carry_over(std::vector<T>& values) const {
+    std::vector<T> moved(partner_.size());
+    const std::size_t before = previous_start_.empty() ? 0 : previous_start_.size() - 1;
+    if (values.size() == previous_partner_.size()) {
+      for (std::size_t i = 0; i + 1 < start_.size() && i < before; ++i) {
+        int a = previous_start_[i];
+        const int a_end = previous_start_[i + 1];
+        for (int b = start_[i]; b < start_[i + 1]; ++b) {
+          while (a < a_end && previous_partner_[a] < partner_[b]) ++a;
+          if (a < a_end && previous_partner_[a] == partner_[b]) moved[b] = values[a];
+        }
+      }
+    }
+    values.swap(moved);
+  }
+
   std::uint64_t builds() const { return builds_; }
   std::size_t pairs() const { return partner_.size(); }
   const CellGrid& grid() const { return grid_; }
@@ -41,6 +61,7 @@ class NeighbourList {
   CellGrid grid_;
   std::vector<int> start_;    // partners of i are partner_[start_[i] .. start_[i+1])
   std::vector<int> partner_;  // always > i
+  std::vector<int> previous_start_, previous_partner_;  // the list before the last build
   std::vector<double> x_at_build_, y_at_build_;
   std::vector<std::int64_t> pending_;  // (i << 32 | j) pairs found during a build
   double reach_ = -1, skin_ = -1;

@@ -12,6 +12,10 @@
 
 namespace drumdem {
 
+const char* friction_model_key(FrictionModel model) {
+  return model == FrictionModel::cundall_strack ? "cundall-strack" : "coulomb";
+}
+
 double DrumSpec::angular_velocity() const { return rpm * 2.0 * std::numbers::pi / 60.0; }
 
 double Scene::reference_mass() const {
@@ -98,10 +102,26 @@ Scene build(const toml::value& root, const std::string& origin) {
     const std::string model = r.string("friction_model", "coulomb");
     if (model == "coulomb")
       c.friction_model = FrictionModel::coulomb_slip;
+    else if (model == "cundall-strack")
+      c.friction_model = FrictionModel::cundall_strack;
     else
       r.fail("friction_model", "= \"" + model +
                                    "\" is not a known friction model; allowed: \"coulomb\" "
-                                   "(thesis: slip-only Coulomb)");
+                                   "(thesis: slip-only Coulomb), \"cundall-strack\" (static friction: a tangential "
+                                   "spring capped by Coulomb)");
+    if (c.friction_model == FrictionModel::cundall_strack) {
+      if (r.has("tangential_stiffness") && r.has("tangential_stiffness_ratio"))
+        r.fail("tangential_stiffness_ratio",
+               "give at most one of 'tangential_stiffness' (N/m) or 'tangential_stiffness_ratio' (k_t / k_n)");
+      if (r.has("tangential_stiffness")) c.tangential_stiffness_value = r.positive("tangential_stiffness");
+      c.tangential_stiffness_ratio = r.number_or("tangential_stiffness_ratio", 2.0 / 7.0);
+      r.within("tangential_stiffness_ratio", c.tangential_stiffness_ratio, 0.0, 1.0, true, false);
+      c.tangential_damping_ratio = r.number_or("tangential_damping_ratio", 0.5);
+      r.within("tangential_damping_ratio", c.tangential_damping_ratio, 0.0, 1.0, false, false);
+    } else {
+      for (const char* key : {"tangential_stiffness", "tangential_stiffness_ratio", "tangential_damping_ratio"})
+        if (r.has(key)) r.fail(key, "is only meaningful with friction_model = \"cundall-strack\"");
+    }
     c.clip_attractive = r.boolean("clip_attractive", false);
     const bool has_k = r.has("stiffness");
     const bool has_dmax = r.has("delta_max");
@@ -126,6 +146,19 @@ Scene build(const toml::value& root, const std::string& origin) {
       scene.cohesion.range = r.positive("range");
     else if (r.has("range"))
       scene.cohesion.range = r.positive("range");
+    r.refuse_unknown_keys();
+  }
+
+  if (const auto* t = top.section("rolling")) {
+    Reader r(*t, "rolling", origin);
+    scene.rolling.friction = r.number_or("friction", 0.0);
+    r.within("friction", scene.rolling.friction, 0.0, 1.0, false, false);
+    scene.rolling.damping = r.number_or("damping", 0.3);
+    r.within("damping", scene.rolling.damping, 0.0, 1.0, false, false);
+    if (scene.rolling.enabled() &&
+        (scene.contact.friction_model != FrictionModel::cundall_strack || !(scene.contact.friction > 0)))
+      r.fail("friction", "= " + exact_text(scene.rolling.friction) +
+                             " needs static friction: contact.friction_model = \"cundall-strack\" with contact.friction > 0");
     r.refuse_unknown_keys();
   }
 

@@ -41,7 +41,10 @@ struct DrumSpec {
   double angular_velocity() const;  // rad/s
 };
 
-enum class FrictionModel { coulomb_slip };
+// coulomb_slip: the thesis's slip-only Coulomb law (no force at zero slip); cundall_strack:
+// a tangential spring with history capped by Coulomb (static friction; MODEL.md §3b).
+enum class FrictionModel { coulomb_slip, cundall_strack };
+const char* friction_model_key(FrictionModel model);  // "coulomb", "cundall-strack"
 
 struct ContactSpec {
   double stiffness = 0;                        // k_n, N/m (given, or from delta_max)
@@ -50,7 +53,22 @@ struct ContactSpec {
   double restitution = 1;                      // epsilon in (0, 1]
   double friction = 0;                         // mu >= 0
   FrictionModel friction_model = FrictionModel::coulomb_slip;
+  // cundall-strack only: k_t given in N/m, or as k_t / k_n (LAMMPS's default 2/7), and
+  // eta_t / eta_n (default 1/2).
+  std::optional<double> tangential_stiffness_value;  // N/m
+  double tangential_stiffness_ratio = 2.0 / 7.0;
+  double tangential_damping_ratio = 0.5;
   bool clip_attractive = false;  // clip an attractive spring+dashpot force to 0 (off: thesis)
+  double tangential_stiffness() const {  // k_t, N/m
+    return tangential_stiffness_value ? *tangential_stiffness_value : tangential_stiffness_ratio * stiffness;
+  }
+};
+
+// Rolling resistance (EPSD, Ai et al. 2011; MODEL.md §3b), on top of static friction.
+struct RollingSpec {
+  double friction = 0;  // mu_r >= 0; 0 = off
+  double damping = 0.3;  // zeta_r, the rolling mode's damping ratio
+  bool enabled() const { return friction > 0; }
 };
 
 struct CohesionSpec {
@@ -81,6 +99,7 @@ struct Scene {
   double gravity = 9.81;  // m/s^2 along -y, 0 = off
   ContactSpec contact;
   CohesionSpec cohesion;
+  RollingSpec rolling;
   IntegratorSpec integrator;
   RunSpec run;
   std::optional<FillSpec> fill;

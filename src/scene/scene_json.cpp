@@ -15,8 +15,13 @@ nlohmann::ordered_json scene_to_json(const Scene& s) {
   }
   c["restitution"] = s.contact.restitution;
   c["friction"] = s.contact.friction;
-  c["friction_model"] = "coulomb";
+  c["friction_model"] = friction_model_key(s.contact.friction_model);
+  if (s.contact.friction_model == FrictionModel::cundall_strack) {
+    c["tangential_stiffness"] = s.contact.tangential_stiffness();
+    c["tangential_damping_ratio"] = s.contact.tangential_damping_ratio;
+  }
   c["clip_attractive"] = s.contact.clip_attractive;
+  if (s.rolling.enabled()) j["rolling"] = {{"friction", s.rolling.friction}, {"damping", s.rolling.damping}};
   if (s.cohesion.enabled()) j["cohesion"] = {{"bond", s.cohesion.bond}, {"range", s.cohesion.range}};
   auto& i = j["integrator"];
   i["scheme"] = s.integrator.scheme;
