@@ -5,6 +5,7 @@
 
 #include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"
+#include "integrators/stability.hpp"
 #include "io/run_status.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/scene_json.hpp"
@@ -71,6 +72,14 @@ nlohmann::ordered_json base_manifest(const Scene& scene, const Grains& grains, c
                          {"froude", derived.froude},
                          {"bond", derived.bond},
                          {"cohesion_force", derived.cohesion_force}};
+  auto& modes = manifest["derived"]["contact_modes"] = nlohmann::ordered_json::array();
+  for (const ModeLimit& l : mode_limits(scene.integrator.scheme, contact_modes(scene, grains)))
+    modes.push_back({{"mode", l.mode.name},
+                     {"angular_frequency", l.mode.contact.natural_frequency()},
+                     {"damping_ratio", l.zeta},
+                     {"w_dt", l.mode.contact.natural_frequency() * scene.integrator.dt},
+                     {"w_dt_stability_limit", l.w_dt_limit},
+                     {"stable_dt", l.stable_dt}});
   manifest["active_effects"] = active_effects(scene);
   manifest["achieved_restitution"] = achieved_restitution(scene);
   std::visit(
@@ -78,6 +87,7 @@ nlohmann::ordered_json base_manifest(const Scene& scene, const Grains& grains, c
         using S = std::decay_t<decltype(scheme)>;
         manifest["integrator"] = {{"scheme", S::name},
                                   {"velocity_feeding", S::velocity_feeding},
+                                  {"contact_history", S::history_feeding},
                                   {"force_evaluations_per_step", S::force_evaluations_per_step}};
       },
       make_integrator(scene.integrator.scheme));

@@ -10,6 +10,7 @@
 #include "app/scene_input.hpp"
 #include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
+#include "integrators/stability.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/derived.hpp"
@@ -87,6 +88,7 @@ RunResult run_scene(const RunOptions& options) {
   const DerivedValues derived = derive(scene, grains);  // masses only: the same before and after settling
   if (derived.steps_per_collision < min_steps_per_collision && !options.allow_coarse_dt)
     refuse_coarse_dt(scene, derived);
+  if (!options.allow_coarse_dt) refuse_unstable_contact_springs(scene, grains);
   if (!resuming && (std::filesystem::exists(out / "run.json") || std::filesystem::exists(out / "frames"))) {
     if (!options.force)
       throw SceneError("output directory " + out.string() +

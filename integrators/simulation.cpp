@@ -54,32 +54,28 @@ int first_bad_grain(const Grains& g, double limit2, double energy_bound) {
   return -1;
 }
 
-// The largest stable dt for a contact, from the scheme's linear stability limit at its damping.
-double stable_dt(const std::string& scheme, const LinearContact& c, double& limit) {
-  const double w0 = c.natural_frequency();
-  limit = linear_stability_limit(scheme, c.beta() / w0);
-  return limit / w0;
-}
-
 std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
   const DerivedValues d = derive(scene, grains);
-  double limit_gg = 0, limit_gw = 0;
-  const double stable = std::min(stable_dt(scene.integrator.scheme, d.grain_grain, limit_gg),
-                                 scene.drum ? stable_dt(scene.integrator.scheme, d.grain_wall, limit_gw) : 1e300);
+  // The binding mode: the stiffest contact mode for this scheme (normal, and with static
+  // friction the tangential and rolling springs); a mode unstable at every dt binds first.
+  const std::vector<ModeLimit> limits = mode_limits(scene.integrator.scheme, contact_modes(scene, grains));
+  const ModeLimit* binding = &limits.front();
+  for (const ModeLimit& l : limits)
+    if (l.stable_dt < binding->stable_dt) binding = &l;
   const double dt = scene.integrator.dt;
   std::ostringstream s;
   s.precision(3);
   s << "; integrator.dt = " << dt << " s resolves the shortest collision (t_c = " << d.grain_grain.collision_time()
     << " s) in " << d.steps_per_collision << " steps, w0*dt = " << d.grain_grain.natural_frequency() * dt;
-  if (stable <= 0) {
-    s << "; " << scene.integrator.scheme
-      << " is unstable at every dt on a contact with this damping (see `drumdem verify`, group stability): "
+  if (binding->stable_dt <= 0) {
+    s << "; " << scene.integrator.scheme << " is unstable at every dt on the " << binding->mode.name
+      << " mode with this damping (see `drumdem verify`, group stability): "
          "use integrator.scheme = \"position-leapfrog-predicted\" or \"velocity-leapfrog\"";
   } else {
-    s << "; the linear stability limit of " << scene.integrator.scheme
-      << " at this damping is w0*dt <= " << std::min(limit_gg, scene.drum ? limit_gw : 1e300)
-      << " (checked by `drumdem verify`), dt <= " << stable
-      << " s for the stiffest contact: try integrator.dt = " << std::min(dt / 2.0, stable / 2.0) << " s or smaller";
+    s << "; the linear stability limit of " << scene.integrator.scheme << " on the " << binding->mode.name
+      << " mode (damping ratio " << binding->zeta << ") is w*dt <= " << binding->w_dt_limit
+      << " (checked by `drumdem verify`), dt <= " << binding->stable_dt
+      << " s: try integrator.dt = " << std::min(dt / 2.0, binding->stable_dt / 2.0) << " s or smaller";
   }
   if (overlap)
     s << "; if the overlap persists at a smaller dt it is physical (a soft contact under load): "

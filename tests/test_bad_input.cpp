@@ -15,6 +15,7 @@
 #include <iterator>
 
 #include "integrators/integrators.hpp"
+#include "integrators/stability.hpp"
 #include "scene/initial_state.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_text.hpp"
@@ -105,7 +106,7 @@ BOOST_AUTO_TEST_CASE(every_bad_study_gets_its_exact_error_from_drumdem_study, *b
 
 // Every bad scene is refused in-process by the stage of drumdem run that refuses it before
 // writing anything (app/run_scene.cpp): the parser, the scheme's name (which the run prefixes
-// with the file), or the grains' placement. A file accepted by all three fails, and so does a
+// with the file), the grains' placement, or a contact spring's stability limit. A file accepted by all three fails, and so does a
 // file in the folder that the listing skipped.
 BOOST_AUTO_TEST_CASE(the_scene_parser_refuses_each_in_process_without_allocating_absurd_sizes) {
   const long before = max_rss_kb();
@@ -119,7 +120,7 @@ BOOST_AUTO_TEST_CASE(the_scene_parser_refuses_each_in_process_without_allocating
       } catch (const drumdem::SceneError& e) {
         throw drumdem::SceneError(f.string() + ": " + e.what());
       }
-      drumdem::initial_grains(scene);
+      drumdem::refuse_unstable_contact_springs(scene, drumdem::initial_grains(scene));
     } catch (const drumdem::SceneError& e) {
       message = first_line_of(e.what());
       ++refused;

@@ -1,6 +1,7 @@
 #include "scene/derived.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace drumdem {
 
@@ -19,6 +20,38 @@ DerivedValues derive(const Scene& scene, const Grains& grains) {
   d.bond = scene.cohesion.bond;
   d.cohesion_force = scene.cohesion_force();
   return d;
+}
+
+std::vector<ContactMode> contact_modes(const Scene& scene, const Grains& grains) {
+  const DerivedValues d = derive(scene, grains);
+  std::vector<ContactMode> modes{{"grain-grain normal", d.grain_grain, false}};
+  if (scene.drum) modes.push_back({"grain-wall normal", d.grain_wall, false});
+  const auto& c = scene.contact;
+  if (c.friction_model != FrictionModel::cundall_strack || !(c.friction > 0)) return modes;
+  // The lightest grain, its radius and inertia (the thesis's grains all have one mass; with a
+  // density the smallest are the lightest).
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < grains.size(); ++i)
+    if (grains.mass[i] < grains.mass[k]) k = i;
+  const double m = grains.size() ? grains.mass[k] : scene.reference_mass();
+  const double r = grains.size() ? grains.radius[k] : scene.max_radius();
+  const double inertia = grains.size() ? grains.inertia[k] : 0.5 * m * r * r;
+  const double k_t = c.tangential_stiffness();
+  const double pair_mass = 1.0 / (2.0 / m + 2.0 * r * r / inertia);
+  const double wall_mass = 1.0 / (1.0 / m + r * r / inertia);
+  modes.push_back({"grain-grain tangential", {pair_mass, k_t, c.tangential_damping_ratio * d.grain_grain.eta}, true});
+  if (scene.drum)
+    modes.push_back({"grain-wall tangential", {wall_mass, k_t, c.tangential_damping_ratio * d.grain_wall.eta}, true});
+  if (scene.rolling.enabled()) {
+    const double mu_r = scene.rolling.friction;
+    auto rolling = [&](double radius, double mode_inertia) {
+      const double k_r = 2.25 * c.stiffness * mu_r * mu_r * radius * radius;
+      return LinearContact{mode_inertia, k_r, 2.0 * scene.rolling.damping * std::sqrt(mode_inertia * k_r)};
+    };
+    modes.push_back({"grain-grain rolling", rolling(0.5 * r, 0.5 * inertia), true});
+    if (scene.drum) modes.push_back({"grain-wall rolling", rolling(r, inertia), true});
+  }
+  return modes;
 }
 
 }  // namespace drumdem
