@@ -30,7 +30,7 @@ struct Euler {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt, history_lead), acc);
+    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0), acc);
     drift(g, dt);
     kick(g, acc, dt);
   }

@@ -33,7 +33,7 @@ struct PositionLeapfrog {
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     drift(g, 0.5 * dt);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead), acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt), acc);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);
   }

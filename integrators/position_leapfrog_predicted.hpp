@@ -42,7 +42,7 @@ struct PositionLeapfrogPredicted {
     drift(g, 0.5 * dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead), acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt), acc);
     predicted.swap_into(g);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);

@@ -111,7 +111,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   if (resume) {
     next_frame = resume->frames_written;
     integrator.acc = resume->carried;
-    kernel.restore_history(resume->history, g.size());
+    kernel.restore_history(resume->history, g.size(), resume->step);
   } else {
     observer.frame(g, next_frame++, 0.0);
     integrator.start(g, kernel, 0.0);

@@ -31,7 +31,7 @@ struct Trapezoid {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt, history_lead), acc);
+    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0), acc);
     const double half_dt2 = 0.5 * dt * dt;
     for (std::size_t i = 0; i < g.size(); ++i) {
       g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;

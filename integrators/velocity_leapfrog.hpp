@@ -36,7 +36,7 @@ struct VelocityLeapfrog {
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     kick(g, acc, 0.5 * dt);
     drift(g, dt);
-    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead), acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt), acc);
     kick(g, acc, 0.5 * dt);
   }
 };

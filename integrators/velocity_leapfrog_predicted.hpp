@@ -42,7 +42,7 @@ struct VelocityLeapfrogPredicted {
     drift(g, dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead), acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt), acc);
     predicted.swap_into(g);
     kick(g, acc, 0.5 * dt);
   }

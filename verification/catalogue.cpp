@@ -47,7 +47,7 @@ double expected_order(const std::string& scheme, const std::string& problem, con
     why = stated.why_conservative;
     return stated.conservative;
   }
-  if (problem == "in-contact") {
+  if (problem == "in-contact" || problem == "tangential") {
     why = stated.why_velocity_dependent;
     return stated.velocity_dependent;
   }
@@ -83,6 +83,7 @@ Verification run_verification(const VerificationOptions& options) {
   catalogue::stability_checks(v, options);
   catalogue::energy_checks(v, options);
   catalogue::friction_checks(v, options);
+  catalogue::static_friction_checks(v, options);
   catalogue::cohesion_checks(v);
   catalogue::reference_checks(v);
   catalogue::hard_case_checks(v, options);

@@ -53,6 +53,7 @@ void overlay_traces(Verification& v);                                   // colli
 void stability_checks(Verification& v, const VerificationOptions& o);   // stability_checks.cpp
 void energy_checks(Verification& v, const VerificationOptions& o);      // energy_checks.cpp
 void friction_checks(Verification& v, const VerificationOptions& o);    // closed_form_checks.cpp
+void static_friction_checks(Verification& v, const VerificationOptions& o);  // static_friction_checks.cpp
 void cohesion_checks(Verification& v);                                  // closed_form_checks.cpp
 void reference_checks(Verification& v);                                 // reference_checks.cpp
 void hard_case_checks(Verification& v, const VerificationOptions& o);   // hard_case_checks.cpp

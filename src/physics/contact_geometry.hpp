@@ -2,6 +2,8 @@
 // The geometry and kinematics of one contact, computed once and passed by const& to every
 // contact effect. The same value describes a grain-grain pair and a grain-wall contact, so the
 // wall goes through exactly the same contact laws (MODEL.md §2).
+#include <algorithm>
+
 namespace drumdem {
 
 struct ContactGeometry {
@@ -19,9 +21,18 @@ struct ContactGeometry {
 // How far one evaluation moves the springs a contact carries: seconds of slip taken before its
 // force is computed and after (both 0 for an evaluation that is not a committed step; see
 // physics/evaluation.hpp).
+// A contact whose spring is exactly zero is taken as formed since the last committed evaluation
+// (a closed contact's state is zeroed; an old one whose spring is exactly 0 can only have had
+// zero slip, and then both readings give the same spring): its surfaces met
+// min(onset_window, gap / normal_velocity) ago.
 struct HistoryAdvance {
-  double before = 0;  // s
-  double after = 0;   // s
+  double before = 0;         // s
+  double after = 0;          // s
+  double onset_window = 0;   // s, the longest a new contact can have been closed
+  // Seconds since a new contact's surfaces met: gap / (d gap/dt) while approaching, at most the window.
+  double since_onset(const ContactGeometry& c) const {
+    return c.normal_velocity < 0.0 ? std::min(onset_window, c.gap / c.normal_velocity) : onset_window;
+  }
 };
 
 // What a contact law returns: the force on grain i, split along the normal (positive =

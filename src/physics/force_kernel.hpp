@@ -80,8 +80,10 @@ class ForceKernel {
     const double reach = grain_law_.reach();
     const double fault_fraction = settings_.overlap_fault_fraction;
     [[maybe_unused]] const double* inverse_inertia_of = g.inverse_inertia.data();
-    [[maybe_unused]] const HistoryAdvance advance{evaluation.history_before(), evaluation.history_after()};
+    [[maybe_unused]] const HistoryAdvance advance{evaluation.history_before(), evaluation.history_after(),
+                                                  evaluation.onset_window(!committed_before_)};
     [[maybe_unused]] const bool keep = evaluation.committed;
+    committed_before_ = committed_before_ || evaluation.committed;
 
     const bool rebuilt = neighbours_.update(g, reach, settings_.max_radius,
                                             settings_.skin_fraction * settings_.max_radius, bounds(g));
@@ -229,7 +231,9 @@ class ForceKernel {
   // Hands the kernel a checkpoint's contact state; it is placed on the pairs at the next
   // evaluation, once the neighbour list is built. Throws std::invalid_argument when the fields
   // are not this law's.
-  void restore_history(const ContactHistory& h, std::size_t grains) {
+  // steps_done: the checkpoint's step (the first committed evaluation of a run is told so).
+  void restore_history(const ContactHistory& h, std::size_t grains, std::uint64_t steps_done) {
+    committed_before_ = steps_done > 0;
     std::vector<std::string> fields;
     if constexpr (has_history) {
       typename GrainLaw::State names_of{};
@@ -336,6 +340,7 @@ class ForceKernel {
   std::vector<typename GrainLaw::State> pair_state_;  // per slot of neighbours_ (a law with state)
   std::vector<typename WallLaw::State> wall_state_;   // per grain
   std::optional<ContactHistory> restored_;            // placed at the next evaluation
+  bool committed_before_ = false;                     // a committed evaluation has been made
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
 };

@@ -6,7 +6,8 @@
 // xi = -(F_t + eta_t u_t) / k_t (Luding 2008 eq. 20, LAMMPS linear_history: the dashpot stays
 // on while sliding; LIGGGHTS drops it, which is not what is implemented here). A grain under a
 // tangential load below mu F_n holds still, which the slip-only law cannot do. In 2D the scalar
-// along the turning tangent is already the rotated spring.
+// along the turning tangent is already the rotated spring. A new contact's spring starts at the
+// slip times the time since its surfaces met (physics/contact_geometry.hpp, HistoryAdvance).
 #include <cmath>
 
 #include "physics/contact_geometry.hpp"
@@ -28,7 +29,10 @@ struct CundallStrackFriction {
   void add_tangential(const ContactGeometry& c, ContactForce& f, State& s, const HistoryAdvance& h) const {
     const double tx = -c.ny, ty = c.nx;
     const double slip = c.slip_x * tx + c.slip_y * ty;
-    s.spring += h.before * slip;
+    if (s.spring == 0.0)  // formed since the last committed evaluation (HistoryAdvance)
+      s.spring = h.since_onset(c) * slip;
+    else
+      s.spring += h.before * slip;
     const double eta = damping_coefficient * std::sqrt(c.effective_mass);
     double force = -stiffness * s.spring - eta * slip;
     const double cap = coefficient * std::abs(f.normal);

@@ -36,7 +36,10 @@ struct EpsdRollingResistance {
 
   void add_couple(const ContactGeometry& c, ContactForce& f, State& s, const HistoryAdvance& h) const {
     const double k = stiffness(c);
-    s.moment -= h.before * k * c.rolling_rate;
+    if (s.moment == 0.0)  // formed since the last committed evaluation (HistoryAdvance)
+      s.moment = -h.since_onset(c) * k * c.rolling_rate;
+    else
+      s.moment -= h.before * k * c.rolling_rate;
     const double cap = coefficient * c.rolling_radius * std::abs(f.normal);
     double damping = -2.0 * damping_ratio * std::sqrt(c.rolling_inertia * k) * c.rolling_rate;
     if (std::abs(s.moment) >= cap) {
