@@ -148,7 +148,8 @@ double reversal_error_bound(const std::string& scheme) {
 }  // namespace
 
 void static_friction_checks(Verification& v, const VerificationOptions& o) {
-  const long slope_steps = o.quick ? 10000 : 20000;
+  // 0.05 s in both modes: the 1000 m wall's curvature error grows with the distance rolled.
+  const long slope_steps = 10000;
   for (const auto& scheme : integrator_names()) {
     // Below tan(theta) = 3 mu a disk rolls without slipping at (2/3) g sin(theta); the spring
     // holds the slip at its elastic creep (the slip-only law chatters at ~mu g dt instead).
