@@ -74,6 +74,7 @@ class RunOutput : public SimulationObserver {
     pending_.grains = state.grains;
     pending_.carried = state.carried;
     pending_.history = state.history;
+    pending_.largest_overlap = state.largest_overlap;
     write_checkpoint(checkpoint_path(directory_), pending_);
     last_checkpoint_step_ = state.step;
   }

@@ -154,7 +154,7 @@ RunResult run_scene(const RunOptions& options) {
     output.adopt_frames(times);
     resume_state = ResumeState{checkpoint->step,         checkpoint->frames_written, checkpoint->force_evaluations,
                                checkpoint->wall_seconds, checkpoint->energy_bound,   checkpoint->carried,
-                               checkpoint->history};
+                               checkpoint->history,      checkpoint->largest_overlap};
   }
 
   try {

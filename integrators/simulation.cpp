@@ -112,6 +112,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
     next_frame = resume->frames_written;
     integrator.acc = resume->carried;
     kernel.restore_history(resume->history, g.size(), resume->step);
+    kernel.carry_largest_overlap(resume->largest_overlap);
   } else {
     observer.frame(g, next_frame++, 0.0);
     integrator.start(g, kernel, 0.0);
@@ -121,7 +122,8 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
     const double wall = earlier_wall + std::chrono::duration<double>(clock::now() - started).count();
     const ContactHistory history = kernel.history();
     observer.checkpoint({g, integrator.acc, step, static_cast<double>(step) * dt, next_frame,
-                         earlier_evaluations + kernel.evaluations(), wall, energy_bound, history});
+                         earlier_evaluations + kernel.evaluations(), wall, energy_bound, history,
+                         kernel.largest_overlap()});
     last_checkpoint = clock::now();
   };
   report.steps = report.started_at_step = first_step - 1;
@@ -198,6 +200,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   report.wall_seconds += earlier_wall;
   report.force_evaluations = earlier_evaluations + kernel.evaluations();
   report.frames = next_frame;
+  report.largest_overlap = kernel.largest_overlap();
   return report;
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/grains.hpp"
 #include "physics/contact_history.hpp"
+#include "physics/overlap_record.hpp"
 #include "scene/scene.hpp"
 
 namespace drumdem {
@@ -34,6 +35,7 @@ struct LoopState {
   double wall_seconds;  // all sessions of this run together
   double energy_bound;  // the runaway bound, fixed by the state at t = 0
   const ContactHistory& history;  // the contacts' springs (empty without static friction)
+  const OverlapRecord& largest_overlap;
 };
 
 // Where a resumed run picks up (read from a checkpoint; the grains are passed separately).
@@ -45,6 +47,7 @@ struct ResumeState {
   double energy_bound = 0;
   Accelerations carried;
   ContactHistory history;
+  OverlapRecord largest_overlap;
 };
 
 class SimulationObserver {
@@ -71,6 +74,7 @@ struct SimulationReport {
   double wall_seconds = 0;
   double grain_steps_per_second = 0;
   bool interrupted = false;  // stopped by request_stop(), after a checkpoint
+  OverlapRecord largest_overlap;  // over the whole run, resumed sessions included
   std::optional<StepFault> fault;
 };
 

@@ -5,6 +5,8 @@
 # (frames and indexes; verify.json and points.csv without wall times).
 #   bash scripts/fingerprint.sh build > before.txt   # on the old commit
 #   bash scripts/fingerprint.sh build > after.txt    # on the new one; diff the two
+#   bash scripts/fingerprint.sh build runs           # the run checksums only (ctest compares them
+#                                                    # with tests/golden/slip-only-runs.txt)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build}/app/drumdem
@@ -22,6 +24,7 @@ done
 echo "run cohesive $(sum "$work/cohesive")"
 "$bin" run scenes/two-grain.toml --quiet --no-snapshot --out "$work/two" > /dev/null
 echo "run two-grain $(sum "$work/two")"
+[ "${2:-all}" = runs ] && exit 0
 "$bin" analyse "$work/position-leapfrog" > /dev/null
 echo "analyse $(jq -S 'del(.run, .drumdem_version)' "$work/position-leapfrog/analysis/measurements.json" | sha256sum | cut -c1-16)"
 "$bin" verify --quick --out "$work/verify" > /dev/null || true

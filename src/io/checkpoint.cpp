@@ -126,6 +126,10 @@ std::string checkpoint_bytes(const Checkpoint& c) {
                            {"wall_contacts", c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size()},
                            {"bytes", payload_bytes(n, c.history.fields.size(), c.history.pairs(),
                                                    c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size())}};
+  header["largest_overlap"] = {{"fraction", c.largest_overlap.fraction},
+                               {"grain", c.largest_overlap.grain},
+                               {"partner", c.largest_overlap.partner},
+                               {"time", c.largest_overlap.time}};
   if (c.settling_pending) header["settling_pending"] = true;  // absent from every other checkpoint
   std::string out(magic_prefix);
   out += std::to_string(current_version) + "\n";
@@ -211,6 +215,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
       c.history.fields = h.at("contact_fields").get<std::vector<std::string>>();
       if (c.history.fields.size() > 8) throw bad("names more contact fields than any contact law has");
       pairs = h.at("contact_pairs");
+      const auto& o = h.at("largest_overlap");
+      c.largest_overlap = {o.at("fraction"), o.at("grain"), o.at("partner"), o.at("time")};
       walls = h.at("wall_contacts");
       if (pairs > bytes.size() / (2 * sizeof(std::uint64_t)))
         throw bad("has the wrong size for its contact count");

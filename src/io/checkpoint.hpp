@@ -28,6 +28,7 @@
 
 #include "core/grains.hpp"
 #include "physics/contact_history.hpp"
+#include "physics/overlap_record.hpp"
 
 namespace drumdem {
 
@@ -45,6 +46,7 @@ struct Checkpoint {
   Grains grains;
   Accelerations carried;  // the integrator's acceleration from the last step
   ContactHistory history;  // the contacts' springs (empty without static friction)
+  OverlapRecord largest_overlap;  // so far (header field "largest_overlap", version 3)
   // Written when a run was stopped while its fill was settling (before t = 0): a resume
   // settles again from the start (the settling is deterministic), so nothing is shortened.
   // The grains are then the unsettled fill; step, frames and evaluations are 0.

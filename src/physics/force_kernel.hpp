@@ -29,6 +29,7 @@
 #include "physics/effects/gravity.hpp"
 #include "physics/evaluation.hpp"
 #include "physics/neighbour_list.hpp"
+#include "physics/overlap_record.hpp"
 
 namespace drumdem {
 
@@ -78,7 +79,8 @@ class ForceKernel {
     const double* radius = g.radius.data();
     const double* mass = g.mass.data();
     const double reach = grain_law_.reach();
-    const double fault_fraction = settings_.overlap_fault_fraction;
+    const double watch_fraction = 0.5 * settings_.overlap_fault_fraction;
+    const double now = evaluation.time;
     [[maybe_unused]] const double* inverse_inertia_of = g.inverse_inertia.data();
     [[maybe_unused]] const HistoryAdvance advance{evaluation.history_before(), evaluation.history_after(),
                                                   evaluation.onset_window(!committed_before_)};
@@ -109,8 +111,8 @@ class ForceKernel {
       const double inverse_d = 1.0 / d;
       const double nx = dx * inverse_d, ny = dy * inverse_d;
       const double gap = d - radii;
-      if (gap < -fault_fraction * std::min(radius[i], radius[j])) [[unlikely]]
-        record_fault(i, j, gap, std::min(radius[i], radius[j]));
+      if (gap < -watch_fraction * std::min(radius[i], radius[j])) [[unlikely]]
+        note_overlap(i, j, gap, std::min(radius[i], radius[j]), now);
       const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
       const double vn = dvx * nx + dvy * ny;
       // The spin part of the contact point's relative velocity, (R_i w_i + R_j w_j) t.
@@ -161,8 +163,8 @@ class ForceKernel {
           continue;
         }
         ContactGeometry c = wall.geometry(x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i]);
-        if (c.gap < -fault_fraction * radius[i]) [[unlikely]]
-          record_fault(static_cast<int>(i), -1, c.gap, radius[i]);
+        if (c.gap < -watch_fraction * radius[i]) [[unlikely]]
+          note_overlap(static_cast<int>(i), -1, c.gap, radius[i], now);
         if constexpr (WallLaw::needs_rolling_kinematics) {
           c.rolling_rate = omega[i] - wall.angular_velocity;
           c.rolling_radius = radius[i];
@@ -196,6 +198,9 @@ class ForceKernel {
 
   std::uint64_t evaluations() const { return evaluations_; }
   const std::optional<ContactFault>& fault() const { return fault_; }
+  const OverlapRecord& largest_overlap() const { return largest_overlap_; }
+  // A resumed run goes on from the largest overlap its checkpoint recorded.
+  void carry_largest_overlap(const OverlapRecord& r) { largest_overlap_ = r; }
   const GrainLaw& grain_law() const { return grain_law_; }
   const WallLaw& wall_law() const { return wall_law_; }
   const KernelSettings& settings() const { return settings_; }
@@ -332,6 +337,12 @@ class ForceKernel {
   void record_fault(int i, int j, double gap, double r) {
     if (!fault_) fault_ = ContactFault{i, j, gap, r};
   }
+  // An overlap past the watch threshold: the largest is kept, one past the fault fraction is a fault.
+  void note_overlap(int i, int j, double gap, double r, double time) {
+    const double fraction = -gap / r;
+    if (fraction > largest_overlap_.fraction) largest_overlap_ = {fraction, i, j, time};
+    if (fraction > settings_.overlap_fault_fraction) record_fault(i, j, gap, r);
+  }
 
   GrainLaw grain_law_;
   WallLaw wall_law_;
@@ -343,6 +354,7 @@ class ForceKernel {
   bool committed_before_ = false;                     // a committed evaluation has been made
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
+  OverlapRecord largest_overlap_;
 };
 
 }  // namespace drumdem

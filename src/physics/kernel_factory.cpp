@@ -35,6 +35,7 @@ KernelSettings kernel_settings(const Scene& scene) {
   if (scene.drum) s.wall = DrumWall{scene.drum->radius, scene.drum->angular_velocity()};
   s.gravity = Gravity{scene.gravity};
   s.max_radius = scene.max_radius();
+  s.overlap_fault_fraction = scene.contact.overlap_fault_fraction;
   return s;
 }
 

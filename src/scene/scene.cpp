@@ -123,6 +123,8 @@ Scene build(const toml::value& root, const std::string& origin) {
         if (r.has(key)) r.fail(key, "is only meaningful with friction_model = \"cundall-strack\"");
     }
     c.clip_attractive = r.boolean("clip_attractive", false);
+    c.overlap_fault_fraction = r.number_or("overlap_fault_fraction", 0.2);
+    r.within("overlap_fault_fraction", c.overlap_fault_fraction, 0.0, 1.0, true, true);
     const bool has_k = r.has("stiffness");
     const bool has_dmax = r.has("delta_max");
     if (has_k == has_dmax)

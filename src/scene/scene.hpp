@@ -59,6 +59,9 @@ struct ContactSpec {
   double tangential_stiffness_ratio = 2.0 / 7.0;
   double tangential_damping_ratio = 0.5;
   bool clip_attractive = false;  // clip an attractive spring+dashpot force to 0 (off: thesis)
+  // An overlap beyond this fraction of the smaller radius stops the run as a fault (a contact too
+  // soft for its load, or a step too coarse); run.json reports the largest overlap reached.
+  double overlap_fault_fraction = 0.2;
   double tangential_stiffness() const {  // k_t, N/m
     return tangential_stiffness_value ? *tangential_stiffness_value : tangential_stiffness_ratio * stiffness;
   }

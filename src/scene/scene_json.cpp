@@ -21,6 +21,7 @@ nlohmann::ordered_json scene_to_json(const Scene& s) {
     c["tangential_damping_ratio"] = s.contact.tangential_damping_ratio;
   }
   c["clip_attractive"] = s.contact.clip_attractive;
+  c["overlap_fault_fraction"] = s.contact.overlap_fault_fraction;
   if (s.rolling.enabled()) j["rolling"] = {{"friction", s.rolling.friction}, {"damping", s.rolling.damping}};
   if (s.cohesion.enabled()) j["cohesion"] = {{"bond", s.cohesion.bond}, {"range", s.cohesion.range}};
   auto& i = j["integrator"];
