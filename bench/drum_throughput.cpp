@@ -1,5 +1,6 @@
 // Throughput of the force kernel + integrator on the thesis drum (4000 grains), after the
-// pile has formed: grain-steps per second for every integrator, without and with cohesion.
+// pile has formed: grain-steps per second for every integrator, without and with cohesion, and
+// for each friction law.
 // The kernel is single-threaded; every figure is one core.
 #include <benchmark/benchmark.h>
 
@@ -72,8 +73,34 @@ void drum_steps(benchmark::State& state) {
   state.SetLabel(std::string(Scheme::name) + (cohesive ? ", Bo = 10" : ", Bo = 0"));
 }
 
+// The friction laws on the same cohesionless pile, position leapfrog: 0 slip-only Coulomb (the
+// thesis), 1 Cundall-Strack static friction, 2 static friction with rolling resistance (mu_r 0.1).
+void friction_laws(benchmark::State& state) {
+  Scene scene = thesis_scene(false);
+  const auto law = state.range(0);
+  if (law >= 1) {
+    scene.contact.friction_model = FrictionModel::cundall_strack;
+    scene.contact.overlap_fault_fraction = 0.3;
+  }
+  if (law == 2) scene.rolling.friction = 0.1;
+  Grains grains = settled_pile(false);
+  with_force_kernel(scene, [&](auto& kernel) {
+    PositionLeapfrog scheme;
+    double t = 0;
+    for (auto _ : state) {
+      scheme.step(grains, kernel, t, scene.integrator.dt);
+      t += scene.integrator.dt;
+    }
+    return 0;
+  });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
+  state.SetLabel(law == 0 ? "slip-only Coulomb" : law == 1 ? "Cundall-Strack" : "Cundall-Strack + rolling resistance");
+}
+
 }  // namespace
 
+BENCHMARK(friction_laws)->Arg(0)->Arg(1)->Arg(2)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(
+    benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)
     ->Arg(0)
     ->Arg(1)

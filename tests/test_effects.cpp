@@ -146,7 +146,7 @@ BOOST_AUTO_TEST_CASE(scene_choices_pick_effect_types) {
   scene.contact.restitution = 1.0;
   EffectChoice none = choose_effects(scene);
   BOOST_TEST(std::holds_alternative<NoDamping>(none.damping));
-  BOOST_TEST(std::holds_alternative<Frictionless>(none.friction));
+  BOOST_TEST(std::holds_alternative<TangentialEffects<Frictionless>>(none.friction));
   BOOST_TEST(std::holds_alternative<NoCohesion>(none.cohesion));
   scene.contact.restitution = 0.9;
   scene.contact.friction = 0.6;
@@ -154,11 +154,24 @@ BOOST_AUTO_TEST_CASE(scene_choices_pick_effect_types) {
   scene.grains = {{.radius = 5e-4, .mass = 4e-6}};
   EffectChoice all = choose_effects(scene);
   BOOST_TEST(std::holds_alternative<LinearDashpot>(all.damping));
-  BOOST_TEST(std::holds_alternative<CoulombSlipFriction>(all.friction));
+  BOOST_TEST(std::holds_alternative<TangentialEffects<CoulombSlipFriction>>(all.friction));
   BOOST_TEST(std::get<QuadraticWellCohesion>(all.cohesion).force_scale == 10.0 * 4e-6 * 9.81,
              boost::test_tools::tolerance(1e-14));
   scene.contact.clip_attractive = true;
   BOOST_TEST(std::holds_alternative<ClippedLinearDashpot>(choose_effects(scene).damping));
+  // Static friction: k_t = (2/7) k_n and eta_t = eta_n / 2 by default; rolling resistance on top.
+  scene.contact.friction_model = FrictionModel::cundall_strack;
+  const auto spring = std::get<TangentialEffects<CundallStrackFriction>>(choose_effects(scene).friction).friction;
+  BOOST_TEST(spring.stiffness == 200.0 * 2.0 / 7.0, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(spring.damping_coefficient == 0.5 * dashpot_coefficient(0.9, 200.0), boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(spring.coefficient == 0.6);
+  scene.contact.tangential_stiffness_value = 80.0;
+  scene.rolling.friction = 0.1;
+  const auto both =
+      std::get<TangentialEffects<CundallStrackFriction, EpsdRollingResistance>>(choose_effects(scene).friction);
+  BOOST_TEST(both.friction.stiffness == 80.0);
+  BOOST_TEST(both.rolling.stiffness_scale == 2.25 * 200.0 * 0.01, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(both.rolling.damping_ratio == 0.3);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

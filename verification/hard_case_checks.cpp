@@ -9,7 +9,11 @@
 // run must not exceed that of the settled state it started from. Starting from the lattice
 // itself would compare with the energy of grains still falling, which any growth hides under.
 // Run with the four leapfrog schemes; Euler and the trapezoid are unstable on an undamped
-// contact at every dt (the growth checks in stability_checks.cpp).
+// contact at every dt (the growth checks in stability_checks.cpp). Every case runs twice: with
+// the thesis's slip-only friction, and with static friction (Cundall-Strack) plus rolling
+// resistance (mu_r = 0.1), whose springs must stay as stable; their stored energy is not in the
+// mechanical energy compared (it is >= 0 and leaves with the contact, so leaving it out can only
+// make the late energy look smaller, never hide a gain in the rest).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -72,6 +76,13 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
        settle},
       {"drum at 100 rpm", drum_scene(100, 0.9, 0.6, 200, 0), false, duration, settle},
   };
+  std::vector<HardCase> with_springs = cases;
+  for (auto& hc : with_springs) {
+    hc.name += ", static friction and rolling resistance";
+    hc.scene.contact.friction_model = FrictionModel::cundall_strack;
+    hc.scene.rolling.friction = 0.1;
+  }
+  cases.insert(cases.end(), with_springs.begin(), with_springs.end());
   for (auto& hc : cases) {
     const long steps = std::lround(hc.duration / hc.scene.integrator.dt);
     hc.scene.fill->settle = hc.settle;
@@ -154,6 +165,26 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
          "1 s at rest on the wall, nudged by 1e-6 m/s; first 0.1 s: " + std::to_string(early / chatter).substr(0, 6) +
              " x chatter scale",
          late <= early * (1 + 1e-9) && late <= 4 * chatter});
+    // With static friction and rolling resistance the nudged grain stops: the springs hold it, no
+    // chatter. (Static friction alone does not stop it: in the curved drum it rolls to and fro
+    // without slipping, a pendulum, as a disk in a bowl does.)
+    s.contact.friction_model = FrictionModel::cundall_strack;
+    s.rolling.friction = 0.1;
+    Grains held = initial_grains(s);
+    double held_late = 0;
+    drive(s, held, steps, [&](long step, const Grains& state) {
+      if (step > steps - steps / 10)
+        held_late = std::max(held_late, 0.5 * grain_mass * (state.vx[0] * state.vx[0] + state.vy[0] * state.vy[0]) +
+                                            0.5 * state.inertia[0] * state.omega[0] * state.omega[0]);
+      return true;
+    });
+    v.checks.push_back({"hard cases",
+                        "static friction and rolling resistance at zero slip: largest kinetic energy in the last 0.1 s / "
+                        "chatter scale",
+                        scheme, held_late / chatter, 1e-6,
+                        "below 1e-6 of the slip-only chatter scale 1/2 m (mu g dt)^2: the springs hold the grain still",
+                        "the same nudged grain with friction_model = cundall-strack and mu_r = 0.1",
+                        held_late <= 1e-6 * chatter});
   }
 }
 

@@ -22,9 +22,11 @@ struct ContactGeometry {
 // force is computed and after (both 0 for an evaluation that is not a committed step; see
 // physics/evaluation.hpp).
 // A contact whose spring is exactly zero is taken as formed since the last committed evaluation
-// (a closed contact's state is zeroed; an old one whose spring is exactly 0 can only have had
-// zero slip, and then both readings give the same spring): its surfaces met
-// min(onset_window, gap / normal_velocity) ago.
+// (a closed contact's state is zeroed). An older contact whose spring is still exactly 0 (it has
+// had exactly zero slip, e.g. two equal grains spinning alike) is read as new too: its spring then
+// starts from since_onset() instead of `before`, a one-off O(dt u) difference, as large as the
+// onset error this reading removes elsewhere. The rule depends on the state alone, so a resumed
+// run reads every contact as the straight run does.
 struct HistoryAdvance {
   double before = 0;         // s
   double after = 0;          // s

@@ -248,6 +248,8 @@ class ForceKernel {
     if (h.fields != fields)
       throw std::invalid_argument("the checkpoint's contact state (" + join(h.fields) +
                                   ") is not what this scene's contact law carries (" + join(fields) + ")");
+    if (h.second.size() != h.first.size() || h.pair_values.size() != h.first.size() * fields.size())
+      throw std::invalid_argument("the checkpoint's contact state has inconsistent sizes");
     if constexpr (WallLaw::has_state) {
       if (!h.wall_values.empty()) {
         if (h.wall_values.size() != grains * fields.size())

@@ -48,7 +48,9 @@ std::vector<ContactMode> contact_modes(const Scene& scene, const Grains& grains)
       const double k_r = 2.25 * c.stiffness * mu_r * mu_r * radius * radius;
       return LinearContact{mode_inertia, k_r, 2.0 * scene.rolling.damping * std::sqrt(mode_inertia * k_r)};
     };
-    modes.push_back({"grain-grain rolling", rolling(0.5 * r, 0.5 * inertia), true});
+    // R_r^2 / I_r is largest for a small grain against a large one (R_r -> R_i, I_r -> I_i): twice
+    // the equal pair's; the bound keeps the limit safe for any radius ratio.
+    modes.push_back({"grain-grain rolling", rolling(r, inertia), true});
     if (scene.drum) modes.push_back({"grain-wall rolling", rolling(r, inertia), true});
   }
   return modes;
