@@ -78,6 +78,10 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
   };
   std::vector<HardCase> with_springs = cases;
   for (auto& hc : with_springs) {
+    // The quick catalogue's size (80 grains, 0.1 s) in both modes: the spring variants would
+    // otherwise double the catalogue's time (the sanitizer job runs it twice).
+    hc.scene.fill->count = std::min(hc.scene.fill->count, 80);
+    hc.duration = std::min(hc.duration, hc.name.find("stiff") != std::string::npos ? 0.1 / 20 : 0.1);
     hc.name += ", static friction and rolling resistance";
     hc.scene.contact.friction_model = FrictionModel::cundall_strack;
     hc.scene.rolling.friction = 0.1;
@@ -120,7 +124,7 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
       char note[320];
       std::snprintf(note, sizeof note,
                     "%d grains settled for %.3g s, then %ld steps; peak kinetic %.3g J; coordination at end %.2f",
-                    count, hc.settle, steps, peak_kinetic, coordination(g));
+                    hc.scene.fill->count, hc.settle, steps, peak_kinetic, coordination(g));
       k.note = note;
       k.pass = finite && worst_overlap <= 0.1;
       v.checks.push_back(k);
