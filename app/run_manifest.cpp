@@ -121,8 +121,11 @@ void record_outcome(nlohmann::ordered_json& manifest, const Scene& scene, const 
   manifest["grain_steps_per_second"] = report.grain_steps_per_second;
   const OverlapRecord& o = report.largest_overlap;
   if (o.fraction > 0)
-    manifest["largest_overlap"] = {{"fraction_of_radius", o.fraction}, {"grain", o.grain}, {"partner", o.partner},
-                                   {"time", o.time}, {"fault_fraction", scene.contact.overlap_fault_fraction}};
+    manifest["largest_overlap"] = {{"fraction_of_radius", o.fraction},
+                                   {"grain", o.grain},
+                                   {"partner", o.partner},
+                                   {"time", o.time},
+                                   {"fault_fraction", scene.contact.overlap_fault_fraction}};
   else
     manifest["largest_overlap"] = {{"fraction_of_radius", nullptr},
                                    {"below", 0.5 * scene.contact.overlap_fault_fraction},

@@ -99,8 +99,14 @@ void friction_laws(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(friction_laws)->Arg(0)->Arg(1)->Arg(2)->MinTime(1.0)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(
-    benchmark::kMicrosecond);
+BENCHMARK(friction_laws)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)
     ->Arg(0)
     ->Arg(1)

@@ -22,7 +22,8 @@ struct Euler {
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.0;
   static constexpr const char* history_feeding =
-      "xi_{n+1} = xi_n + u(x_n, v_n) dt: the spring advances like the positions, with the start-of-step slip (forward Euler, first order)";
+      "xi_{n+1} = xi_n + u(x_n, v_n) dt: the spring advances like the positions, with the start-of-step slip (forward "
+      "Euler, first order)";
   Accelerations acc;
 
   template <class Kernel>

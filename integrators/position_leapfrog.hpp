@@ -24,7 +24,9 @@ struct PositionLeapfrog {
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 1.0;
   static constexpr const char* history_feeding =
-      "xi_{n+1/2} = xi_{n-1/2} + u(x_{n+1/2}, v_n) dt before the force: the spring lives at the midpoints and v_n sits at the middle of its interval (second order without a tangential dashpot; the dashpot lags half a step, first order)";
+      "xi_{n+1/2} = xi_{n-1/2} + u(x_{n+1/2}, v_n) dt before the force: the spring lives at the midpoints and v_n sits "
+      "at the middle of its interval (second order without a tangential dashpot; the dashpot lags half a step, first "
+      "order)";
   Accelerations acc;
 
   template <class Kernel>

@@ -28,7 +28,8 @@ struct PositionLeapfrogPredicted {
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.5;
   static constexpr const char* history_feeding =
-      "xi advances by u* dt/2 before and after each midpoint force, u* the slip at the predicted midpoint velocity: the trapezoid rule between consecutive midpoints (second order)";
+      "xi advances by u* dt/2 before and after each midpoint force, u* the slip at the predicted midpoint velocity: "
+      "the trapezoid rule between consecutive midpoints (second order)";
   Accelerations acc;
   PredictedVelocity predicted;
 

@@ -32,8 +32,8 @@ struct LoopState {
   double time;
   int frames_written;
   std::uint64_t force_evaluations;
-  double wall_seconds;  // all sessions of this run together
-  double energy_bound;  // the runaway bound, fixed by the state at t = 0
+  double wall_seconds;            // all sessions of this run together
+  double energy_bound;            // the runaway bound, fixed by the state at t = 0
   const ContactHistory& history;  // the contacts' springs (empty without static friction)
   const OverlapRecord& largest_overlap;
 };
@@ -73,7 +73,7 @@ struct SimulationReport {
   int frames = 0;
   double wall_seconds = 0;
   double grain_steps_per_second = 0;
-  bool interrupted = false;  // stopped by request_stop(), after a checkpoint
+  bool interrupted = false;       // stopped by request_stop(), after a checkpoint
   OverlapRecord largest_overlap;  // over the whole run, resumed sessions included
   std::optional<StepFault> fault;
 };

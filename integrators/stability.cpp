@@ -80,7 +80,8 @@ std::vector<ModeLimit> mode_limits(const std::string& scheme, const std::vector<
   for (const ContactMode& m : modes) {
     const double w = m.contact.natural_frequency();
     ModeLimit l{m, m.contact.beta() / w, 0, 0};
-    l.w_dt_limit = m.spring_is_history ? spring_stability_limit(scheme, l.zeta) : linear_stability_limit(scheme, l.zeta);
+    l.w_dt_limit =
+        m.spring_is_history ? spring_stability_limit(scheme, l.zeta) : linear_stability_limit(scheme, l.zeta);
     l.stable_dt = l.w_dt_limit / w;
     out.push_back(l);
   }
@@ -100,7 +101,8 @@ void refuse_unstable_contact_springs(const Scene& scene, const Grains& grains) {
       << " on the " << l.mode.name << " mode (stiffness " << l.mode.contact.stiffness << (rolling ? " N m/rad" : " N/m")
       << ", w = " << w << " rad/s, damping ratio " << l.zeta << "): w dt = " << w * scene.integrator.dt << " > "
       << l.w_dt_limit << "; allowed: integrator.dt <= " << l.stable_dt << " s (try " << l.stable_dt / 2 << " s), "
-      << (rolling ? "a smaller rolling.friction" : "a smaller contact.tangential_stiffness or tangential_stiffness_ratio")
+      << (rolling ? "a smaller rolling.friction"
+                  : "a smaller contact.tangential_stiffness or tangential_stiffness_ratio")
       << ", or pass --allow-coarse-dt to run anyway";
     throw SceneError(s.str());
   }

@@ -24,7 +24,8 @@ struct VelocityLeapfrog {
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 1.0;
   static constexpr const char* history_feeding =
-      "xi_{n+1} = xi_n + u(x_{n+1}, v_{n+1/2}) dt before f_{n+1}: the half-step slip at the middle of the interval, like the drift (second order without a tangential dashpot; the dashpot lags half a step, first order)";
+      "xi_{n+1} = xi_n + u(x_{n+1}, v_{n+1/2}) dt before f_{n+1}: the half-step slip at the middle of the interval, "
+      "like the drift (second order without a tangential dashpot; the dashpot lags half a step, first order)";
   Accelerations acc;
 
   template <class Kernel>

@@ -27,7 +27,8 @@ struct VelocityLeapfrogPredicted {
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.5;
   static constexpr const char* history_feeding =
-      "xi advances by u* dt/2 before and after each force, u* the slip at the predicted velocity: the trapezoid rule between consecutive evaluations (second order)";
+      "xi advances by u* dt/2 before and after each force, u* the slip at the predicted velocity: the trapezoid rule "
+      "between consecutive evaluations (second order)";
   Accelerations acc;
   PredictedVelocity predicted;
 

@@ -106,8 +106,8 @@ BOOST_AUTO_TEST_CASE(every_bad_study_gets_its_exact_error_from_drumdem_study, *b
 
 // Every bad scene is refused in-process by the stage of drumdem run that refuses it before
 // writing anything (app/run_scene.cpp): the parser, the scheme's name (which the run prefixes
-// with the file), the grains' placement, or a contact spring's stability limit. A file accepted by all three fails, and so does a
-// file in the folder that the listing skipped.
+// with the file), the grains' placement, or a contact spring's stability limit. A file accepted by all three fails, and
+// so does a file in the folder that the listing skipped.
 BOOST_AUTO_TEST_CASE(the_scene_parser_refuses_each_in_process_without_allocating_absurd_sizes) {
   const long before = max_rss_kb();
   std::size_t refused = 0, refused_by_parser = 0;

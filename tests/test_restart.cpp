@@ -440,7 +440,8 @@ fps = 100
   BOOST_TEST(r.status == 3, r.output);
   BOOST_TEST(contains(r.output, "grain 0 has a specific kinetic energy of"), r.output);
   BOOST_TEST(contains(r.output, "energy is growing, the integration is unstable"), r.output);
-  BOOST_TEST(contains(r.output, "euler is unstable at every dt on the grain-grain normal mode with this damping"), r.output);
+  BOOST_TEST(contains(r.output, "euler is unstable at every dt on the grain-grain normal mode with this damping"),
+             r.output);
   const auto m = manifest(run);
   BOOST_TEST(m["status"] == "failed");
   const std::uint64_t fault_step = m["fault"]["step"];

@@ -71,8 +71,8 @@ BOOST_AUTO_TEST_SUITE(static_friction)
 BOOST_DATA_TEST_CASE(the_skin_does_not_change_a_bit_with_contact_history, boost::unit_test::data::make({0, 1}), law) {
   const Scene s = drum_with(stateful_laws[law].first, stateful_laws[law].second);
   const Outcome thin = run_drum(s, 0.05, 4000), thick = run_drum(s, 0.5, 4000);
-  BOOST_TEST_MESSAGE("builds: " << thin.builds << " (skin 0.05 R), " << thick.builds << " (0.5 R); contacts with history: "
-                                << thin.history.pairs());
+  BOOST_TEST_MESSAGE("builds: " << thin.builds << " (skin 0.05 R), " << thick.builds
+                                << " (0.5 R); contacts with history: " << thin.history.pairs());
   BOOST_TEST(thin.builds > 2 * thick.builds);
   BOOST_TEST(thin.history.pairs() > 40u);  // measured 73-85: the falling pile is in contact, there is history to lose
   BOOST_TEST(thin.grains.x == thick.grains.x);
@@ -276,10 +276,12 @@ BOOST_AUTO_TEST_CASE(a_history_of_another_law_is_refused_by_the_kernel) {
   h.second = {1};
   h.pair_values = {1e-7, 1e-9};
   with_force_kernel(s, [&](auto& kernel) {
-    BOOST_CHECK_EXCEPTION(kernel.restore_history(h, 150, 10), std::invalid_argument, [](const std::invalid_argument& e) {
-      return contains(e.what(), "(tangential_spring, rolling_moment) is not what this scene's contact law carries "
-                                "(tangential_spring)");
-    });
+    BOOST_CHECK_EXCEPTION(
+        kernel.restore_history(h, 150, 10), std::invalid_argument, [](const std::invalid_argument& e) {
+          return contains(e.what(),
+                          "(tangential_spring, rolling_moment) is not what this scene's contact law carries "
+                          "(tangential_spring)");
+        });
     return 0;
   });
 }

@@ -32,7 +32,8 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
     BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
                                         << ", bound applied " << c.reference << " (" << c.criterion << ")");
   // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
-  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u);  // and five CVODE-referenced ladders per scheme
+  // and five CVODE-referenced ladders per scheme, and two of the sticking tangential spring
+  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 2u);
 }
 
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {

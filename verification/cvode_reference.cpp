@@ -41,9 +41,7 @@ struct SwitchedLaw {
       return evaluate_stateless(c);
     }
   }
-  ContactForce evaluate_stateless(const ContactGeometry& c) const
-    requires(!Law::has_state)
-  {
+  ContactForce evaluate_stateless(const ContactGeometry& c) const requires(!Law::has_state) {
     switch (*branch) {
       case Branch::touching:
         return law.touching(c);
@@ -169,8 +167,9 @@ namespace {
 // The contact springs of static friction and rolling resistance are not ODE states here.
 void refuse_contact_state(const Scene& scene, const char* who) {
   if (scene.contact.friction_model != FrictionModel::coulomb_slip && scene.contact.friction > 0)
-    throw std::runtime_error(std::string(who) +
-                             ": the reference integrates no contact springs; give a scene with the coulomb friction model");
+    throw std::runtime_error(
+        std::string(who) +
+        ": the reference integrates no contact springs; give a scene with the coulomb friction model");
 }
 }  // namespace
 

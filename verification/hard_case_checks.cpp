@@ -182,13 +182,13 @@ void hard_case_checks(Verification& v, const VerificationOptions& o) {
                                             0.5 * state.inertia[0] * state.omega[0] * state.omega[0]);
       return true;
     });
-    v.checks.push_back({"hard cases",
-                        "static friction and rolling resistance at zero slip: largest kinetic energy in the last 0.1 s / "
-                        "chatter scale",
-                        scheme, held_late / chatter, 1e-6,
-                        "below 1e-6 of the slip-only chatter scale 1/2 m (mu g dt)^2: the springs hold the grain still",
-                        "the same nudged grain with friction_model = cundall-strack and mu_r = 0.1",
-                        held_late <= 1e-6 * chatter});
+    v.checks.push_back(
+        {"hard cases",
+         "static friction and rolling resistance at zero slip: largest kinetic energy in the last 0.1 s / "
+         "chatter scale",
+         scheme, held_late / chatter, 1e-6,
+         "below 1e-6 of the slip-only chatter scale 1/2 m (mu g dt)^2: the springs hold the grain still",
+         "the same nudged grain with friction_model = cundall-strack and mu_r = 0.1", held_late <= 1e-6 * chatter});
   }
 }
 

@@ -89,7 +89,6 @@ SlopeRun run_on_slope(Scene s, double theta, long steps) {
           (g.omega[0] - half_spin) / half, m.speed};
 }
 
-
 // The wall's tangential mode for the catalogue's grain (I = m R^2 / 2): m_t* = m/3, k_t, and
 // eta_t = (eta_t/eta_n) eta_n with the wall's eta_n.
 LinearContact wall_tangential_mode(const Scene& s) {
@@ -147,7 +146,7 @@ double reversal_error_bound(const std::string& scheme) {
 
 }  // namespace
 
-void static_friction_checks(Verification& v, const VerificationOptions& o) {
+void static_friction_checks(Verification& v, const VerificationOptions& /*options*/) {
   // 0.05 s in both modes: the 1000 m wall's curvature error grows with the distance rolled.
   const long slope_steps = 10000;
   for (const auto& scheme : integrator_names()) {
@@ -159,8 +158,8 @@ void static_friction_checks(Verification& v, const VerificationOptions& o) {
       const double rolling = 2.0 / 3.0 * g_acc * std::sin(theta);
       v.checks.push_back({"static friction", "disk on a 15 deg slope, mu 0.6 (tan < 3 mu): acceleration vs (2/3) g sin",
                           scheme, r.acceleration, rolling, slope_criterion,
-                          "mean |slip| " + fixed(r.mean_slip, 3) + " m/s (slip-only chatter ~ mu g dt = " +
-                              fixed(mu * g_acc * step_dt, 3) + ")",
+                          "mean |slip| " + fixed(r.mean_slip, 3) +
+                              " m/s (slip-only chatter ~ mu g dt = " + fixed(mu * g_acc * step_dt, 3) + ")",
                           std::abs(r.acceleration - rolling) < slope_tolerance * rolling});
       v.checks.push_back({"static friction", "disk on a 15 deg slope, mu 0.6: mean |slip| (no chatter)", scheme,
                           r.mean_slip, 1e-3 * mu * g_acc * step_dt, "below 0.1% of the slip-only chatter mu g dt",
@@ -173,16 +172,21 @@ void static_friction_checks(Verification& v, const VerificationOptions& o) {
       const SlopeRun r = run_on_slope(static_scene(scheme, 0.5, mu, step_dt), theta, slope_steps);
       const double sliding = g_acc * (std::sin(theta) - mu * std::cos(theta));
       const double spin = 2 * mu * g_acc * std::cos(theta) / grain_radius;
-      v.checks.push_back({"static friction", "disk on a 30 deg slope, mu 0.1 (tan > 3 mu): acceleration vs g (sin - mu cos)",
-                          scheme, r.acceleration, sliding, slope_criterion, "", std::abs(r.acceleration - sliding) < slope_tolerance * sliding});
+      v.checks.push_back({"static friction",
+                          "disk on a 30 deg slope, mu 0.1 (tan > 3 mu): acceleration vs g (sin - mu cos)", scheme,
+                          r.acceleration, sliding, slope_criterion, "",
+                          std::abs(r.acceleration - sliding) < slope_tolerance * sliding});
       v.checks.push_back({"static friction", "disk on a 30 deg slope, mu 0.1: spin-up vs 2 mu g cos / R", scheme,
-                          std::abs(r.spin_rate), spin, slope_criterion, "", std::abs(std::abs(r.spin_rate) - spin) < slope_tolerance * spin});
+                          std::abs(r.spin_rate), spin, slope_criterion, "",
+                          std::abs(std::abs(r.spin_rate) - spin) < slope_tolerance * spin});
     }
     // Rolling resistance: at rest while tan(theta) <= mu_r, else rolling at (2/3) g (sin - mu_r cos).
     {
       const double mu = 0.6, mu_r = 0.2;
-      const SlopeRun rest = run_on_slope(static_scene(scheme, 0.5, mu, step_dt, mu_r), 8 * std::numbers::pi / 180.0, slope_steps);
-      const double free_fall_speed = g_acc * std::sin(8 * std::numbers::pi / 180.0) * static_cast<double>(slope_steps) * step_dt;
+      const SlopeRun rest =
+          run_on_slope(static_scene(scheme, 0.5, mu, step_dt, mu_r), 8 * std::numbers::pi / 180.0, slope_steps);
+      const double free_fall_speed =
+          g_acc * std::sin(8 * std::numbers::pi / 180.0) * static_cast<double>(slope_steps) * step_dt;
       v.checks.push_back({"rolling resistance", "disk on an 8 deg slope, mu_r 0.2 (tan < mu_r): speed after the run",
                           scheme, std::abs(rest.speed), 1e-3 * free_fall_speed,
                           "below 0.1% of the speed rolling would reach", "at rest",
@@ -199,16 +203,18 @@ void static_friction_checks(Verification& v, const VerificationOptions& o) {
     // Rolling resistance mu_r = 0.9 keeps the disk from rolling, so the load is all tangential.
     {
       const double mu = 0.3, mu_r = 0.9;
-      const SlopeRun held = run_on_slope(static_scene(scheme, 0.5, mu, step_dt, mu_r), 10 * std::numbers::pi / 180.0, slope_steps);
+      const SlopeRun held =
+          run_on_slope(static_scene(scheme, 0.5, mu, step_dt, mu_r), 10 * std::numbers::pi / 180.0, slope_steps);
       const double scale = g_acc * std::sin(10 * std::numbers::pi / 180.0) * static_cast<double>(slope_steps) * step_dt;
       v.checks.push_back({"static friction", "tangential load m g sin 10 deg < mu F_n (mu 0.3): speed after the run",
-                          scheme, std::abs(held.speed), 1e-3 * scale, "below 0.1% of the free slide's speed", "held still",
-                          std::abs(held.speed) < 1e-3 * scale});
+                          scheme, std::abs(held.speed), 1e-3 * scale, "below 0.1% of the free slide's speed",
+                          "held still", std::abs(held.speed) < 1e-3 * scale});
       const double theta = 25 * std::numbers::pi / 180.0;
       const SlopeRun slide = run_on_slope(static_scene(scheme, 0.5, mu, step_dt, mu_r), theta, slope_steps);
       const double expected = g_acc * (std::sin(theta) - mu * std::cos(theta));
-      v.checks.push_back({"static friction", "tangential load above mu F_n (25 deg, mu 0.3): acceleration vs g (sin - mu cos)",
-                          scheme, slide.acceleration, expected, slope_criterion, "spin held by mu_r 0.9",
+      v.checks.push_back({"static friction",
+                          "tangential load above mu F_n (25 deg, mu 0.3): acceleration vs g (sin - mu cos)", scheme,
+                          slide.acceleration, expected, slope_criterion, "spin held by mu_r 0.9",
                           std::abs(slide.acceleration - expected) < slope_tolerance * expected});
     }
     // Slide to roll (Vyas et al. 2025: velocity Verlet feeding a half-step slip to a full-step
@@ -291,13 +297,15 @@ void static_friction_checks(Verification& v, const VerificationOptions& o) {
             if (gap < 0) touched = true;
             return !(touched && gap > 0);
           });
-          for (const double change : {kinetic_energy(wall_grain) / before_wall - 1, kinetic_energy(pair) / before_pair - 1})
+          for (const double change :
+               {kinetic_energy(wall_grain) / before_wall - 1, kinetic_energy(pair) / before_pair - 1})
             if (change > worst) {
               worst = change;
               worst_angle = angle;
             }
         }
-      v.checks.push_back({"energy", "static friction and rolling resistance, impacts 0..89 deg: largest relative energy change",
+      v.checks.push_back({"energy",
+                          "static friction and rolling resistance, impacts 0..89 deg: largest relative energy change",
                           scheme, worst, 1e-12, "never increases (<= 1e-12)",
                           "wall and pair, eps 0.9, mu 0.3, mu_r 0.1, 50 and 200 steps per collision; worst at " +
                               std::to_string(worst_angle) + " deg",
@@ -331,8 +339,8 @@ void static_friction_checks(Verification& v, const VerificationOptions& o) {
         const double mid = 0.5 * (lo + hi);
         (decays(mid) ? lo : hi) = mid;
       }
-      v.checks.push_back({"stability", "largest stable w_t dt, sticking tangential spring, eps 0.5", scheme, lo, predicted,
-                          "kernel bisection within 1% of the spring model's limit (or both 0)",
+      v.checks.push_back({"stability", "largest stable w_t dt, sticking tangential spring, eps 0.5", scheme, lo,
+                          predicted, "kernel bisection within 1% of the spring model's limit (or both 0)",
                           "zeta_t = " + fixed(zeta) + ", k_t = 4 k_n; the spring advances by history_lead",
                           predicted == 0 ? lo <= 0.011 : std::abs(lo - predicted) < 0.01 * predicted});
     }
@@ -345,8 +353,11 @@ void static_friction_checks(Verification& v, const VerificationOptions& o) {
     for (const double eps : {1.0, 0.9}) {
       Ladder l = make_ladder("tangential", "slip at 2.3 periods of w_t", scheme, eps, -1);
       const double u0 = 1e-3;
-      for (int k = 0; k < (o.quick ? 4 : 6); ++k) {
-        const double per_period = 25.0 * std::pow(2.0, k);
+      // 40 ... 1280 steps per period in both modes (cheap: one grain), so that the golden file's
+      // reference levels (80 and 1280) are on the ladder; the fit leaves out the coarsest (40),
+      // where Euler's growth on the undamped spring, (1 + (w dt)^2)^(n/2), is already 3x.
+      for (int k = 1; k < 7; ++k) {
+        const double per_period = 20.0 * std::pow(2.0, k);
         Scene s = static_scene(scheme, eps, 0.6, step_dt);
         const LinearContact mode = wall_tangential_mode(s);
         const double period = 2 * std::numbers::pi / mode.damped_frequency();

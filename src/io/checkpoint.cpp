@@ -90,7 +90,8 @@ constexpr std::size_t arrays = 13;
 // pairs' first and second grains (unsigned 64-bit), their state (fields per pair) and each
 // grain's wall state (fields per grain, or none).
 std::size_t payload_bytes(std::size_t grains, std::size_t fields, std::size_t pairs, std::size_t walls) {
-  return arrays * grains * sizeof(double) + 2 * pairs * sizeof(std::uint64_t) + (pairs + walls) * fields * sizeof(double);
+  return arrays * grains * sizeof(double) + 2 * pairs * sizeof(std::uint64_t) +
+         (pairs + walls) * fields * sizeof(double);
 }
 
 nlohmann::json section_names() {
@@ -108,24 +109,25 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& run_directory
 
 std::string checkpoint_bytes(const Checkpoint& c) {
   const std::size_t n = c.grains.size();
-  nlohmann::json header = {{"scene_toml", c.scene_toml},
-                           {"overrides", c.overrides},
-                           {"scene_origin", c.scene_origin},
-                           {"scheme", c.scheme},
-                           {"step", c.step},
-                           {"time", c.time},
-                           {"frames_written", c.frames_written},
-                           {"force_evaluations", c.force_evaluations},
-                           {"wall_seconds", c.wall_seconds},
-                           {"energy_bound", c.energy_bound},
-                           {"byte_order", "little-endian"},
-                           {"arrays", section_names()},
-                           {"grains", n},
-                           {"contact_fields", c.history.fields},
-                           {"contact_pairs", c.history.pairs()},
-                           {"wall_contacts", c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size()},
-                           {"bytes", payload_bytes(n, c.history.fields.size(), c.history.pairs(),
-                                                   c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size())}};
+  nlohmann::json header = {
+      {"scene_toml", c.scene_toml},
+      {"overrides", c.overrides},
+      {"scene_origin", c.scene_origin},
+      {"scheme", c.scheme},
+      {"step", c.step},
+      {"time", c.time},
+      {"frames_written", c.frames_written},
+      {"force_evaluations", c.force_evaluations},
+      {"wall_seconds", c.wall_seconds},
+      {"energy_bound", c.energy_bound},
+      {"byte_order", "little-endian"},
+      {"arrays", section_names()},
+      {"grains", n},
+      {"contact_fields", c.history.fields},
+      {"contact_pairs", c.history.pairs()},
+      {"wall_contacts", c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size()},
+      {"bytes", payload_bytes(n, c.history.fields.size(), c.history.pairs(),
+                              c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size())}};
   header["largest_overlap"] = {{"fraction", c.largest_overlap.fraction},
                                {"grain", c.largest_overlap.grain},
                                {"partner", c.largest_overlap.partner},
@@ -218,8 +220,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
       const auto& o = h.at("largest_overlap");
       c.largest_overlap = {o.at("fraction"), o.at("grain"), o.at("partner"), o.at("time")};
       walls = h.at("wall_contacts");
-      if (pairs > bytes.size() / (2 * sizeof(std::uint64_t)))
-        throw bad("has the wrong size for its contact count");
+      if (pairs > bytes.size() / (2 * sizeof(std::uint64_t))) throw bad("has the wrong size for its contact count");
       if (walls != 0 && (walls != n || c.history.fields.empty())) throw bad("has an inconsistent wall contact count");
       if (pairs != 0 && c.history.fields.empty()) throw bad("has contact pairs without contact fields");
     }

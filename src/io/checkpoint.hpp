@@ -44,8 +44,8 @@ struct Checkpoint {
   double wall_seconds = 0;  // spent on the run so far, all sessions together
   double energy_bound = 0;  // J/kg, the runaway-energy fault bound set at t = 0
   Grains grains;
-  Accelerations carried;  // the integrator's acceleration from the last step
-  ContactHistory history;  // the contacts' springs (empty without static friction)
+  Accelerations carried;          // the integrator's acceleration from the last step
+  ContactHistory history;         // the contacts' springs (empty without static friction)
   OverlapRecord largest_overlap;  // so far (header field "largest_overlap", version 3)
   // Written when a run was stopped while its fill was settling (before t = 0): a resume
   // settles again from the start (the settling is deterministic), so nothing is shortened.

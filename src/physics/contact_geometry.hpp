@@ -28,9 +28,9 @@ struct ContactGeometry {
 // onset error this reading removes elsewhere. The rule depends on the state alone, so a resumed
 // run reads every contact as the straight run does.
 struct HistoryAdvance {
-  double before = 0;         // s
-  double after = 0;          // s
-  double onset_window = 0;   // s, the longest a new contact can have been closed
+  double before = 0;        // s
+  double after = 0;         // s
+  double onset_window = 0;  // s, the longest a new contact can have been closed
   // Seconds since a new contact's surfaces met: gap / (d gap/dt) while approaching, at most the window.
   double since_onset(const ContactGeometry& c) const {
     return c.normal_velocity < 0.0 ? std::min(onset_window, c.gap / c.normal_velocity) : onset_window;

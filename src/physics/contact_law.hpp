@@ -50,9 +50,7 @@ struct ContactLaw {
   double reach() const { return cohesion.reach(); }
 
   // A law that carries no contact state.
-  ContactForce evaluate(const ContactGeometry& c) const
-    requires(!has_state)
-  {
+  ContactForce evaluate(const ContactGeometry& c) const requires(!has_state) {
     State none;
     return evaluate(c, none, {});
   }
@@ -71,9 +69,7 @@ struct ContactLaw {
 
   // The two branches, also usable on their own (a reference solver extends each smoothly
   // across gap = 0 and switches between them at located events).
-  ContactForce touching(const ContactGeometry& c) const
-    requires(!has_state)
-  {
+  ContactForce touching(const ContactGeometry& c) const requires(!has_state) {
     State none;
     return touching(c, none, {});
   }

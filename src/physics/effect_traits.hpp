@@ -32,7 +32,9 @@ inline constexpr bool needs_rolling_kinematics = requires {
 };
 
 template <class Effect>
-inline constexpr bool has_contact_state = requires { typename Effect::State; };
+inline constexpr bool has_contact_state = requires {
+  typename Effect::State;
+};
 
 // The state an effect carries with a contact; an empty type for an effect that carries none.
 struct NoContactState {};
@@ -41,7 +43,7 @@ struct contact_state_of {
   using type = NoContactState;
 };
 template <class Effect>
-  requires has_contact_state<Effect>
+requires has_contact_state<Effect>
 struct contact_state_of<Effect> {
   using type = typename Effect::State;
 };

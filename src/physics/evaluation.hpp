@@ -16,11 +16,11 @@ namespace drumdem {
 // u times the time since its surfaces met (at most onset_window()), not at zero: a spring
 // started a whole step late would make every collision first order.
 struct Evaluation {
-  double time = 0;           // s
-  double dt = 0;             // the step this evaluation belongs to, s; 0 when it belongs to none
-  bool committed = false;    // true: per-contact state advances by this evaluation
-  double history_lead = 0;   // fraction of dt the contact springs advance before the force
-  double elapsed = 0;        // s from the state the step started at to this evaluation's state
+  double time = 0;          // s
+  double dt = 0;            // the step this evaluation belongs to, s; 0 when it belongs to none
+  bool committed = false;   // true: per-contact state advances by this evaluation
+  double history_lead = 0;  // fraction of dt the contact springs advance before the force
+  double elapsed = 0;       // s from the state the step started at to this evaluation's state
 
   static Evaluation step(double time, double dt, double history_lead, double elapsed) {
     return {time, dt, true, history_lead, elapsed};

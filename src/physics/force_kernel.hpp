@@ -87,8 +87,8 @@ class ForceKernel {
     [[maybe_unused]] const bool keep = evaluation.committed;
     committed_before_ = committed_before_ || evaluation.committed;
 
-    const bool rebuilt = neighbours_.update(g, reach, settings_.max_radius,
-                                            settings_.skin_fraction * settings_.max_radius, bounds(g));
+    const bool rebuilt =
+        neighbours_.update(g, reach, settings_.max_radius, settings_.skin_fraction * settings_.max_radius, bounds(g));
     if constexpr (GrainLaw::has_state) {
       if (rebuilt) neighbours_.carry_over(pair_state_);
       if (restored_) place_restored_history();
@@ -271,7 +271,8 @@ class ForceKernel {
     if constexpr (GrainLaw::has_state)
       neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
         if (slot < pair_state_.size())
-          energy += spring_energy(grain_law_, pair_state_[slot], g.radius[i] * g.radius[j] / (g.radius[i] + g.radius[j]));
+          energy +=
+              spring_energy(grain_law_, pair_state_[slot], g.radius[i] * g.radius[j] / (g.radius[i] + g.radius[j]));
       });
     if constexpr (WallLaw::has_state)
       for (std::size_t i = 0; i < wall_state_.size() && i < g.size(); ++i)

@@ -20,8 +20,9 @@ EffectChoice choose_effects(const Scene& scene) {
       const CundallStrackFriction spring{c.friction, c.tangential_stiffness(), c.tangential_damping_ratio * dashpot};
       if (scene.rolling.enabled())
         choice.friction = TangentialEffects<CundallStrackFriction, EpsdRollingResistance>{
-            spring, {scene.rolling.friction, 2.25 * c.stiffness * scene.rolling.friction * scene.rolling.friction,
-                     scene.rolling.damping}};
+            spring,
+            {scene.rolling.friction, 2.25 * c.stiffness * scene.rolling.friction * scene.rolling.friction,
+             scene.rolling.damping}};
       else
         choice.friction = TangentialEffects<CundallStrackFriction>{spring};
     }

@@ -27,9 +27,9 @@ struct TangentialEffects {
   Friction friction;
   Rolling rolling{};
 };
-using FrictionChoice =
-    std::variant<TangentialEffects<Frictionless>, TangentialEffects<CoulombSlipFriction>,
-                 TangentialEffects<CundallStrackFriction>, TangentialEffects<CundallStrackFriction, EpsdRollingResistance>>;
+using FrictionChoice = std::variant<TangentialEffects<Frictionless>, TangentialEffects<CoulombSlipFriction>,
+                                    TangentialEffects<CundallStrackFriction>,
+                                    TangentialEffects<CundallStrackFriction, EpsdRollingResistance>>;
 
 struct EffectChoice {
   DampingChoice damping;

@@ -59,8 +59,8 @@ class NeighbourList {
   void build(const Grains& g, double reach, double max_radius, double skin, Box box);
 
   CellGrid grid_;
-  std::vector<int> start_;    // partners of i are partner_[start_[i] .. start_[i+1])
-  std::vector<int> partner_;  // always > i
+  std::vector<int> start_;                              // partners of i are partner_[start_[i] .. start_[i+1])
+  std::vector<int> partner_;                            // always > i
   std::vector<int> previous_start_, previous_partner_;  // the list before the last build
   std::vector<double> x_at_build_, y_at_build_;
   std::vector<std::int64_t> pending_;  // (i << 32 | j) pairs found during a build

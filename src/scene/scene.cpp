@@ -159,8 +159,9 @@ Scene build(const toml::value& root, const std::string& origin) {
     r.within("damping", scene.rolling.damping, 0.0, 1.0, false, false);
     if (scene.rolling.enabled() &&
         (scene.contact.friction_model != FrictionModel::cundall_strack || !(scene.contact.friction > 0)))
-      r.fail("friction", "= " + exact_text(scene.rolling.friction) +
-                             " needs static friction: contact.friction_model = \"cundall-strack\" with contact.friction > 0");
+      r.fail("friction",
+             "= " + exact_text(scene.rolling.friction) +
+                 " needs static friction: contact.friction_model = \"cundall-strack\" with contact.friction > 0");
     r.refuse_unknown_keys();
   }
 

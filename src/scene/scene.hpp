@@ -69,7 +69,7 @@ struct ContactSpec {
 
 // Rolling resistance (EPSD, Ai et al. 2011; MODEL.md §3b), on top of static friction.
 struct RollingSpec {
-  double friction = 0;  // mu_r >= 0; 0 = off
+  double friction = 0;   // mu_r >= 0; 0 = off
   double damping = 0.3;  // zeta_r, the rolling mode's damping ratio
   bool enabled() const { return friction > 0; }
 };
