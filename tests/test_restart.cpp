@@ -342,11 +342,13 @@ BOOST_AUTO_TEST_CASE(the_checkpoint_is_versioned_and_little_endian_whatever_the_
   c.grains.add(1.0, -2.0, 0, 0, 0, 5e-4, 4e-6, 0.5);
   const std::string bytes = drumdem::checkpoint_bytes(c);
   const std::size_t header_end = bytes.find('\n', bytes.find('\n') + 1);
-  BOOST_TEST(bytes.substr(0, bytes.find('\n')) == "drumdem-checkpoint 2");
+  BOOST_TEST(bytes.substr(0, bytes.find('\n')) == "drumdem-checkpoint 3");
   const auto header = nlohmann::json::parse(bytes.substr(bytes.find('\n') + 1, header_end - bytes.find('\n') - 1));
   BOOST_TEST(header["byte_order"] == "little-endian");
   BOOST_TEST(header["arrays"].size() == 13u);
   BOOST_TEST(header["arrays"][0] == "x");
+  BOOST_TEST(header["contact_fields"].empty());  // a checkpoint without contact history
+  BOOST_TEST(header["contact_pairs"] == 0);
   // x = 1.0 is 0x3FF0000000000000: least significant byte first. y = -2.0 is 0xC000000000000000.
   const std::string one("\x00\x00\x00\x00\x00\x00\xF0\x3F", 8), minus_two("\x00\x00\x00\x00\x00\x00\x00\xC0", 8);
   BOOST_TEST(bytes.substr(header_end + 1, 8) == one);
@@ -368,10 +370,10 @@ BOOST_AUTO_TEST_CASE(an_unknown_version_a_foreign_array_list_or_a_hostile_grain_
     }
     return std::string("read without complaint");
   };
-  std::string v3 = body;
-  v3.replace(0, 20, "drumdem-checkpoint 3");
-  BOOST_TEST(contains(refusal(with_checksum(v3)), "is format version '3'; this drumdem reads versions 1 and 2"),
-             refusal(with_checksum(v3)));
+  std::string v4 = body;
+  v4.replace(0, 20, "drumdem-checkpoint 4");
+  BOOST_TEST(contains(refusal(with_checksum(v4)), "is format version '4'; this drumdem reads versions 1 to 3"),
+             refusal(with_checksum(v4)));
   std::string foreign = body;
   foreign.replace(foreign.find("\"x\","), 4, "\"q\",");
   BOOST_TEST(contains(refusal(with_checksum(foreign)), "holds the arrays [\"q\",\"y\""),
@@ -383,32 +385,37 @@ BOOST_AUTO_TEST_CASE(an_unknown_version_a_foreign_array_list_or_a_hostile_grain_
   BOOST_TEST(contains(refusal(with_checksum(body)), "read without complaint"));  // the forging itself is sound
 }
 
-BOOST_AUTO_TEST_CASE(a_version_1_checkpoint_reads_as_the_same_state_as_today_s,
+BOOST_AUTO_TEST_CASE(version_1_and_2_checkpoints_read_as_the_same_state_as_today_s,
                      *boost::unit_test::label("integration")) {
   // tests/fixtures/checkpoint-v1-two-grain.bin: the checkpoint drumdem 0.1 (format 1) wrote at the
-  // end of `drumdem run scenes/two-grain.toml`; today's run of the same scene writes format 2.
-  const auto old =
-      drumdem::read_checkpoint(fs::path(DRUMDEM_SOURCE_DIR) / "tests/fixtures/checkpoint-v1-two-grain.bin");
+  // end of `drumdem run scenes/two-grain.toml`; checkpoint-v2-two-grain.bin, the one format 2 wrote
+  // (commit da5a791); today's run of the same scene writes format 3 and reads both as its own state.
   const fs::path run = scratch("two-grain-today");
   const Result r = run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/two-grain.toml --out " +
                                run.string() + " --quiet --no-snapshot");
   BOOST_TEST_REQUIRE(r.status == 0, r.output);
-  BOOST_TEST(first_line(drumdem::checkpoint_path(run)) == "drumdem-checkpoint 2");
+  BOOST_TEST(first_line(drumdem::checkpoint_path(run)) == "drumdem-checkpoint 3");
   const auto now = drumdem::read_checkpoint(drumdem::checkpoint_path(run));
-  BOOST_TEST(old.scene_toml == now.scene_toml);
-  BOOST_TEST(old.scheme == now.scheme);
-  BOOST_TEST(old.step == now.step);
-  BOOST_TEST(old.step == 2000u);
-  BOOST_TEST(old.time == now.time);
-  BOOST_TEST(old.frames_written == now.frames_written);
-  BOOST_TEST(old.force_evaluations == now.force_evaluations);
-  BOOST_TEST(old.energy_bound == now.energy_bound);
-  BOOST_TEST(old.grains.x == now.grains.x);
-  BOOST_TEST(old.grains.vx == now.grains.vx);
-  BOOST_TEST(old.grains.omega == now.grains.omega);
-  BOOST_TEST(old.grains.inverse_inertia == now.grains.inverse_inertia);
-  BOOST_TEST(old.carried.ax == now.carried.ax);
-  BOOST_TEST(old.carried.alpha == now.carried.alpha);
+  for (const char* fixture : {"checkpoint-v1-two-grain.bin", "checkpoint-v2-two-grain.bin"}) {
+    BOOST_TEST_CONTEXT(fixture) {
+      const auto old = drumdem::read_checkpoint(fs::path(DRUMDEM_SOURCE_DIR) / "tests/fixtures" / fixture);
+      BOOST_TEST(old.history.empty());
+      BOOST_TEST(old.scene_toml == now.scene_toml);
+      BOOST_TEST(old.scheme == now.scheme);
+      BOOST_TEST(old.step == now.step);
+      BOOST_TEST(old.step == 2000u);
+      BOOST_TEST(old.time == now.time);
+      BOOST_TEST(old.frames_written == now.frames_written);
+      BOOST_TEST(old.force_evaluations == now.force_evaluations);
+      BOOST_TEST(old.energy_bound == now.energy_bound);
+      BOOST_TEST(old.grains.x == now.grains.x);
+      BOOST_TEST(old.grains.vx == now.grains.vx);
+      BOOST_TEST(old.grains.omega == now.grains.omega);
+      BOOST_TEST(old.grains.inverse_inertia == now.grains.inverse_inertia);
+      BOOST_TEST(old.carried.ax == now.carried.ax);
+      BOOST_TEST(old.carried.alpha == now.carried.alpha);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(energy_growth_stops_at_the_first_bad_step_and_keeps_the_last_good_checkpoint,
