@@ -45,6 +45,7 @@ std::uint64_t read_little_endian(const char* p) {
   return v;
 }
 void append_doubles(std::string& out, const std::vector<double>& values, std::size_t n) {
+  if (n == 0) return;
   if (values.size() != n) {  // a scheme that has not evaluated forces yet carries no acceleration
     out.append(n * sizeof(double), '\0');
   } else if constexpr (std::endian::native == std::endian::little) {
@@ -54,6 +55,7 @@ void append_doubles(std::string& out, const std::vector<double>& values, std::si
   }
 }
 void read_doubles(const char* p, std::vector<double>& values) {
+  if (values.empty()) return;  // memcpy is not given the null data() of an empty vector
   if constexpr (std::endian::native == std::endian::little) {
     std::memcpy(values.data(), p, values.size() * sizeof(double));
   } else {
