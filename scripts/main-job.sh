@@ -5,7 +5,7 @@
 # time, into runs/friction-models-study/: report.md (at a glance: each law's extrapolated limit,
 # observed order and GCI, the recommended dt and what a run at it costs; verification summary,
 # convergence, work-precision and sensitivity figures, snapshot, velocity profiles), study.json,
-# points.csv, and every run under points/. About 10 minutes on 2 cores after the build.
+# points.csv, and every run under points/. About 8 minutes on 2 cores after the build.
 # Interrupted (Ctrl-C), it keeps what is done: run it again to continue.
 set -euo pipefail
 cd "$(dirname "$0")/.."
