@@ -126,14 +126,7 @@ class ForceKernel {
         c.rolling_radius = radius[i] * radius[j] / radii;
         c.rolling_inertia = 1.0 / (inverse_inertia_of[i] + inverse_inertia_of[j]);
       }
-      ContactForce f;
-      if constexpr (GrainLaw::has_state) {
-        typename GrainLaw::State state = pair_state_[slot];
-        f = grain_law_.evaluate(c, state, advance);
-        if (keep) pair_state_[slot] = state;
-      } else {
-        f = grain_law_.evaluate(c);
-      }
+      const ContactForce f = evaluate_keeping(grain_law_, c, pair_state_, slot, advance, keep);
       const double force_x = f.normal * nx + f.tangential_x;
       const double force_y = f.normal * ny + f.tangential_y;
       fx[i] += force_x;
@@ -170,14 +163,7 @@ class ForceKernel {
           c.rolling_radius = radius[i];
           c.rolling_inertia = 1.0 / inverse_inertia_of[i];
         }
-        ContactForce f;
-        if constexpr (WallLaw::has_state) {
-          typename WallLaw::State state = wall_state_[i];
-          f = wall_law_.evaluate(c, state, advance);
-          if (keep) wall_state_[i] = state;
-        } else {
-          f = wall_law_.evaluate(c);
-        }
+        const ContactForce f = evaluate_keeping(wall_law_, c, wall_state_, i, advance, keep);
         fx[i] += f.normal * c.nx + f.tangential_x;
         fy[i] += f.normal * c.ny + f.tangential_y;
         if constexpr (WallLaw::has_tangential_force)
@@ -265,32 +251,21 @@ class ForceKernel {
     }
   }
 
-  // Elastic energy held by the contacts' springs (tangential and rolling), J.
-  double stored_history_energy(const Grains& g) const {
-    double energy = 0;
-    if constexpr (GrainLaw::has_state)
-      neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
-        if (slot < pair_state_.size())
-          energy +=
-              spring_energy(grain_law_, pair_state_[slot], g.radius[i] * g.radius[j] / (g.radius[i] + g.radius[j]));
-      });
-    if constexpr (WallLaw::has_state)
-      for (std::size_t i = 0; i < wall_state_.size() && i < g.size(); ++i)
-        energy += spring_energy(wall_law_, wall_state_[i], g.radius[i]);
-    return energy;
-  }
-
  private:
-  template <class Law>
-  static double spring_energy(const Law& law, const typename Law::State& s, double rolling_radius) {
-    double e = 0;
-    if constexpr (has_contact_state<typename Law::friction_type>) e += law.friction.stored_energy(s.friction);
-    if constexpr (has_contact_state<typename Law::rolling_type>) {
-      ContactGeometry c{};
-      c.rolling_radius = rolling_radius;
-      e += law.rolling.stored_energy(c, s.rolling);
+  // The law on one contact; a law with state works on a copy of the contact's and keeps it only
+  // when the evaluation is committed.
+  template <class Law, class States>
+  static ContactForce evaluate_keeping(const Law& law, const ContactGeometry& c, [[maybe_unused]] States& states,
+                                       [[maybe_unused]] std::size_t slot,
+                                       [[maybe_unused]] const HistoryAdvance& advance, [[maybe_unused]] bool keep) {
+    if constexpr (Law::has_state) {
+      typename Law::State state = states[slot];
+      const ContactForce f = law.evaluate(c, state, advance);
+      if (keep) states[slot] = state;
+      return f;
+    } else {
+      return law.evaluate(c);
     }
-    return e;
   }
 
   static std::string join(const std::vector<std::string>& names) {
