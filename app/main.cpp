@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   auto* verify_cmd = app.add_subcommand(
       "verify",
       "Run the verification catalogue; writes verify.json and report.md with figures; exits 1 on any failure");
-  verify_cmd->add_option("--out", verify.out, "Report directory (default: verification)");
+  verify_cmd->add_option("--out", verify.out, "Report directory (default: runs/verify)");
   verify_cmd->add_flag("--quick", verify.quick, "Fewer restitutions, phases and collisions (a few seconds)");
   verify_cmd->add_option("--write-golden", verify.write_golden,
                          "Also write the accuracy regression golden file (tests/golden/verification.json)");

@@ -4,7 +4,7 @@
 namespace drumdem {
 
 struct VerifyOptions {
-  std::filesystem::path out = "verification";
+  std::filesystem::path out = "runs/verify";  // under runs/ (ignored by git), not the source tree
   bool quick = false;
   std::filesystem::path write_golden;  // regenerate the regression golden file
 };

@@ -15,7 +15,7 @@ packages=(
   nlohmann-json3-dev   # run manifests, verification reports
   gnuplot-nox          # figures (pngcairo terminal)
   libopenmpi-dev openmpi-bin   # distributed studies (optional at build time; tested in CI)
-  clang libclang-rt-14-dev     # libFuzzer targets (scripts/fuzz.sh), second compiler (scripts/clang-build.sh)
+  clang libclang-rt-14-dev     # libFuzzer targets (scripts/fuzz.sh), the sanitizer build (scripts/sanitize.sh: clang++)
   clang-format                 # clang-format 14: scripts/format.sh, the format check in CI
   jq                           # scripts/fingerprint.sh
 )

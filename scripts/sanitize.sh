@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The sanitizer job: builds drumdem with AddressSanitizer and UndefinedBehaviorSanitizer into
-# build-asan/ and runs the unit and verification tests under them. Any report fails the job.
-# The build is the `asan-ubsan` configure preset of CMakePresets.json (-O1 -g1: line numbers in
-# reports at a fraction of -O2 -g's compile time; no benchmark); the run is the `asan-ubsan` test
-# preset (labels unit|verification; ASAN_OPTIONS detect_leaks=1:abort_on_error=1:
+# The sanitizer job: builds drumdem with clang++ (warnings as errors: CI's second compiler),
+# AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ and runs the unit and
+# verification tests under them (the full catalogue, test_verify's full_catalogue_passes, runs in
+# the release build only; the quick catalogue runs here through the binary). Any report fails the
+# job. The build is the `asan-ubsan` configure preset of CMakePresets.json (-O1 -g1: line numbers
+# in reports at a fraction of -O2 -g's compile time; no benchmark); the run is the `asan-ubsan`
+# test preset (labels unit|verification; ASAN_OPTIONS detect_leaks=1:abort_on_error=1:
 # strict_string_checks=1, UBSAN_OPTIONS print_stacktrace=1:halt_on_error=1).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -32,15 +32,18 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
     BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
                                         << ", bound applied " << c.reference << " (" << c.criterion << ")");
   // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
-  // and five CVODE-referenced ladders per scheme, and two of the sticking tangential spring
-  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 2u);
+  // and five CVODE-referenced ladders per scheme, two of the sticking tangential spring, and three
+  // against the CVODE reference with springs (two stick-slip impacts, the frictional cluster)
+  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 2u + 6u * 3u);
 }
 
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {
   // What the catalogue states (stated_orders, which each header's order_conservative and
   // order_velocity_dependent must equal) is what the fit measures on the smooth in-contact
-  // problem, within 0.15: elastic for the first, damped for the second.
-  const Verification v = run_verification({false});
+  // problem, within 0.15: elastic for the first, damped for the second. Only the collision
+  // ladders' group runs here (the full catalogue runs once, in full_catalogue_passes).
+  Verification v;
+  catalogue::collision_ladders(v, {false});
   int pinned = 0;
   for (const auto& l : v.ladders) {
     if (l.problem != "in-contact") continue;

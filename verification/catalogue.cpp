@@ -43,6 +43,21 @@ const StatedOrders& stated_orders_of(const std::string& scheme) {
 double expected_order(const std::string& scheme, const std::string& problem, const std::string& metric, double eps,
                       double onset_phase, std::string& why) {
   const StatedOrders& stated = stated_orders_of(scheme);
+  // Measured before this was written (frictional_reference_checks.cpp): on an undamped impact that
+  // slides at onset, sticks and slides again, the two leapfrogs that feed the spring
+  // u(x_{n+1}, v_{n+1/2}) measure 1.27 where 2 was predicted. The slip's velocities are those of
+  // mid-step but the tangent they are projected on is that of the step's end; where the contact
+  // frame turns (two grains rolling or sliding on each other, a grain moving along a curved wall)
+  // that errs by dt/2 (w_t v_n / d) in d xi/dt, first order, unless it cancels over a contact
+  // symmetric in v_n (a sticking impact, measured second order). Evidence: the same impact on the
+  // 1000 m wall stays second order, in a 3.5 mm drum it is first order; the predicted variants,
+  // which take slip and frame at the same instant, keep 2.
+  if (problem == "stick-slip collision" && eps >= 1.0 && stated.velocity_dependent < 2 && stated.conservative >= 2) {
+    why =
+        "the spring is fed mid-step velocities projected on the end-of-step tangent: where the contact frame turns "
+        "and the contact is not symmetric in v_n, d xi/dt errs by O(dt) (predicted 2 before measuring; measured 1.27)";
+    return 1;
+  }
   if (eps >= 1.0) {
     why = stated.why_conservative;
     return stated.conservative;
@@ -87,6 +102,7 @@ Verification run_verification(const VerificationOptions& options) {
   catalogue::cohesion_checks(v);
   catalogue::reference_checks(v);
   catalogue::hard_case_checks(v, options);
+  catalogue::frictional_reference_checks(v, options);
   return v;
 }
 

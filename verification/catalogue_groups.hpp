@@ -48,14 +48,15 @@ Scene wall_scene(const std::string& scheme, double drum_radius, double gravity, 
 Scene pair_scene(double eps);
 
 // The groups, in the order run_verification calls them; each appends to v.
-void collision_ladders(Verification& v, const VerificationOptions& o);       // collision_ladders.cpp
-void overlay_traces(Verification& v);                                        // collision_ladders.cpp
-void stability_checks(Verification& v, const VerificationOptions& o);        // stability_checks.cpp
-void energy_checks(Verification& v, const VerificationOptions& o);           // energy_checks.cpp
-void friction_checks(Verification& v, const VerificationOptions& o);         // closed_form_checks.cpp
-void static_friction_checks(Verification& v, const VerificationOptions& o);  // static_friction_checks.cpp
-void cohesion_checks(Verification& v);                                       // closed_form_checks.cpp
-void reference_checks(Verification& v);                                      // reference_checks.cpp
-void hard_case_checks(Verification& v, const VerificationOptions& o);        // hard_case_checks.cpp
+void collision_ladders(Verification& v, const VerificationOptions& o);            // collision_ladders.cpp
+void overlay_traces(Verification& v);                                             // collision_ladders.cpp
+void stability_checks(Verification& v, const VerificationOptions& o);             // stability_checks.cpp
+void energy_checks(Verification& v, const VerificationOptions& o);                // energy_checks.cpp
+void friction_checks(Verification& v, const VerificationOptions& o);              // closed_form_checks.cpp
+void static_friction_checks(Verification& v, const VerificationOptions& o);       // static_friction_checks.cpp
+void cohesion_checks(Verification& v);                                            // closed_form_checks.cpp
+void reference_checks(Verification& v);                                           // reference_checks.cpp
+void frictional_reference_checks(Verification& v, const VerificationOptions& o);  // frictional_reference_checks.cpp
+void hard_case_checks(Verification& v, const VerificationOptions& o);             // hard_case_checks.cpp
 
 }  // namespace drumdem::catalogue
