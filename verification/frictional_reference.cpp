@@ -69,6 +69,8 @@ class Problem {
   std::size_t root_count() const { return roots_per_contact * contacts_.size(); }
   std::size_t contacts() const { return contacts_.size(); }
 
+  // Contacts already closed at t = 0 are started as if forming at that instant (start_contact's
+  // gap-0 decision): exact for the scenes here, which start every contact open or just touching.
   void initial_state(const Grains& start, double* y) {
     grains_to_state(start, y);
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
@@ -148,6 +150,22 @@ class Problem {
       }
       ++stick_slip_switches;
       changed = true;
+    }
+    // A contact that opens or closes makes the accelerations jump (the dashpot's F_n jumps by
+    // eta |vn|), and with them the slip -> stick function of every sliding contact, which
+    // depends on them: one that is already negative after the restart would show CVODE no sign
+    // change and slide on. So settle the modes before restarting. A sticking contact's own test
+    // (trial force against its cap) depends on that contact alone and cannot be changed so.
+    for (std::size_t pass = 0; changed && pass <= contacts_.size(); ++pass) {
+      evaluate(y);
+      bool settled = true;
+      for (std::size_t c = 0; c < contacts_.size(); ++c)
+        if (contacts_[c].mode == Mode::slip && outward_push(c) < 0.0) {
+          stick_on_cone(c, y);
+          ++stick_slip_switches;
+          settled = false;
+        }
+      if (settled) break;
     }
     return changed;
   }
@@ -232,8 +250,7 @@ class Problem {
       if (contact.mode == Mode::open) continue;
       const double normal = -normal_stiffness_ * k.gap - normal_eta(c) * k.vn;
       const double trial = -tangential_stiffness_ * y[spring_index(c)] - tangential_eta(c) * k.slip;
-      const double tangential =
-          contact.mode == Mode::stick ? trial : contact.slip_sign * friction_ * std::abs(normal);
+      const double tangential = contact.mode == Mode::stick ? trial : contact.slip_sign * friction_ * std::abs(normal);
       normal_[c] = normal;
       trial_[c] = trial;
       const double fx = normal * k.nx + tangential * k.tx, fy = normal * k.ny + tangential * k.ty;

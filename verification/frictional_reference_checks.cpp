@@ -49,8 +49,8 @@ Grains wall_impact_start(Scene& s, double vt, double vn) {
 double velocity_difference(const Grains& a, const Grains& b, double speed) {
   double e = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
-    e = std::max({e, std::abs(a.vx[i] - b.vx[i]), std::abs(a.vy[i] - b.vy[i]),
-                  a.radius[i] * std::abs(a.omega[i] - b.omega[i])});
+    e = std::max(
+        {e, std::abs(a.vx[i] - b.vx[i]), std::abs(a.vy[i] - b.vy[i]), a.radius[i] * std::abs(a.omega[i] - b.omega[i])});
   return e / speed;
 }
 
@@ -129,12 +129,11 @@ void frictional_reference_checks(Verification& v, const VerificationOptions& opt
     // The 1000 m wall is not flat: over the contact the grain moves ~u0 t_c (2/pi) = 1.4e-5 m
     // along it and the normal turns by 1.4e-8 rad, which moves u'/u0 by about (v_n/u0) 1.4e-8 =
     // 2.8e-8 (measured: 1.5e-8). The bound is 3 times the measured 1.5e-8, rounded up.
-    v.checks.push_back({"static friction",
-                        "CVODE with springs: sticking impact, k_t/k_n = 1/3, no damping: |u' + u0| / u0",
-                        "cvode-adams", std::abs(slip_out + u0) / u0, 5e-8,
-                        "below 5e-8 (the bound applied: 3 times the wall's curvature effect, 1.5e-8 measured)",
-                        std::to_string(r.stick_slip_switches) + " stick-slip switches located",
-                        std::abs(slip_out + u0) / u0 < 5e-8});
+    v.checks.push_back(
+        {"static friction", "CVODE with springs: sticking impact, k_t/k_n = 1/3, no damping: |u' + u0| / u0",
+         "cvode-adams", std::abs(slip_out + u0) / u0, 5e-8,
+         "below 5e-8 (the bound applied: 3 times the wall's curvature effect, 1.5e-8 measured)",
+         std::to_string(r.stick_slip_switches) + " stick-slip switches located", std::abs(slip_out + u0) / u0 < 5e-8});
     // Sliding throughout (mu 0.1, v_t 1 m/s): the normal impulse is 2 m v_n, so v_t' = v_t - 2 mu v_n.
     const double mu = 0.1, vt = 1.0;
     Scene slide = spring_wall_scene(1.0, mu, 2.0 / 7.0);
@@ -161,8 +160,8 @@ void frictional_reference_checks(Verification& v, const VerificationOptions& opt
     impact_ladders(v, "stick-slip wall impact", s, start, tc, 2 * tc, vn);
   }
   // Stick-slip between two equal grains, undamped (the conservative orders apply), k_t/k_n = 1/2
-  // (w_t = 1.22 w_0), mu 0.15: it sticks at onset (k_t u0 < mu k_n v_n), slides as the tangential
-  // mode outruns the normal one, and sticks again.
+  // (w_t = 1.22 w_0), mu 0.15: it slides at onset (k_t u0 = 0.025 k_n > mu k_n v_n = 0.015 k_n),
+  // sticks, and slides again as the contact unloads.
   {
     const double vn = 0.1, u0 = 0.05;
     Scene s = pair_scene(1.0);
@@ -239,12 +238,12 @@ void frictional_reference_checks(Verification& v, const VerificationOptions& opt
       add_ladder(v, l, 6);
       v.ladders.back().problem = label;
     }
-    v.checks.push_back({"static friction",
-                        "20-grain frictional cluster: CVODE with springs, rtol 1e-11 vs 1e-12 (the reference's own error)",
-                        "cvode-adams", spread, 0.1 * finest,
-                        "below 1/10 of the smallest integrator error it judges (the bound applied)",
-                        std::to_string(switches) + " stick-slip switches located over 16 t_c",
-                        spread < 0.1 * finest});
+    v.checks.push_back(
+        {"static friction",
+         "20-grain frictional cluster: CVODE with springs, rtol 1e-11 vs 1e-12 (the reference's own error)",
+         "cvode-adams", spread, 0.1 * finest,
+         "below 1/10 of the smallest integrator error it judges (the bound applied)",
+         std::to_string(switches) + " stick-slip switches located over 16 t_c", spread < 0.1 * finest});
   }
 }
 
