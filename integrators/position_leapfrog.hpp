@@ -25,8 +25,9 @@ struct PositionLeapfrog {
   static constexpr double history_lead = 1.0;
   static constexpr const char* history_feeding =
       "xi_{n+1/2} = xi_{n-1/2} + u(x_{n+1/2}, v_n) dt before the force: the spring lives at the midpoints and v_n sits "
-      "at the middle of its interval (second order without a tangential dashpot; the dashpot lags half a step, first "
-      "order)";
+      "at the middle of its interval (second order without a tangential dashpot where the contact frame does not "
+      "turn; the dashpot lags half a step, first order; the tangent is the interval end's, first order where the "
+      "frame turns and the contact is not symmetric in v_n: verification/catalogue.cpp, a defect not yet fixed)";
   Accelerations acc;
 
   template <class Kernel>

@@ -25,7 +25,9 @@ struct VelocityLeapfrog {
   static constexpr double history_lead = 1.0;
   static constexpr const char* history_feeding =
       "xi_{n+1} = xi_n + u(x_{n+1}, v_{n+1/2}) dt before f_{n+1}: the half-step slip at the middle of the interval, "
-      "like the drift (second order without a tangential dashpot; the dashpot lags half a step, first order)";
+      "like the drift (second order without a tangential dashpot where the contact frame does not turn; the dashpot "
+      "lags half a step, first order; the tangent is the step end's, first order where the frame turns and the "
+      "contact is not symmetric in v_n: verification/catalogue.cpp, a defect not yet fixed)";
   Accelerations acc;
 
   template <class Kernel>
