@@ -54,34 +54,36 @@ double velocity_difference(const Grains& a, const Grains& b, double speed) {
   return e / speed;
 }
 
-// One impact, every scheme: a ladder of N = 10 .. 5120 steps per collision, the state at t_end
-// against the reference, each level's error the envelope over four shifts of the step grid (where
-// the contact begins within a step changes with dt: see the many-contact cases of
-// reference_checks.cpp); and the reference's own error (rtol 1e-10 against 1e-12) against the
-// smallest integrator error it judges.
-void impact_ladders(Verification& v, const std::string& name, Scene s, const Grains& start, double collision_time,
-                    double t_end, double speed) {
+// Every scheme against the reference over a ladder of N = 10 .. 10 * 2^(levels-1) steps per
+// time_unit, the state at the end of the window compared by error(grains, reference grains), each
+// level's error the envelope over four shifts of the step grid (where contacts begin within a
+// step changes with dt: see the many-contact cases of reference_checks.cpp). Also the
+// reference's own error at the finest level: the same comparison against the reference at
+// looser_tolerance instead of 1e-12.
+struct EnvelopeLadders {
+  std::vector<Ladder> ladders;  // one per scheme, in integrator_names() order
+  FrictionalReferenceResult finest_reference;
+  double reference_spread = 0;
+};
+
+template <class Error>
+EnvelopeLadders envelope_ladders(const std::string& problem, const std::string& metric, Scene s, const Grains& start,
+                                 double time_unit, double window, int levels, double looser_tolerance, Error&& error) {
   const std::vector<std::string> names = integrator_names();
-  std::vector<Ladder> ladders;
+  EnvelopeLadders out;
   for (const auto& scheme : names)
-    ladders.push_back(
-        make_ladder(name + " vs CVODE with springs", "velocity and spin", scheme, s.contact.restitution, -1));
-  double spread = 0;
-  int switches = 0, changes = 0;
-  long cvode_steps = 0;
-  for (int k = 0; k < 10; ++k) {
+    out.ladders.push_back(make_ladder(problem, metric, scheme, s.contact.restitution, -1));
+  for (int k = 0; k < levels; ++k) {
     const double steps = 10 << k;
-    const double dt = collision_time / steps;
-    const long full_steps = std::lround(t_end / dt);
+    const double dt = time_unit / steps;
+    const long full_steps = std::lround(window / dt);
     std::vector<double> worst(names.size(), 0.0);
     for (double shift : {0.0, 0.25, 0.5, 0.75}) {
       const double end = (shift + static_cast<double>(full_steps)) * dt;
       const FrictionalReferenceResult ref = cvode_frictional_reference(s, start, end, 1e-12);
-      if (k == 9 && shift == 0.0) {
-        spread = velocity_difference(cvode_frictional_reference(s, start, end, 1e-10).grains, ref.grains, speed);
-        switches = ref.stick_slip_switches;
-        changes = ref.contact_changes;
-        cvode_steps = ref.steps;
+      if (k == levels - 1 && shift == 0.0) {
+        out.reference_spread = error(cvode_frictional_reference(s, start, end, looser_tolerance).grains, ref.grains);
+        out.finest_reference = ref;
       }
       for (std::size_t i = 0; i < names.size(); ++i) {
         s.integrator.scheme = names[i];
@@ -89,11 +91,26 @@ void impact_ladders(Verification& v, const std::string& name, Scene s, const Gra
         Grains g = start;
         drive(
             s, g, full_steps, [](long, const Grains&) { return true; }, shift);
-        worst[i] = std::max(worst[i], velocity_difference(g, ref.grains, speed));
+        worst[i] = std::max(worst[i], error(g, ref.grains));
       }
     }
-    for (std::size_t i = 0; i < names.size(); ++i) ladders[i].record(steps, dt, worst[i]);
+    for (std::size_t i = 0; i < names.size(); ++i) out.ladders[i].record(steps, dt, worst[i]);
   }
+  return out;
+}
+
+// One impact, every scheme (envelope_ladders, N = 10 .. 5120), the velocities and spins after
+// it; and the reference's own error (rtol 1e-10 against 1e-12) against the smallest integrator
+// error it judges.
+void impact_ladders(Verification& v, const std::string& name, Scene s, const Grains& start, double collision_time,
+                    double t_end, double speed) {
+  EnvelopeLadders e =
+      envelope_ladders(name + " vs CVODE with springs", "velocity and spin", s, start, collision_time, t_end, 10, 1e-10,
+                       [&](const Grains& g, const Grains& ref) { return velocity_difference(g, ref, speed); });
+  std::vector<Ladder>& ladders = e.ladders;
+  const double spread = e.reference_spread;
+  const int switches = e.finest_reference.stick_slip_switches, changes = e.finest_reference.contact_changes;
+  const long cvode_steps = e.finest_reference.steps;
   double finest = 1e300;
   for (auto& l : ladders) {
     finest = std::min(finest, l.error.back());
@@ -182,8 +199,8 @@ void frictional_reference_checks(Verification& v, const VerificationOptions& opt
   // (see the cluster there: where contacts begin within a step is not controlled). The ladder
   // runs to N = 10240 and fits the finest five levels: the leapfrogs' errors stall near 1e-4 from
   // N = 640 to 2560 (measured; eight shifts instead of four change nothing there), then fall at
-  // order 1.7, so a window ending at N = 5120 read 0.84 for them. Full catalogue only: 11 levels
-  // cost about 6 s.
+  // order 1.7, so a window ending at N = 5120 read 0.84 for them. Full catalogue only (measured:
+  // the whole group takes 4.6 s with it).
   {
     Scene s = wall_scene("euler", 3.5e-3, 9.81, 0.9, 0.3, 1e-6);
     s.contact.friction_model = FrictionModel::cundall_strack;
@@ -192,44 +209,18 @@ void frictional_reference_checks(Verification& v, const VerificationOptions& opt
     s.run.seed = 5;
     const Grains start = initial_grains(s);
     const double tc = linear_contact(stiffness, 0.9, grain_mass / 2).collision_time();
-    const double window = 16 * tc, speed = 0.1;
-    const std::vector<std::string> names = integrator_names();
-    std::vector<Ladder> ladders;
-    for (const auto& scheme : names)
-      ladders.push_back(make_ladder("20-grain frictional cluster vs CVODE with springs", "positions and velocities",
-                                    scheme, 0.9, -1));
-    double spread = 0;
-    int switches = 0;
-    for (int k = 0; k < 11; ++k) {
-      const double steps = 10 << k;
-      const double dt = tc / steps;
-      const long full_steps = std::lround(window / dt);
-      std::vector<double> worst(names.size(), 0.0);
-      for (double shift : {0.0, 0.25, 0.5, 0.75}) {
-        const double t_end = (shift + static_cast<double>(full_steps)) * dt;
-        const FrictionalReferenceResult ref = cvode_frictional_reference(s, start, t_end, 1e-12);
-        auto error_of = [&](const Grains& g) {
-          double e = 0;
-          for (std::size_t i = 0; i < g.size(); ++i)
-            e = std::max({e, std::hypot(g.x[i] - ref.grains.x[i], g.y[i] - ref.grains.y[i]) / grain_radius,
-                          velocity_difference(g, ref.grains, speed)});
-          return e;
-        };
-        if (k == 10 && shift == 0.0) {
-          spread = error_of(cvode_frictional_reference(s, start, t_end, 1e-11).grains);
-          switches = ref.stick_slip_switches;
-        }
-        for (std::size_t i = 0; i < names.size(); ++i) {
-          s.integrator.scheme = names[i];
-          s.integrator.dt = dt;
-          Grains g = start;
-          drive(
-              s, g, full_steps, [](long, const Grains&) { return true; }, shift);
-          worst[i] = std::max(worst[i], error_of(g));
-        }
-      }
-      for (std::size_t i = 0; i < names.size(); ++i) ladders[i].record(steps, dt, worst[i]);
-    }
+    const double speed = 0.1;
+    EnvelopeLadders e =
+        envelope_ladders("20-grain frictional cluster vs CVODE with springs", "positions and velocities", s, start, tc,
+                         16 * tc, 11, 1e-11, [&](const Grains& g, const Grains& ref) {
+                           double worst = 0;
+                           for (std::size_t i = 0; i < g.size(); ++i)
+                             worst = std::max(worst, std::hypot(g.x[i] - ref.x[i], g.y[i] - ref.y[i]) / grain_radius);
+                           return std::max(worst, velocity_difference(g, ref, speed));
+                         });
+    std::vector<Ladder>& ladders = e.ladders;
+    const double spread = e.reference_spread;
+    const int switches = e.finest_reference.stick_slip_switches;
     double finest = 1e300;
     for (auto& l : ladders) {
       finest = std::min(finest, l.error.back());
