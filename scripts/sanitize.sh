@@ -2,8 +2,9 @@
 # The sanitizer job: builds drumdem with clang++ (warnings as errors: CI's second compiler),
 # AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ and runs the unit and
 # verification tests under them (the full catalogue, test_verify's full_catalogue_passes, and
-# test_restart's ten-instant SIGINT/SIGKILL test, 300 s under ASan, run in the release build only;
-# the quick catalogue and the other resume tests run here). Any report fails the
+# the long SIGINT/SIGKILL resume tests run in the release build only: under ASan they took 395,
+# 158, 119 and 60 s; the quick catalogue and test_restart's SIGKILL resume test, 57 s, run here
+# and cover the checkpoint and resume path under the sanitizers). Any report fails the
 # job. The build is the `asan-ubsan` configure preset of CMakePresets.json (-O1 -g1: line numbers
 # in reports at a fraction of -O2 -g's compile time; no benchmark); the run is the `asan-ubsan`
 # test preset (labels unit|verification; ASAN_OPTIONS detect_leaks=1:abort_on_error=1:
