@@ -21,6 +21,9 @@ struct Euler {
   // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.0;
+  // Fraction of dt the velocities the force sees lag behind its positions: the force sees x_n and v_n: no lag. The
+  // spring is fed the slip on the tangent of the velocities' instant (physics/evaluation.hpp).
+  static constexpr double velocity_lag = 0.0;
   static constexpr const char* history_feeding =
       "xi_{n+1} = xi_n + u(x_n, v_n) dt: the spring advances like the positions, with the start-of-step slip (forward "
       "Euler, first order)";
@@ -31,7 +34,7 @@ struct Euler {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0), acc);
+    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc);
     drift(g, dt);
     kick(g, acc, dt);
   }

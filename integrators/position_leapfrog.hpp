@@ -23,11 +23,13 @@ struct PositionLeapfrog {
   // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 1.0;
+  // Fraction of dt the velocities the force sees lag behind its positions: v_n is half a step behind x_{n+1/2}. The
+  // spring is fed the slip on the tangent of the velocities' instant (physics/evaluation.hpp).
+  static constexpr double velocity_lag = 0.5;
   static constexpr const char* history_feeding =
-      "xi_{n+1/2} = xi_{n-1/2} + u(x_{n+1/2}, v_n) dt before the force: the spring lives at the midpoints and v_n sits "
-      "at the middle of its interval (second order without a tangential dashpot where the contact frame does not "
-      "turn; the dashpot lags half a step, first order; the tangent is the interval end's, first order where the "
-      "frame turns and the contact is not symmetric in v_n: verification/catalogue.cpp, a defect not yet fixed)";
+      "xi_{n+1/2} = xi_{n-1/2} + u_n dt before the force: the spring lives at the midpoints and the slip of v_n, "
+      "on the tangent of t_n, sits at the middle of its interval (second order without a tangential dashpot; the "
+      "dashpot lags half a step, first order)";
   Accelerations acc;
 
   template <class Kernel>
@@ -36,7 +38,7 @@ struct PositionLeapfrog {
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     drift(g, 0.5 * dt);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt), acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt, velocity_lag), acc);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);
   }

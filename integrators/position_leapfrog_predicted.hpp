@@ -27,6 +27,9 @@ struct PositionLeapfrogPredicted {
   // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.5;
+  // Fraction of dt the velocities the force sees lag behind its positions: the predicted velocity is at the instant of
+  // the positions. The spring is fed the slip on the tangent of the velocities' instant (physics/evaluation.hpp).
+  static constexpr double velocity_lag = 0.0;
   static constexpr const char* history_feeding =
       "xi advances by u* dt/2 before and after each midpoint force, u* the slip at the predicted midpoint velocity: "
       "the trapezoid rule between consecutive midpoints (second order)";
@@ -43,7 +46,7 @@ struct PositionLeapfrogPredicted {
     drift(g, 0.5 * dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt), acc);
+    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt, velocity_lag), acc);
     predicted.swap_into(g);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);

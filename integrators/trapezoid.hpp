@@ -22,6 +22,9 @@ struct Trapezoid {
   // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.0;
+  // Fraction of dt the velocities the force sees lag behind its positions: the force sees x_n and v_n: no lag. The
+  // spring is fed the slip on the tangent of the velocities' instant (physics/evaluation.hpp).
+  static constexpr double velocity_lag = 0.0;
   static constexpr const char* history_feeding =
       "xi_{n+1} = xi_n + u(x_n, v_n) dt: the start-of-step slip, as for the positions (first order)";
   Accelerations acc;
@@ -31,7 +34,7 @@ struct Trapezoid {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0), acc);
+    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc);
     const double half_dt2 = 0.5 * dt * dt;
     for (std::size_t i = 0; i < g.size(); ++i) {
       g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;

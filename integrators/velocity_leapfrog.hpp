@@ -23,11 +23,13 @@ struct VelocityLeapfrog {
   // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 1.0;
+  // Fraction of dt the velocities the force sees lag behind its positions: v_{n+1/2} is half a step behind x_{n+1}. The
+  // spring is fed the slip on the tangent of the velocities' instant (physics/evaluation.hpp).
+  static constexpr double velocity_lag = 0.5;
   static constexpr const char* history_feeding =
-      "xi_{n+1} = xi_n + u(x_{n+1}, v_{n+1/2}) dt before f_{n+1}: the half-step slip at the middle of the interval, "
-      "like the drift (second order without a tangential dashpot where the contact frame does not turn; the dashpot "
-      "lags half a step, first order; the tangent is the step end's, first order where the frame turns and the "
-      "contact is not symmetric in v_n: verification/catalogue.cpp, a defect not yet fixed)";
+      "xi_{n+1} = xi_n + u_{n+1/2} dt before f_{n+1}: the half-step slip at the middle of the interval, like the "
+      "drift, taken on the mid-interval tangent (second order without a tangential dashpot; the dashpot lags half a "
+      "step, first order)";
   Accelerations acc;
 
   template <class Kernel>
@@ -39,7 +41,7 @@ struct VelocityLeapfrog {
   void step(Grains& g, Kernel& kernel, double t, double dt) {
     kick(g, acc, 0.5 * dt);
     drift(g, dt);
-    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt), acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt, velocity_lag), acc);
     kick(g, acc, 0.5 * dt);
   }
 };

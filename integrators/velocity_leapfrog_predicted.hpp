@@ -26,6 +26,9 @@ struct VelocityLeapfrogPredicted {
   // How the contact springs (tangential, rolling) advance: the fraction of dt taken before the
   // committed force (physics/evaluation.hpp), and the slip that fraction uses.
   static constexpr double history_lead = 0.5;
+  // Fraction of dt the velocities the force sees lag behind its positions: v* is predicted at the instant of x_{n+1}.
+  // The spring is fed the slip on the tangent of the velocities' instant (physics/evaluation.hpp).
+  static constexpr double velocity_lag = 0.0;
   static constexpr const char* history_feeding =
       "xi advances by u* dt/2 before and after each force, u* the slip at the predicted velocity: the trapezoid rule "
       "between consecutive evaluations (second order)";
@@ -43,7 +46,7 @@ struct VelocityLeapfrogPredicted {
     drift(g, dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
-    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt), acc);
+    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt, velocity_lag), acc);
     predicted.swap_into(g);
     kick(g, acc, 0.5 * dt);
   }

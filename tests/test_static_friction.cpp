@@ -115,7 +115,7 @@ BOOST_AUTO_TEST_CASE(a_trial_evaluation_leaves_the_contact_history_untouched) {
     const ContactHistory after = kernel.history();
     BOOST_TEST(after.pair_values == before.pair_values);
     BOOST_TEST(after.wall_values == before.wall_values);
-    kernel.compute(moved, Evaluation::step(1.0, s.integrator.dt, 1.0, s.integrator.dt), a);
+    kernel.compute(moved, Evaluation::step(1.0, s.integrator.dt, 1.0, s.integrator.dt, 0.5), a);
     BOOST_TEST(kernel.history().pair_values != before.pair_values);
     return 0;
   });
@@ -140,7 +140,7 @@ BOOST_AUTO_TEST_CASE(the_rolling_couple_between_two_grains_matches_its_closed_fo
   Grains g = initial_grains(s);
   Accelerations a;
   with_force_kernel(s, [&](auto& kernel) {
-    kernel.compute(g, Evaluation::step(0.0, dt, 1.0, dt), a);
+    kernel.compute(g, Evaluation::step(0.0, dt, 1.0, dt, 0.5), a);
     return 0;
   });
   const double inertia = 0.5 * m * r * r, rolling_radius = r / 2, rolling_inertia = inertia / 2;
@@ -172,7 +172,7 @@ BOOST_AUTO_TEST_CASE(the_wall_rolling_couple_uses_the_spin_relative_to_the_turni
     Grains g = initial_grains(with);
     Accelerations a;
     with_force_kernel(with, [&](auto& kernel) {
-      kernel.compute(g, Evaluation::step(0.0, dt, 1.0, dt), a);
+      kernel.compute(g, Evaluation::step(0.0, dt, 1.0, dt, 0.5), a);
       return 0;
     });
     return a.alpha[0];

@@ -43,23 +43,6 @@ const StatedOrders& stated_orders_of(const std::string& scheme) {
 double expected_order(const std::string& scheme, const std::string& problem, const std::string& metric, double eps,
                       double onset_phase, std::string& why) {
   const StatedOrders& stated = stated_orders_of(scheme);
-  // A defect found by measuring, not yet fixed (frictional_reference_checks.cpp): on an undamped
-  // impact that slides at onset, sticks and slides again, the velocity and position leapfrogs
-  // measure 1.27 where 2 was predicted. They feed the spring u(x_{n+1}, v_{n+1/2}) and
-  // u(x_{n+1/2}, v_n): velocities of the middle of the interval the spring spans, projected on
-  // the tangent of its end. Where the contact frame turns (two grains rolling or sliding on each
-  // other, a grain moving along a curved wall) that errs by (dt/2) v_t v_n / d in d xi/dt, first
-  // order, unless it cancels over a contact symmetric in v_n (a sticking impact, measured second
-  // order). Measured while finding it: the same impact on the 1000 m wall stays second order, in
-  // a 3.5 mm drum it is first order; the predicted variants, which take slip and frame at the same
-  // instant, keep 2. Projecting the slip on the mid-interval tangent would restore 2; until then
-  // this ladder expects 1 of them.
-  if (problem == "stick-slip collision" && eps >= 1.0 && stated.velocity_dependent < 2 && stated.conservative >= 2) {
-    why =
-        "the spring is fed mid-step velocities projected on the end-of-step tangent: where the contact frame turns "
-        "and the contact is not symmetric in v_n, d xi/dt errs by O(dt) (predicted 2 before measuring; measured 1.27)";
-    return 1;
-  }
   if (eps >= 1.0) {
     why = stated.why_conservative;
     return stated.conservative;

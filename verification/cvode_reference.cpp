@@ -27,6 +27,7 @@ struct SwitchedLaw {
   // some (the check in cvode_reference below) rather than integrate it wrongly.
   static constexpr bool has_state = false;
   static constexpr bool needs_rolling_kinematics = false;
+  static constexpr bool needs_frame_rate = false;
   using State = NoContactState;
   using friction_type = Frictionless;
   using rolling_type = NoRollingResistance;

@@ -13,11 +13,14 @@
 // trial force meets the cap) with a kink in time, which costs no order; so an undamped impact
 // keeps each scheme's conservative order, and a damped one is capped at 1 by the dashpot's jumps
 // at onset and end, as in the slip-only collisions ("collision" expectations of catalogue.cpp).
-// Measured: so for every scheme but the velocity and position leapfrogs on the undamped
-// two-grain impact, 1.27 where 2 was predicted; catalogue.cpp (expected_order, "stick-slip
-// collision") gives the reason found and expects 1 of them there.
+// Measured: so for every scheme. The velocity and position leapfrogs first measured 1.27 on the
+// undamped two-grain impact: they fed the spring mid-step velocities projected on the
+// end-of-step tangent, an O(dt) error where the contact frame turns. Since their slip is taken on
+// the tangent of the velocities' instant (velocity_lag, physics/contact_geometry.hpp) they
+// measure 1.91 there; the undamped impact in a small turning drum checks the wall's sign of it.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -99,14 +102,21 @@ EnvelopeLadders envelope_ladders(const std::string& problem, const std::string& 
   return out;
 }
 
+// 1e-10 as "1e-10".
+std::string exponent_label(double v) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%.0e", v);
+  return text;
+}
+
 // One impact, every scheme (envelope_ladders, N = 10 .. 5120), the velocities and spins after
-// it; and the reference's own error (rtol 1e-10 against 1e-12) against the smallest integrator
-// error it judges.
+// it; and the reference's own error (rtol `looser` against 1e-12) against the smallest
+// integrator error it judges.
 void impact_ladders(Verification& v, const std::string& name, Scene s, const Grains& start, double collision_time,
-                    double t_end, double speed) {
+                    double t_end, double speed, double looser = 1e-10) {
   EnvelopeLadders e =
-      envelope_ladders(name + " vs CVODE with springs", "velocity and spin", s, start, collision_time, t_end, 10, 1e-10,
-                       [&](const Grains& g, const Grains& ref) { return velocity_difference(g, ref, speed); });
+      envelope_ladders(name + " vs CVODE with springs", "velocity and spin", s, start, collision_time, t_end, 10,
+                       looser, [&](const Grains& g, const Grains& ref) { return velocity_difference(g, ref, speed); });
   std::vector<Ladder>& ladders = e.ladders;
   const double spread = e.reference_spread;
   const int switches = e.finest_reference.stick_slip_switches, changes = e.finest_reference.contact_changes;
@@ -119,12 +129,12 @@ void impact_ladders(Verification& v, const std::string& name, Scene s, const Gra
     add_ladder(v, l, 5);
     v.ladders.back().problem = label;
   }
-  v.checks.push_back({"static friction", name + ": CVODE rtol 1e-10 vs 1e-12 (the reference's own error)",
-                      "cvode-adams", spread, 0.1 * finest,
-                      "below 1/10 of the smallest integrator error it judges (the bound applied)",
-                      std::to_string(cvode_steps) + " CVODE steps, " + std::to_string(switches) +
-                          " stick-slip switches, " + std::to_string(changes) + " contact changes located",
-                      spread < 0.1 * finest});
+  v.checks.push_back(
+      {"static friction", name + ": CVODE rtol " + exponent_label(looser) + " vs 1e-12 (the reference's own error)",
+       "cvode-adams", spread, 0.1 * finest, "below 1/10 of the smallest integrator error it judges (the bound applied)",
+       std::to_string(cvode_steps) + " CVODE steps, " + std::to_string(switches) + " stick-slip switches, " +
+           std::to_string(changes) + " contact changes located",
+       spread < 0.1 * finest});
   v.checks.push_back({"static friction", name + ": stick-slip switches located by the reference", "cvode-adams",
                       static_cast<double>(switches), 2.0,
                       "at least 2 while in contact (the regime between the closed forms: it sticks and slides)", "",
@@ -191,6 +201,22 @@ void frictional_reference_checks(Verification& v, const VerificationOptions& opt
     const Grains start = initial_grains(s);
     const double tc = linear_contact(stiffness, 1.0, grain_mass / 2).collision_time();
     impact_ladders(v, "stick-slip two-grain impact", s, start, tc, 2 * tc, vn);
+  }
+  // The same undamped stick-slip impact on the wall of a small turning drum (radius 3.5 mm, 30
+  // rpm: the wall moves at 0.011 m/s under the grain): the contact normal turns at v_t / 3 mm, the
+  // case where a spring fed mid-step velocities on the end-of-step tangent errs at first order
+  // (the leapfrogs' velocity_lag correction: physics/contact_geometry.hpp); its sign for the wall
+  // is the opposite of a pair's, which only a curved wall tells apart.
+  {
+    const double vn = 0.1, u0 = 0.05, drum = 3.5e-3;
+    Scene s = spring_wall_scene(1.0, 0.15, 0.5);
+    s.drum = DrumSpec{drum, 30.0};
+    s.grains = {{0.0, -(drum - grain_radius - 1e-6), u0, -vn, 0.0, grain_radius, grain_mass, 0.5}};
+    const Grains start = initial_grains(s);
+    const double tc = linear_contact(stiffness, 1.0, grain_mass).collision_time();
+    // Its finest errors are 1.5e-8, and rtol 1e-10 against 1e-12 differs by 1.46e-9, too near a
+    // tenth of them to tell: the reference's own error is taken at rtol 1e-11 here.
+    impact_ladders(v, "stick-slip impact in a turning 3.5-mm drum", s, start, tc, 2 * tc, vn, 1e-11);
   }
   if (options.quick) return;
   // Twenty grains falling into a small turning drum (radius 3.5 mm, 30 rpm), eps 0.9, static

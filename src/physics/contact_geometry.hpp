@@ -16,6 +16,8 @@ struct ContactGeometry {
   double rolling_rate = 0;     // omega_i - omega_partner (wall: omega_i - omega_d), rad/s
   double rolling_radius = 0;   // R_i R_j / (R_i + R_j) (wall: R_i), m
   double rolling_inertia = 0;  // of the relative rotation: 1 / (1/I_i + 1/I_j) (wall: I_i), kg m^2
+  // Filled only for a law whose state lives along the tangent (ContactLaw::needs_frame_rate):
+  double frame_rate = 0;  // d(angle of n)/dt: (v_i - v_j) . t / d for a pair, -v_i . t / |x_i| for the wall, rad/s
 };
 
 // How far one evaluation moves the springs a contact carries: seconds of slip taken before its
@@ -31,6 +33,14 @@ struct HistoryAdvance {
   double before = 0;        // s
   double after = 0;         // s
   double onset_window = 0;  // s, the longest a new contact can have been closed
+  double velocity_lag = 0;  // s the velocities this evaluation sees lag behind its positions
+  // The slip along the tangent of the instant the velocities belong to, velocity_lag earlier
+  // than the positions: t turns at frame_rate, so t(then) = t + velocity_lag frame_rate n and
+  // the slip gains velocity_lag frame_rate v_n. A spring fed the mid-interval velocity on the
+  // end-of-interval tangent would err by O(dt) wherever the contact frame turns.
+  double slip_on_velocity_tangent(const ContactGeometry& c, double slip) const {
+    return slip + velocity_lag * c.frame_rate * c.normal_velocity;
+  }
   // Seconds since a new contact's surfaces met: gap / (d gap/dt) while approaching, at most the window.
   double since_onset(const ContactGeometry& c) const {
     return c.normal_velocity < 0.0 ? std::min(onset_window, c.gap / c.normal_velocity) : onset_window;

@@ -6,6 +6,7 @@
 //   static constexpr bool sets_couple            it writes ContactForce::couple, a torque of its
 //                                                own (+ on grain i, - on its partner);
 //   static constexpr bool needs_rolling_kinematics  it reads ContactGeometry::rolling_*;
+//   static constexpr bool needs_frame_rate       it reads ContactGeometry::frame_rate;
 //   struct State { double ...; } and state_name  it carries state with each contact (a spring):
 //                                                the kernel keeps one State per listed pair and
 //                                                one per grain for the wall, hands it to the
@@ -29,6 +30,11 @@ inline constexpr bool sets_couple = requires {
 template <class Effect>
 inline constexpr bool needs_rolling_kinematics = requires {
   requires Effect::needs_rolling_kinematics;
+};
+
+template <class Effect>
+inline constexpr bool needs_frame_rate = requires {
+  requires Effect::needs_frame_rate;
 };
 
 template <class Effect>

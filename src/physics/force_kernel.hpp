@@ -83,7 +83,8 @@ class ForceKernel {
     const double now = evaluation.time;
     [[maybe_unused]] const double* inverse_inertia_of = g.inverse_inertia.data();
     [[maybe_unused]] const HistoryAdvance advance{evaluation.history_before(), evaluation.history_after(),
-                                                  evaluation.onset_window(!committed_before_)};
+                                                  evaluation.onset_window(!committed_before_),
+                                                  evaluation.velocity_lag_seconds()};
     [[maybe_unused]] const bool keep = evaluation.committed;
     committed_before_ = committed_before_ || evaluation.committed;
 
@@ -126,6 +127,7 @@ class ForceKernel {
         c.rolling_radius = radius[i] * radius[j] / radii;
         c.rolling_inertia = 1.0 / (inverse_inertia_of[i] + inverse_inertia_of[j]);
       }
+      if constexpr (GrainLaw::needs_frame_rate) c.frame_rate = (dvy * nx - dvx * ny) * inverse_d;
       const ContactForce f = evaluate_keeping(grain_law_, c, pair_state_, slot, advance, keep);
       const double force_x = f.normal * nx + f.tangential_x;
       const double force_y = f.normal * ny + f.tangential_y;
@@ -163,6 +165,7 @@ class ForceKernel {
           c.rolling_radius = radius[i];
           c.rolling_inertia = 1.0 / inverse_inertia_of[i];
         }
+        if constexpr (WallLaw::needs_frame_rate) c.frame_rate = wall.frame_rate(x[i], y[i], vx[i], vy[i]);
         const ContactForce f = evaluate_keeping(wall_law_, c, wall_state_, i, advance, keep);
         fx[i] += f.normal * c.nx + f.tangential_x;
         fy[i] += f.normal * c.ny + f.tangential_y;

@@ -8,6 +8,7 @@
 // tangential load below mu F_n holds still, which the slip-only law cannot do. In 2D the scalar
 // along the turning tangent is already the rotated spring. A new contact's spring starts at the
 // slip times the time since its surfaces met (physics/contact_geometry.hpp, HistoryAdvance).
+// The spring is fed the slip on the tangent of the instant the scheme's velocities belong to.
 #include <cmath>
 
 #include "physics/contact_geometry.hpp"
@@ -17,6 +18,7 @@ namespace drumdem {
 struct CundallStrackFriction {
   static constexpr const char* name = "cundall-strack (tangential spring, Coulomb cap)";
   static constexpr bool sets_tangential_force = true;
+  static constexpr bool needs_frame_rate = true;  // the spring is fed the slip on the velocities' tangent
   struct State {
     double spring = 0;  // xi, m
   };
@@ -29,10 +31,13 @@ struct CundallStrackFriction {
   void add_tangential(const ContactGeometry& c, ContactForce& f, State& s, const HistoryAdvance& h) const {
     const double tx = -c.ny, ty = c.nx;
     const double slip = c.slip_x * tx + c.slip_y * ty;
+    // What d xi/dt is at the instant the velocities belong to (HistoryAdvance); the dashpot
+    // takes the slip as seen, like the normal dashpot.
+    const double feed = h.slip_on_velocity_tangent(c, slip);
     if (s.spring == 0.0)  // formed since the last committed evaluation (HistoryAdvance)
-      s.spring = h.since_onset(c) * slip;
+      s.spring = h.since_onset(c) * feed;
     else
-      s.spring += h.before * slip;
+      s.spring += h.before * feed;
     const double eta = damping_coefficient * std::sqrt(c.effective_mass);
     double force = -stiffness * s.spring - eta * slip;
     const double cap = coefficient * std::abs(f.normal);
@@ -40,7 +45,7 @@ struct CundallStrackFriction {
       force = std::copysign(cap, force);
       s.spring = -(force + eta * slip) / stiffness;
     }
-    s.spring += h.after * slip;
+    s.spring += h.after * feed;
     f.tangential_x = force * tx;
     f.tangential_y = force * ty;
   }

@@ -31,6 +31,10 @@ struct DrumWall {
     const double sy = vy - spin_speed * nx;
     return {radius - d - grain_radius, nx, ny, vn, sx - vn * nx, sy - vn * ny, mass};
   }
+  // How fast the contact normal -x/|x| turns as the grain's centre moves: the angle of n is the
+  // centre's polar angle plus pi, so (x v_y - y v_x) / |x|^2 (= -v . t / |x|; the wall's own
+  // turning moves no normal).
+  double frame_rate(double x, double y, double vx, double vy) const { return (x * vy - y * vx) / (x * x + y * y); }
 };
 
 }  // namespace drumdem
