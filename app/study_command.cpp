@@ -116,7 +116,24 @@ class Ranks {
 };
 
 // Grain-steps times force evaluations: what a point costs, for spreading points over ranks.
-double estimated_cost(const Study& study, const StudyPoint& point) {
+// A grain-step's cost under the scene's friction law, relative to the slip-only law's: the
+// thesis drum on one core (README, Throughput: 2.74e7, 2.24e7 and 1.60e7 grain-steps/s for
+// slip-only, static friction, static friction with rolling resistance). Cohesion is not measured
+// apart and counts as 1.
+constexpr double static_friction_step_cost = 2.74 / 2.24;
+constexpr double rolling_resistance_step_cost = 2.74 / 1.60;
+double relative_step_cost(const Scene& scene) {
+  if (scene.contact.friction_model != FrictionModel::cundall_strack) return 1.0;
+  return scene.rolling.enabled() ? rolling_resistance_step_cost : static_friction_step_cost;
+}
+
+// A point's work, in grain-steps and in the slip-only grain-steps it costs as much time as.
+struct PointCost {
+  double grain_steps = 0;
+  double slip_only_equivalent = 0;
+};
+
+PointCost estimated_cost(const Study& study, const StudyPoint& point) {
   std::vector<Override> overrides;
   for (const auto& o : study.base_overrides()) overrides.push_back(parse_override(o));
   for (const auto& o : point.overrides()) overrides.push_back(parse_override(o));
@@ -125,10 +142,12 @@ double estimated_cost(const Study& study, const StudyPoint& point) {
   const double evaluations =
       std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
                  make_integrator(scene.integrator.scheme));
-  // Settling runs at t_c / settle_steps_per_collision whatever the run's dt (one evaluation a step).
+  // Settling runs at t_c / settle_steps_per_collision whatever the run's dt (one evaluation a
+  // step), with the slip-only law whatever the run's.
   const double collision_time = std::numbers::pi * std::sqrt(0.5 * scene.reference_mass() / scene.contact.stiffness);
   const double settle_steps = scene.fill ? scene.fill->settle / (collision_time / settle_steps_per_collision) : 0.0;
-  return grains * (evaluations * scene.run.duration / scene.integrator.dt + settle_steps);
+  const double run_steps = evaluations * scene.run.duration / scene.integrator.dt;
+  return {grains * (run_steps + settle_steps), grains * (relative_step_cost(scene) * run_steps + settle_steps)};
 }
 
 // Longest point first, each to the rank with the least work so far: deterministic and balanced.
@@ -310,20 +329,22 @@ int study_command(const StudyOptions& options) {
   if (options.jobs < 1 || options.jobs > 256)
     throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
   if (options.plan) {
-    double total = 0;
+    double total = 0, equivalent = 0;
     for (const auto& p : study.points) {
-      const double cost = estimated_cost(study, p);
-      total += cost;
+      const PointCost cost = estimated_cost(study, p);
+      total += cost.grain_steps;
+      equivalent += cost.slip_only_equivalent;
       std::string settings;
       for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
-      std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost, settings.c_str());
+      std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());
     }
     const double workers = static_cast<double>(ranks.size()) * options.jobs;
     std::printf(
         "drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
-        "concurrent run(s) at %.2g grain-steps/s each%s\n",
-        study.points.size(), total, total / (planning_grain_steps_per_second * workers) / 60.0, workers,
-        planning_grain_steps_per_second,
+        "concurrent run(s) at %.2g slip-only grain-steps/s each (a static-friction step counts %.2f, with rolling "
+        "resistance %.2f)%s\n",
+        study.points.size(), total, equivalent / (planning_grain_steps_per_second * workers) / 60.0, workers,
+        planning_grain_steps_per_second, static_friction_step_cost, rolling_resistance_step_cost,
         study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
     return exit_ok;
   }
@@ -331,7 +352,7 @@ int study_command(const StudyOptions& options) {
   install_stop_handlers();
 
   std::vector<double> cost;
-  for (const auto& p : study.points) cost.push_back(estimated_cost(study, p));
+  for (const auto& p : study.points) cost.push_back(estimated_cost(study, p).slip_only_equivalent);
   const std::vector<int> owner = assign_ranks(cost, ranks.size());
   std::vector<const StudyPoint*> mine;
   for (const auto& p : study.points)

@@ -86,6 +86,49 @@ struct UninterruptedStudy {
 
 BOOST_AUTO_TEST_SUITE(study)
 
+// --plan prices a grain-step by its friction law (app/study_command.cpp, relative_step_cost):
+// the same grain-steps take 2.74/2.24 as long with static friction and 2.74/1.60 with rolling
+// resistance on top, the measured one-core throughputs. No settling, so the run is all the work;
+// 1000 s runs make the printed minutes (one decimal) precise to 0.3 %.
+BOOST_AUTO_TEST_CASE(plan_prices_each_friction_law_by_its_measured_cost, *boost::unit_test::label("unit")) {
+  auto plan = [](const std::string& law_settings) {
+    const std::string text = std::string(R"(
+name = "plan-cost"
+scene = ")") + DRUMDEM_SOURCE_DIR +
+                             R"(/scenes/small-drum.toml"
+allow_coarse_dt = true
+seeds = [1]
+verification = "none"
+
+[set]
+"run.duration" = 1000.0
+"fill.settle" = 0.0
+)" + law_settings + R"(
+[sweep]
+"integrator.dt" = [1e-5]
+
+[tolerance]
+angle_global_deg = 2.0
+)";
+    const Result r = run_drumdem("study " + write_scene("plan-cost", text).string() + " --out " +
+                                 scratch("plan-cost").string() + " --plan");
+    BOOST_TEST_REQUIRE(r.status == 0, r.output);
+    const auto about = r.output.find("about ");
+    BOOST_TEST_REQUIRE(about != std::string::npos, r.output);
+    const auto points = r.output.find("points, ");
+    BOOST_TEST_REQUIRE(points != std::string::npos, r.output);
+    return std::pair{std::stod(r.output.substr(points + 8)), std::stod(r.output.substr(about + 6))};
+  };
+  const auto [slip_steps, slip_minutes] = plan("");
+  const auto [static_steps, static_minutes] = plan("\"contact.friction_model\" = \"cundall-strack\"\n");
+  const auto [rolling_steps, rolling_minutes] =
+      plan("\"contact.friction_model\" = \"cundall-strack\"\n\"rolling.friction\" = 0.1\n");
+  BOOST_TEST(static_steps == slip_steps);
+  BOOST_TEST(rolling_steps == slip_steps);
+  BOOST_TEST(static_minutes / slip_minutes == 2.74 / 2.24, boost::test_tools::tolerance(0.005));
+  BOOST_TEST(rolling_minutes / slip_minutes == 2.74 / 1.60, boost::test_tools::tolerance(0.005));
+}
+
 BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection,
                      *boost::unit_test::label("integration")) {
   UninterruptedStudy s;
