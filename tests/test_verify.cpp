@@ -32,9 +32,10 @@ BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
     BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
                                         << ", bound applied " << c.reference << " (" << c.criterion << ")");
   // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
-  // and five CVODE-referenced ladders per scheme, two of the sticking tangential spring, and four
+  // and five CVODE-referenced ladders per scheme, four of the sticking tangential spring (slip and
+  // spring, undamped and damped), and four
   // against the CVODE reference with springs (three stick-slip impacts, the frictional cluster)
-  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 2u + 6u * 4u);
+  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 4u + 6u * 4u);
 }
 
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {

@@ -345,13 +345,28 @@ void static_friction_checks(Verification& v, const VerificationOptions& /*option
                           predicted == 0 ? lo <= 0.011 : std::abs(lo - predicted) < 0.01 * predicted});
     }
   }
-  // The order of each scheme on the sticking spring: |slip(T) - closed form| at T = 2.3 periods.
+  // The order of each scheme on the sticking spring: |slip(T) - closed form| at T = 2.3 periods,
+  // and the spring the kernel holds then against its own closed form, xi(t) = (u0 / w_d)
+  // e^(-beta t) sin(w_d t), at the instant that spring belongs to: stated here for each scheme
+  // from its update formulas (integrators/*.hpp), not read from its constants, so that a changed
+  // history_lead or a new contact's lost onset credit shows as a lost order.
   // eps 0.9 (zeta_t = 0.054): with heavier damping (eps 0.5) the velocity leapfrogs' first- and
   // second-order errors cancel at the coarse levels (measured: flat 1.2e-4 from 25 to 100 steps
   // per period, order 1 only past 400), which no fit window should have to hide.
+  // Where the spring stands after a step ending at t, in steps from t: Euler and the trapezoid
+  // add dt u_n to xi_n (t); the velocity leapfrog adds dt u_{n+1/2} before f_{n+1} (t); the
+  // position leapfrog's spring lives at the midpoints (t - dt/2); velocity-leapfrog-predicted
+  // adds u* dt/2 after its end-of-step force (t + dt/2); position-leapfrog-predicted the same
+  // after its midpoint force (t).
+  auto spring_instant = [](const std::string& scheme) {
+    if (scheme == "position-leapfrog") return -0.5;
+    if (scheme == "velocity-leapfrog-predicted") return 0.5;
+    return 0.0;
+  };
   for (const auto& scheme : integrator_names())
     for (const double eps : {1.0, 0.9}) {
       Ladder l = make_ladder("tangential", "slip at 2.3 periods of w_t", scheme, eps, -1);
+      Ladder spring = make_ladder("tangential", "spring at 2.3 periods of w_t", scheme, eps, -1);
       const double u0 = 1e-3;
       // 40 ... 1280 steps per period in both modes (cheap: one grain), so that the golden file's
       // reference levels (80 and 1280) are on the ladder; the fit leaves out the coarsest (40),
@@ -360,15 +375,24 @@ void static_friction_checks(Verification& v, const VerificationOptions& /*option
         const double per_period = 20.0 * std::pow(2.0, k);
         Scene s = static_scene(scheme, eps, 0.6, step_dt);
         const LinearContact mode = wall_tangential_mode(s);
-        const double period = 2 * std::numbers::pi / mode.damped_frequency();
+        const double w = mode.damped_frequency();
+        const double period = 2 * std::numbers::pi / w;
         s.integrator.dt = period / per_period;
         const long steps = std::lround(2.3 * per_period);
         Grains g = sticking_disk(s, u0);
-        drive(s, g, steps, [](long, const Grains&) { return true; });
+        double held = 0;
+        drive(
+            s, g, steps, [](long, const Grains&) { return true; }, 0.0,
+            [&](const auto& kernel) { held = kernel.history().wall_values.at(0); });
         const double t = static_cast<double>(steps) * s.integrator.dt;
         l.record(per_period, s.integrator.dt, std::abs(contact_slip(g) - sticking_slip(mode, u0, t)) / u0);
+        const double at = t + spring_instant(scheme) * s.integrator.dt;
+        // At the bottom of the drum t = (-n_y, n_x) = (-1, 0): the spring counts the slip along -x.
+        const double exact = -u0 / w * std::exp(-mode.beta() * at) * std::sin(w * at);
+        spring.record(per_period, s.integrator.dt, std::abs(held - exact) / (u0 / w));
       }
       add_ladder(v, l, 1);
+      add_ladder(v, spring, 1);
     }
 }
 
