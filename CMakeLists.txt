@@ -54,6 +54,9 @@ find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Threads of the force kernel and the per-grain updates (physics/parallel.hpp): libgomp with g++,
+# libomp (libomp-dev) with clang++.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(benchmark QUIET)
 # Optional: Open MPI for distributed studies (app/ and tests/ read MPI_CXX_FOUND).
 set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindings

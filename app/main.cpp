@@ -1,6 +1,7 @@
 // drumdem: 2D DEM of granular flow in a rotating drum, with measured accuracy.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 
 #include "app/analyse_command.hpp"
 #include "app/point_process.hpp"
@@ -8,6 +9,7 @@
 #include "app/study_command.hpp"
 #include "app/verify_command.hpp"
 #include "drumdem/version.hpp"
+#include "physics/parallel.hpp"
 #include "scene/scene.hpp"
 #include "studies/study_file.hpp"
 
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
   run_cmd->add_flag(
       "--no-paraview", [&](std::int64_t) { run.paraview = false; }, "CSV frames only (no .vtp, no frames.pvd)");
+  run_cmd->add_option("--threads", run.threads, "Threads of the kernel (default: run.threads, else every core)")
+      ->check(CLI::Range(1, 1024));
   bool as_study_point = false;  // set by `drumdem study` for the runs it starts (app/point_process.hpp)
   run_cmd->add_flag("--as-study-point", as_study_point)->group("");
 
@@ -69,12 +73,18 @@ int main(int argc, char** argv) {
       ->add_option("--out", study.out, "Output directory (rerun the same command to continue an interrupted study)")
       ->required();
   study_cmd->add_option("--jobs", study.jobs, "Points run at once in each process (default 1)");
+  study_cmd
+      ->add_option("--threads", study.threads,
+                   "Threads of each point's kernel (default: the cores shared between the --jobs points)")
+      ->check(CLI::Range(1, 1024));
   study_cmd->add_flag("--select-dt", study.select_dt, "Print the largest dt within tolerance per scheme, and its cost");
   study_cmd->add_flag("--quiet", study.quiet, "No progress on stderr");
   study_cmd->add_flag("--plan", study.plan,
                       "Validate the study, list its points and their estimated cost; run nothing");
 
   CLI11_PARSE(app, argc, argv);
+  // A testing hook: the grain count from which loops run on threads (physics/parallel.hpp).
+  if (const char* from = std::getenv("DRUMDEM_PARALLEL_GRAINS")) drumdem::parallel_grains = std::stoul(from);
   try {
     if (*run_cmd) {
       drumdem::install_stop_handlers();

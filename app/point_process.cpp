@@ -35,6 +35,7 @@ std::vector<std::string> run_arguments(const RunOptions& o) {
   if (!o.snapshot) args.push_back("--no-snapshot");
   if (!o.paraview) args.push_back("--no-paraview");
   if (o.quiet) args.push_back("--quiet");
+  if (o.threads) args.insert(args.end(), {"--threads", std::to_string(*o.threads)});
   args.push_back("--as-study-point");
   return args;
 }

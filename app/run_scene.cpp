@@ -13,6 +13,7 @@
 #include "integrators/stability.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "physics/parallel.hpp"
 #include "scene/derived.hpp"
 #include "scene/initial_state.hpp"
 #include "studies/gnuplot.hpp"
@@ -104,6 +105,9 @@ RunResult run_scene(const RunOptions& options) {
     resumes.push_back({{"from_step", checkpoint->step}, {"from_time", checkpoint->time}});
 
   RunResult result;
+  // Threads change the wall time only: every sum has one order whatever their number.
+  result.threads = options.threads.value_or(scene.run.threads.value_or(available_cores()));
+  use_threads(result.threads);
   result.directory = out;
   result.grains = grains.size();
   result.dt = scene.integrator.dt;
@@ -138,6 +142,7 @@ RunResult run_scene(const RunOptions& options) {
 
   nlohmann::ordered_json manifest = base_manifest(scene, grains, derived, scene_origin, scene_overrides);
   if (!resumes.empty()) manifest["resumes"] = resumes;
+  manifest["threads"] = result.threads;
   write_file_atomically(out / "run.json", manifest.dump(2) + "\n");
 
   if (!options.quiet)

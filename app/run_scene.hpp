@@ -25,6 +25,7 @@ struct RunOptions {
   bool paraview = true;  // .vtp frames and frames.pvd beside the CSV frames
   bool quiet = false;
   std::filesystem::path resume;  // a run directory to continue from its checkpoint
+  std::optional<int> threads;    // the kernel's threads; unset: run.threads, else every core
 };
 
 // A run as it ended (in this session), with what run.json records about it.
@@ -36,6 +37,7 @@ struct RunResult {
   std::size_t grains = 0;
   double dt = 0;  // s
   std::string scheme;
+  int threads = 1;
   std::string resume_command;               // what continues an interrupted run
   bool interrupted_while_settling = false;  // stopped before t = 0: a resume settles again
   // Set when the run stopped because a frame, index or checkpoint could not be written (disk

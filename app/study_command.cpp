@@ -23,6 +23,7 @@
 #include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "io/atomic_file.hpp"
+#include "physics/parallel.hpp"
 #include "scene/scene.hpp"
 #include "studies/point_status.hpp"
 #include "studies/study_file.hpp"
@@ -203,7 +204,7 @@ nlohmann::json profile_json(const RunMeasurements& m) {
 
 // Runs (or resumes, or reuses) one point. Returns its result, or nothing when interrupted.
 std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& point, const std::filesystem::path& out,
-                                        std::string& line) {
+                                        int threads, std::string& line) {
   const std::filesystem::path dir = out / "points" / point.id;
   const std::filesystem::path run_dir = dir / "run";
   const nlohmann::json identity = point_identity(study, point);
@@ -226,6 +227,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   run.allow_coarse_dt = study.allow_coarse_dt;
   run.quiet = true;
   run.paraview = false;
+  run.threads = threads;
   const auto manifest = read_json(run_dir / "run.json");
   const bool same_run = manifest && (*manifest)["overrides"] == identity["overrides"] &&
                         (*manifest)["scene_file"] == study.scene.string() && (*manifest)["drumdem_version"] == version;
@@ -359,10 +361,14 @@ int study_command(const StudyOptions& options) {
     if (owner[static_cast<std::size_t>(p.index)] == ranks.rank()) mine.push_back(&p);
   // Longest first, so the last point to finish is a short one.
   std::stable_sort(mine.begin(), mine.end(), [&](auto* a, auto* b) { return cost[a->index] > cost[b->index]; });
+  // The cores are shared between the points that run at once; the results do not depend on it.
+  const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
   if (!options.quiet && ranks.rank() == 0)
-    std::fprintf(stderr, "drumdem study: %s: %zu points (%d configurations x %zu seeds) on %d rank(s) x %d job(s)%s\n",
+    std::fprintf(stderr,
+                 "drumdem study: %s: %zu points (%d configurations x %zu seeds) on %d rank(s) x %d job(s) x %d "
+                 "thread(s)%s\n",
                  study.name.c_str(), study.points.size(), study.configurations, study.seeds.size(), ranks.size(),
-                 options.jobs,
+                 options.jobs, threads_per_point,
                  study.expected_run_time.empty() ? "" : (", expected " + study.expected_run_time).c_str());
 
   std::vector<std::optional<nlohmann::json>> results(mine.size());
@@ -378,7 +384,7 @@ int study_command(const StudyOptions& options) {
       const auto started = std::chrono::steady_clock::now();
       std::string line;
       try {
-        results[k] = run_point(study, *mine[k], options.out, line);
+        results[k] = run_point(study, *mine[k], options.out, threads_per_point, line);
       } catch (...) {
         std::lock_guard lock(print);
         if (!error) error = std::current_exception();

@@ -1,13 +1,15 @@
 #pragma once
 #include <filesystem>
+#include <optional>
 
 namespace drumdem {
 
 struct StudyOptions {
   std::filesystem::path study;
   std::filesystem::path out;
-  int jobs = 1;            // points run at once in this process (threads)
-  bool select_dt = false;  // print the recommended dt per scheme at the end
+  int jobs = 1;                // points run at once in this process (threads)
+  std::optional<int> threads;  // threads of each point's kernel; unset: the cores / jobs
+  bool select_dt = false;      // print the recommended dt per scheme at the end
   bool quiet = false;
   bool plan = false;  // validate, print the points and the estimated cost, run nothing
 };

@@ -1,7 +1,7 @@
 // Throughput of the force kernel + integrator on the thesis drum (4000 grains), after the
 // pile has formed: grain-steps per second for every integrator, without and with cohesion, and
 // for each friction law.
-// The kernel is single-threaded; every figure is one core.
+// The second argument of each benchmark is the kernel's thread count (physics/parallel.hpp).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
+#include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
 
 namespace {
@@ -53,6 +54,7 @@ const Grains& settled_pile(bool cohesive) {
 template <class Scheme>
 void drum_steps(benchmark::State& state) {
   const bool cohesive = state.range(0) != 0;
+  use_threads(static_cast<int>(state.range(1)));
   const Scene& scene = thesis_scene(cohesive);
   Grains grains = settled_pile(cohesive);
   with_force_kernel(scene, [&](auto& kernel) {
@@ -70,7 +72,8 @@ void drum_steps(benchmark::State& state) {
     return 0;
   });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
-  state.SetLabel(std::string(Scheme::name) + (cohesive ? ", Bo = 10" : ", Bo = 0"));
+  state.SetLabel(std::string(Scheme::name) + (cohesive ? ", Bo = 10" : ", Bo = 0") + ", " +
+                 std::to_string(state.range(1)) + " thread(s)");
 }
 
 // The friction laws on the same cohesionless pile, position leapfrog: 0 slip-only Coulomb (the
@@ -78,6 +81,7 @@ void drum_steps(benchmark::State& state) {
 void friction_laws(benchmark::State& state) {
   Scene scene = thesis_scene(false);
   const auto law = state.range(0);
+  use_threads(static_cast<int>(state.range(1)));
   if (law >= 1) {
     scene.contact.friction_model = FrictionModel::cundall_strack;
     scene.contact.overlap_fault_fraction = 0.3;
@@ -94,57 +98,52 @@ void friction_laws(benchmark::State& state) {
     return 0;
   });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
-  state.SetLabel(law == 0 ? "slip-only Coulomb" : law == 1 ? "Cundall-Strack" : "Cundall-Strack + rolling resistance");
+  state.SetLabel(std::string(law == 0   ? "slip-only Coulomb"
+                             : law == 1 ? "Cundall-Strack"
+                                        : "Cundall-Strack + rolling resistance") +
+                 ", " + std::to_string(state.range(1)) + " thread(s)");
 }
 
 }  // namespace
 
 BENCHMARK(friction_laws)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::PositionLeapfrog>)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::VelocityLeapfrog>)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::Trapezoid>)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::VelocityLeapfrogPredicted>)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::PositionLeapfrogPredicted>)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(drum_steps<drumdem::Euler>)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {1, 2}})
     ->MinTime(1.0)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)

@@ -3,6 +3,7 @@
 // so a scheme that wants the velocity-dependent forces to see a better velocity estimate swaps
 // the estimate in (O(1) vector swaps), evaluates, and swaps the true velocities back.
 #include "core/grains.hpp"
+#include "physics/parallel.hpp"
 
 namespace drumdem {
 
@@ -14,11 +15,11 @@ class PredictedVelocity {
     vx_.resize(n);
     vy_.resize(n);
     omega_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_grain(n, [&](std::size_t i) {
       vx_[i] = g.vx[i] + a.ax[i] * lead;
       vy_[i] = g.vy[i] + a.ay[i] * lead;
       omega_[i] = g.omega[i] + a.alpha[i] * lead;
-    }
+    });
   }
   // Exchanges the estimate and the grains' velocities; call twice to restore.
   void swap_into(Grains& g) {

@@ -41,11 +41,10 @@ double specific_kinetic_energy(const Grains& g, std::size_t i) {
 // energy passed the runaway bound, or -1.
 int first_bad_grain(const Grains& g, double limit2, double energy_bound) {
   // Cheap vectorisable pass first; the scan for the culprit runs only on failure.
-  int bad = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  const std::size_t bad = count_grains(g.size(), [&](std::size_t i) {
     const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    bad += !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
-  }
+    return !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
+  });
   if (!bad) return -1;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];

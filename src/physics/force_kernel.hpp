@@ -19,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/grains.hpp"
@@ -30,6 +31,7 @@
 #include "physics/evaluation.hpp"
 #include "physics/neighbour_list.hpp"
 #include "physics/overlap_record.hpp"
+#include "physics/parallel.hpp"
 
 namespace drumdem {
 
@@ -40,6 +42,29 @@ struct ContactFault {
   int partner = -1;
   double gap = 0;     // m
   double radius = 0;  // the smaller radius, m
+};
+
+// What one thread met in one evaluation: its first fault and its largest overlap.
+struct ContactEvents {
+  std::optional<ContactFault> fault;
+  OverlapRecord largest;
+  void fault_at(int i, int j, double gap, double r) {
+    if (!fault) fault = ContactFault{i, j, gap, r};
+  }
+  // An overlap past the watch threshold: the largest is kept, one past the fault fraction is a fault.
+  void overlap(int i, int j, double gap, double r, double time, double fault_fraction) {
+    const double fraction = -gap / r;
+    if (fraction > largest.fraction) largest = {fraction, i, j, time};
+    if (fraction > fault_fraction) fault_at(i, j, gap, r);
+  }
+};
+
+// One pair's force on its first grain (the second gets the opposite) and the parts its torques
+// are made of.
+struct PairForce {
+  double x = 0, y = 0;
+  double cross = 0;   // n x F_t: both grains get -R (n x F_t)
+  double couple = 0;  // rolling resistance: +couple on the first grain, -couple on the second
 };
 
 struct KernelSettings {
@@ -94,7 +119,26 @@ class ForceKernel {
       if (rebuilt) neighbours_.carry_over(pair_state_);
       if (restored_) place_restored_history();
     }
-    neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
+    if constexpr (WallLaw::has_state) wall_state_.resize(n);
+    const int team = team_size(n);
+    pair_events_.assign(static_cast<std::size_t>(team), {});
+    wall_events_.assign(static_cast<std::size_t>(team), {});
+    if (team > 1) {
+      const std::size_t pairs = neighbours_.pairs();
+      pair_force_x_.resize(pairs);
+      pair_force_y_.resize(pairs);
+      pair_touching_.resize(pairs);
+      if constexpr (GrainLaw::has_tangential_force) pair_cross_.resize(pairs);
+      if constexpr (GrainLaw::has_couple) pair_couple_.resize(pairs);
+    }
+    double* pair_force_x = pair_force_x_.data();
+    double* pair_force_y = pair_force_y_.data();
+    double* pair_cross = pair_cross_.data();
+    double* pair_couple = pair_couple_.data();
+    unsigned char* touching = pair_touching_.data();
+
+    // The force of the listed pair (i, j) into p; false when the two do not interact.
+    const auto pair_force = [&](int i, int j, std::size_t slot, ContactEvents& events, PairForce& p) {
       const double dx = x[i] - x[j], dy = y[i] - y[j];
       const double d2 = dx * dx + dy * dy;
       const double radii = radius[i] + radius[j];
@@ -102,18 +146,18 @@ class ForceKernel {
       if (d2 >= interaction * interaction) {
         if constexpr (GrainLaw::has_state)
           if (keep) pair_state_[slot] = {};
-        return;
+        return false;
       }
       if (d2 == 0.0) [[unlikely]] {
-        record_fault(i, j, -radii, std::min(radius[i], radius[j]));
-        return;
+        events.fault_at(i, j, -radii, std::min(radius[i], radius[j]));
+        return false;
       }
       const double d = std::sqrt(d2);
       const double inverse_d = 1.0 / d;
       const double nx = dx * inverse_d, ny = dy * inverse_d;
       const double gap = d - radii;
       if (gap < -watch_fraction * std::min(radius[i], radius[j])) [[unlikely]]
-        note_overlap(i, j, gap, std::min(radius[i], radius[j]), now);
+        events.overlap(i, j, gap, std::min(radius[i], radius[j]), now, settings_.overlap_fault_fraction);
       const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
       const double vn = dvx * nx + dvy * ny;
       // The spin part of the contact point's relative velocity, (R_i w_i + R_j w_j) t.
@@ -129,60 +173,105 @@ class ForceKernel {
       }
       if constexpr (GrainLaw::needs_frame_rate) c.frame_rate = (dvy * nx - dvx * ny) * inverse_d;
       const ContactForce f = evaluate_keeping(grain_law_, c, pair_state_, slot, advance, keep);
-      const double force_x = f.normal * nx + f.tangential_x;
-      const double force_y = f.normal * ny + f.tangential_y;
-      fx[i] += force_x;
-      fy[i] += force_y;
-      fx[j] -= force_x;
-      fy[j] -= force_y;
-      if constexpr (GrainLaw::has_tangential_force) {
-        // Both grains get -R (n x F_t): the contact point is at -n R_i from i and +n R_j from j.
-        const double cross = nx * f.tangential_y - ny * f.tangential_x;
-        torque[i] -= radius[i] * cross;
-        torque[j] -= radius[j] * cross;
-      }
-      if constexpr (GrainLaw::has_couple) {
-        torque[i] += f.couple;
-        torque[j] -= f.couple;
-      }
-    });
+      p.x = f.normal * nx + f.tangential_x;
+      p.y = f.normal * ny + f.tangential_y;
+      // Both grains get -R (n x F_t): the contact point is at -n R_i from i and +n R_j from j.
+      if constexpr (GrainLaw::has_tangential_force) p.cross = nx * f.tangential_y - ny * f.tangential_x;
+      if constexpr (GrainLaw::has_couple) p.couple = f.couple;
+      return true;
+    };
 
-    if (settings_.wall) {
-      const DrumWall& wall = *settings_.wall;
-      const double wall_reach = wall_law_.reach();  // 0 for every production wall law
-      if constexpr (WallLaw::has_state) wall_state_.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!wall.touches(x[i] * x[i] + y[i] * y[i], radius[i] + wall_reach)) {
-          if constexpr (WallLaw::has_state)
-            if (keep) wall_state_[i] = {};
-          continue;
-        }
-        ContactGeometry c = wall.geometry(x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i]);
-        if (c.gap < -watch_fraction * radius[i]) [[unlikely]]
-          note_overlap(static_cast<int>(i), -1, c.gap, radius[i], now);
-        if constexpr (WallLaw::needs_rolling_kinematics) {
-          c.rolling_rate = omega[i] - wall.angular_velocity;
-          c.rolling_radius = radius[i];
-          c.rolling_inertia = 1.0 / inverse_inertia_of[i];
-        }
-        if constexpr (WallLaw::needs_frame_rate) c.frame_rate = wall.frame_rate(x[i], y[i], vx[i], vy[i]);
-        const ContactForce f = evaluate_keeping(wall_law_, c, wall_state_, i, advance, keep);
-        fx[i] += f.normal * c.nx + f.tangential_x;
-        fy[i] += f.normal * c.ny + f.tangential_y;
-        if constexpr (WallLaw::has_tangential_force)
-          torque[i] -= radius[i] * (c.nx * f.tangential_y - c.ny * f.tangential_x);
-        if constexpr (WallLaw::has_couple) torque[i] += f.couple;
+    // The result must not depend on the number of threads. On one thread, the canonical walk of
+    // the list (i ascending, then j) adds each pair's force to i and its opposite to j. On
+    // several, two passes: each pair's force is computed once into its slot, then each grain
+    // sums its own in the order that walk would have added them (the pairs where it is second,
+    // then its own partners). Either way the wall comes last: one order per sum, the same bits.
+    const auto pair_pass = [&](auto gathering, Block block, std::size_t thread) {
+      constexpr bool gather = decltype(gathering)::value;
+      ContactEvents& events = pair_events_[thread];
+      PairForce p;
+      for (std::size_t row = block.begin; row < block.end; ++row) {
+        const int i = static_cast<int>(row);
+        neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
+          const bool touches = pair_force(i, j, slot, events, p);
+          if constexpr (gather) {
+            touching[slot] = touches ? 1 : 0;
+            if (!touches) return;
+            pair_force_x[slot] = p.x;
+            pair_force_y[slot] = p.y;
+            if constexpr (GrainLaw::has_tangential_force) pair_cross[slot] = p.cross;
+            if constexpr (GrainLaw::has_couple) pair_couple[slot] = p.couple;
+            return;
+          }
+          if (!touches) return;
+          fx[i] += p.x;
+          fy[i] += p.y;
+          fx[j] -= p.x;
+          fy[j] -= p.y;
+          if constexpr (GrainLaw::has_tangential_force) {
+            torque[i] -= radius[i] * p.cross;
+            torque[j] -= radius[j] * p.cross;
+          }
+          if constexpr (GrainLaw::has_couple) {
+            torque[i] += p.couple;
+            torque[j] -= p.couple;
+          }
+        });
       }
+    };
+    const auto grain_pass = [&](auto gathering, Block block, std::size_t thread) {
+      constexpr bool gather = decltype(gathering)::value;
+      ContactEvents& wall_events = wall_events_[thread];
+      const double g_acc = settings_.gravity.acceleration;
+      const double* inverse_mass = g.inverse_mass.data();
+      const double* inverse_inertia = g.inverse_inertia.data();
+      for (std::size_t i = block.begin; i < block.end; ++i) {
+        double sum_x = fx[i], sum_y = fy[i], sum_torque = torque[i];  // the walk's sums, or 0
+        if constexpr (gather) {
+          neighbours_.for_each_slot_as_second(static_cast<int>(i), [&](std::size_t slot) {
+            if (!touching[slot]) return;
+            sum_x -= pair_force_x[slot];
+            sum_y -= pair_force_y[slot];
+            if constexpr (GrainLaw::has_tangential_force) sum_torque -= radius[i] * pair_cross[slot];
+            if constexpr (GrainLaw::has_couple) sum_torque -= pair_couple[slot];
+          });
+          neighbours_.for_each_partner(static_cast<int>(i), [&](int, std::size_t slot) {
+            if (!touching[slot]) return;
+            sum_x += pair_force_x[slot];
+            sum_y += pair_force_y[slot];
+            if constexpr (GrainLaw::has_tangential_force) sum_torque -= radius[i] * pair_cross[slot];
+            if constexpr (GrainLaw::has_couple) sum_torque += pair_couple[slot];
+          });
+        }
+        if (settings_.wall)
+          add_wall(*settings_.wall, g, i, advance, keep, now, watch_fraction, wall_events, sum_x, sum_y, sum_torque);
+        fx[i] = sum_x * inverse_mass[i];
+        fy[i] = sum_y * inverse_mass[i] - g_acc;
+        torque[i] = sum_torque * inverse_inertia[i];
+      }
+    };
+    if (team > 1) {
+      // The pair pass's blocks hold equal numbers of listed pairs: a pile and the grains still
+      // falling onto it have very different numbers, and grains keep their fill order.
+      pair_blocks_.resize(static_cast<std::size_t>(team));
+      const std::size_t pairs = neighbours_.pairs(), threads = pair_blocks_.size();
+      for (std::size_t t = 0; t < threads; ++t)
+        pair_blocks_[t] = {t == 0 ? 0 : neighbours_.first_grain_from_slot(pairs * t / threads),
+                           t + 1 == threads ? n : neighbours_.first_grain_from_slot(pairs * (t + 1) / threads)};
+      in_two_passes(
+          team, pair_blocks_, n, [&](Block block, std::size_t thread) { pair_pass(std::true_type{}, block, thread); },
+          [&](Block block, std::size_t thread) { grain_pass(std::true_type{}, block, thread); });
+    } else {
+      pair_pass(std::false_type{}, Block{0, n}, 0);
+      grain_pass(std::false_type{}, Block{0, n}, 0);
     }
-
-    const double g_acc = settings_.gravity.acceleration;
-    const double* inverse_mass = g.inverse_mass.data();
-    const double* inverse_inertia = g.inverse_inertia.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      fx[i] *= inverse_mass[i];
-      fy[i] = fy[i] * inverse_mass[i] - g_acc;
-      torque[i] *= inverse_inertia[i];
-    }
+    // The first fault and the largest overlap, as the canonical walk would have met them: the
+    // pairs block by block, then the wall.
+    for (const auto* events : {&pair_events_, &wall_events_})
+      for (const ContactEvents& e : *events) {
+        if (e.largest.fraction > largest_overlap_.fraction) largest_overlap_ = e.largest;
+        if (!fault_ && e.fault) fault_ = e.fault;
+      }
   }
 
   std::uint64_t evaluations() const { return evaluations_; }
@@ -315,14 +404,30 @@ class ForceKernel {
     return b;
   }
 
-  void record_fault(int i, int j, double gap, double r) {
-    if (!fault_) fault_ = ContactFault{i, j, gap, r};
-  }
-  // An overlap past the watch threshold: the largest is kept, one past the fault fraction is a fault.
-  void note_overlap(int i, int j, double gap, double r, double time) {
-    const double fraction = -gap / r;
-    if (fraction > largest_overlap_.fraction) largest_overlap_ = {fraction, i, j, time};
-    if (fraction > settings_.overlap_fault_fraction) record_fault(i, j, gap, r);
+  // The wall on grain i, added to its sums (the wall's state is the grain's own).
+  void add_wall(const DrumWall& wall, const Grains& g, std::size_t i, [[maybe_unused]] const HistoryAdvance& advance,
+                [[maybe_unused]] bool keep, double now, double watch_fraction, ContactEvents& events, double& sum_x,
+                double& sum_y, double& sum_torque) {
+    const double x = g.x[i], y = g.y[i], r = g.radius[i];
+    if (!wall.touches(x * x + y * y, r + wall_law_.reach())) {  // reach: 0 for every production wall law
+      if constexpr (WallLaw::has_state)
+        if (keep) wall_state_[i] = {};
+      return;
+    }
+    ContactGeometry c = wall.geometry(x, y, g.vx[i], g.vy[i], g.omega[i], r, g.mass[i]);
+    if (c.gap < -watch_fraction * r) [[unlikely]]
+      events.overlap(static_cast<int>(i), -1, c.gap, r, now, settings_.overlap_fault_fraction);
+    if constexpr (WallLaw::needs_rolling_kinematics) {
+      c.rolling_rate = g.omega[i] - wall.angular_velocity;
+      c.rolling_radius = r;
+      c.rolling_inertia = 1.0 / g.inverse_inertia[i];
+    }
+    if constexpr (WallLaw::needs_frame_rate) c.frame_rate = wall.frame_rate(x, y, g.vx[i], g.vy[i]);
+    const ContactForce f = evaluate_keeping(wall_law_, c, wall_state_, i, advance, keep);
+    sum_x += f.normal * c.nx + f.tangential_x;
+    sum_y += f.normal * c.ny + f.tangential_y;
+    if constexpr (WallLaw::has_tangential_force) sum_torque -= r * (c.nx * f.tangential_y - c.ny * f.tangential_x);
+    if constexpr (WallLaw::has_couple) sum_torque += f.couple;
   }
 
   GrainLaw grain_law_;
@@ -332,7 +437,12 @@ class ForceKernel {
   std::vector<typename GrainLaw::State> pair_state_;  // per slot of neighbours_ (a law with state)
   std::vector<typename WallLaw::State> wall_state_;   // per grain
   std::optional<ContactHistory> restored_;            // placed at the next evaluation
-  bool committed_before_ = false;                     // a committed evaluation has been made
+  // Each listed pair's force in the last evaluation (per slot; touching = 0: no contact).
+  std::vector<double> pair_force_x_, pair_force_y_, pair_cross_, pair_couple_;
+  std::vector<unsigned char> pair_touching_;
+  std::vector<ContactEvents> pair_events_, wall_events_;  // per thread, in thread order
+  std::vector<Block> pair_blocks_;                        // the pair pass's grains, per thread
+  bool committed_before_ = false;                         // a committed evaluation has been made
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
   OverlapRecord largest_overlap_;

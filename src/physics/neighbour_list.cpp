@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "physics/parallel.hpp"
+
 namespace drumdem {
 
 bool NeighbourList::update(const Grains& g, double reach, double max_radius, double skin, Box box) {
@@ -11,9 +13,15 @@ bool NeighbourList::update(const Grains& g, double reach, double max_radius, dou
     const double limit2 = 0.25 * skin * skin;
     // !(d2 <= limit2) also rebuilds on NaN, so a broken state never hides behind an old list.
     int moved = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    const auto moved_far = [&](std::size_t i) {
       const double dx = g.x[i] - x_at_build_[i], dy = g.y[i] - y_at_build_[i];
-      moved += !(dx * dx + dy * dy <= limit2);
+      return !(dx * dx + dy * dy <= limit2);
+    };
+    if (parallel_for(n)) {
+#pragma omp parallel for reduction(+ : moved) schedule(static)
+      for (std::size_t i = 0; i < n; ++i) moved += moved_far(i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) moved += moved_far(i);
     }
     stale = moved != 0;
   }
@@ -57,6 +65,15 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
   }
   // Each grain has a handful of partners: sorting each short run puts them in canonical order.
   for (std::size_t i = 0; i < n; ++i) std::sort(partner_.begin() + start_[i], partner_.begin() + start_[i + 1]);
+
+  // The transpose: for each grain, the slots where it is the second grain. Slots are visited in
+  // ascending order, so each grain's are in canonical order.
+  second_start_.assign(n + 1, 0);
+  for (const int j : partner_) ++second_start_[j + 1];
+  for (std::size_t i = 0; i < n; ++i) second_start_[i + 1] += second_start_[i];
+  second_slot_.resize(partner_.size());
+  std::copy(second_start_.begin(), second_start_.end() - 1, cursor.begin());
+  for (int k = 0; k < static_cast<int>(partner_.size()); ++k) second_slot_[cursor[partner_[k]]++] = k;
 }
 
 }  // namespace drumdem

@@ -8,6 +8,7 @@
 // The list is kept in canonical order (by the smaller index, then the larger), so the order in
 // which forces are summed does not depend on when the list was built: a run restarted from a
 // checkpoint, which rebuilds at once, sums exactly as the uninterrupted run did.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,19 @@ class NeighbourList {
       for (int k = start_[i]; k < start_[i + 1]; ++k) visit(i, partner_[k], static_cast<std::size_t>(k));
   }
 
+  // The same pairs, grain by grain: visit(j, slot) for each partner j > i of grain i, in order.
+  template <class Visit>
+  void for_each_partner(int i, Visit&& visit) const {
+    for (int k = start_[i]; k < start_[i + 1]; ++k) visit(partner_[k], static_cast<std::size_t>(k));
+  }
+  // visit(slot) for each pair (a, i) with a < i, in canonical order (a ascending): the pairs in
+  // which grain i is the second grain, so a grain can sum its own forces in the order the
+  // canonical walk would have added them.
+  template <class Visit>
+  void for_each_slot_as_second(int i, Visit&& visit) const {
+    for (int k = second_start_[i]; k < second_start_[i + 1]; ++k) visit(static_cast<std::size_t>(second_slot_[k]));
+  }
+
   // After a rebuild (update() returned true): moves values kept per slot of the previous list to
   // the same pairs' slots in the new one; a pair new to the list gets T{}, a pair that left it
   // takes its value with it. Both lists are in canonical order, so this is one merge walk.
@@ -51,6 +65,13 @@ class NeighbourList {
     values.swap(moved);
   }
 
+  // The first grain whose pairs come at or after slot k: splitting the grains there gives
+  // blocks with equal numbers of pairs.
+  std::size_t first_grain_from_slot(std::size_t k) const {
+    return static_cast<std::size_t>(std::lower_bound(start_.begin(), start_.end() - 1, static_cast<int>(k)) -
+                                    start_.begin());
+  }
+
   std::uint64_t builds() const { return builds_; }
   std::size_t pairs() const { return partner_.size(); }
   const CellGrid& grid() const { return grid_; }
@@ -62,6 +83,7 @@ class NeighbourList {
   std::vector<int> start_;                              // partners of i are partner_[start_[i] .. start_[i+1])
   std::vector<int> partner_;                            // always > i
   std::vector<int> previous_start_, previous_partner_;  // the list before the last build
+  std::vector<int> second_start_, second_slot_;         // slots of (a, i), a < i: second_slot_[second_start_[i] ..]
   std::vector<double> x_at_build_, y_at_build_;
   std::vector<std::int64_t> pending_;  // (i << 32 | j) pairs found during a build
   double reach_ = -1, skin_ = -1;

@@ -40,6 +40,7 @@ namespace {
 // Sizes past which a scene is refused before any allocation: they bound memory and time.
 constexpr int max_grain_count = 2'000'000;
 constexpr double max_frames = 1e6;
+constexpr std::int64_t max_threads = 1024;
 
 using Reader = TableReader<SceneError>;
 
@@ -192,6 +193,13 @@ Scene build(const toml::value& root, const std::string& origin) {
     if (seed < 0) r.fail("seed", "= " + std::to_string(seed) + " is out of range; allowed: >= 0");
     scene.run.seed = static_cast<std::uint64_t>(seed);
     if (r.has("checkpoint_every")) scene.run.checkpoint_every = r.positive("checkpoint_every");
+    if (r.has("threads")) {
+      const auto threads = r.integer("threads", 1);
+      if (threads < 1 || threads > max_threads)
+        r.fail("threads", "= " + std::to_string(threads) + " is out of range; allowed: 1 to " +
+                              std::to_string(max_threads) + " (leave it out to use every core)");
+      scene.run.threads = static_cast<int>(threads);
+    }
     if (scene.run.duration * scene.run.fps > max_frames)
       r.fail("fps", "= " + exact_text(scene.run.fps) + " with duration " + exact_text(scene.run.duration) +
                         " s asks for " + exact_text(scene.run.duration * scene.run.fps) + " frames; allowed: at most " +

@@ -94,6 +94,9 @@ struct RunSpec {
   // Simulated seconds between checkpoints; unset: after every frame (and, always, every five
   // minutes of wall time, at the end, and on SIGINT/SIGTERM).
   std::optional<double> checkpoint_every;
+  // Threads of the kernel (1 to 1024); unset: every core. The results do not depend on it.
+  // drumdem run --threads overrides it.
+  std::optional<int> threads;
 };
 
 struct Scene {

@@ -30,6 +30,7 @@ nlohmann::ordered_json scene_to_json(const Scene& s) {
   if (s.integrator.dt_factor) i["dt_factor"] = *s.integrator.dt_factor;
   j["run"] = {{"duration", s.run.duration}, {"fps", s.run.fps}, {"transient", s.run.transient}, {"seed", s.run.seed}};
   if (s.run.checkpoint_every) j["run"]["checkpoint_every"] = *s.run.checkpoint_every;
+  if (s.run.threads) j["run"]["threads"] = *s.run.threads;
   if (s.fill)
     j["fill"] = {{"count", s.fill->count},  {"radius", s.fill->radius},   {"spread", s.fill->spread},
                  {"mass", s.fill->mass},    {"density", s.fill->density}, {"inertia_factor", s.fill->inertia_factor},

@@ -1,0 +1,82 @@
+#pragma once
+// The threads of the force kernel and of the integrators' per-grain updates (OpenMP). Every
+// parallel loop splits grains (or a grain's pairs) into contiguous blocks, and every sum is made
+// by one thread in a fixed order (a grain sums its own forces; see physics/force_kernel.hpp), so
+// no result depends on the number of threads: 1, 2, 3 or 8 threads give the same bits.
+#include <omp.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace drumdem {
+
+// Below this many grains a step is too short for a team of threads to repay its start and its
+// barriers (measured in bench/drum_throughput; the README's thread table), so it runs on one.
+// A variable only so that the tests can send the verification catalogue's few-grain cases through
+// the threaded path (DRUMDEM_PARALLEL_GRAINS in app/main.cpp does the same for a command).
+inline std::size_t parallel_grains = 1024;
+
+// Whether a loop over `grains` runs on the process's threads.
+inline bool parallel_for(std::size_t grains) { return grains >= parallel_grains && omp_get_max_threads() > 1; }
+
+// The threads a parallel region over `grains` asks for.
+inline int team_size(std::size_t grains) { return parallel_for(grains) ? omp_get_max_threads() : 1; }
+
+struct Block {
+  std::size_t begin, end;
+};
+// The calling thread's share of [0, n): contiguous blocks in thread order.
+inline Block my_block(std::size_t n) {
+  const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  return {n * thread / threads, n * (thread + 1) / threads};
+}
+
+// Calls each_grain(i) for i in [0, n), on the process's threads when n is large enough. A loop too
+// small for threads never enters OpenMP at all: even a region with if(false) costs libgomp a team
+// allocation and a futex, which a 20-grain verification case would pay every step.
+template <class EachGrain>
+void for_each_grain(std::size_t n, EachGrain&& each_grain) {
+  if (parallel_for(n)) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) each_grain(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) each_grain(i);
+  }
+}
+
+// How many i in [0, n) satisfy is_counted(i), on the process's threads when n is large enough
+// (an integer sum: the same whatever the threads).
+template <class IsCounted>
+std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
+  std::size_t count = 0;
+  if (parallel_for(n)) {
+#pragma omp parallel for schedule(static) reduction(+ : count)
+    for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
+  } else {
+    for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
+  }
+  return count;
+}
+
+// Runs first(first_blocks[thread]), a barrier, then second(block, thread) on `team` threads: the
+// first pass on the blocks it is given (first_blocks holds one per thread, in order), the second
+// on equal blocks of [0, n).
+template <class First, class Second>
+void in_two_passes(int team, const std::vector<Block>& first_blocks, std::size_t n, First&& first, Second&& second) {
+#pragma omp parallel num_threads(team)
+  {
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    first(first_blocks[thread], thread);
+#pragma omp barrier
+    second(my_block(n), thread);
+  }
+}
+
+// The threads every later parallel region of this process uses (drumdem run --threads).
+inline void use_threads(int threads) { omp_set_num_threads(threads); }
+inline int threads_in_use() { return omp_get_max_threads(); }
+// The cores this process may run on: the default thread count.
+inline int available_cores() { return omp_get_num_procs(); }
+
+}  // namespace drumdem

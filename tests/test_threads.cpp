@@ -1,0 +1,113 @@
+// The threaded kernel changes the wall time only: the thesis drum's frames and checkpoint, and
+// every scheme's state, are the same bits on 1, 2 and 3 threads (3 on this 2-core machine: more
+// threads than cores, and blocks of unequal size).
+#include <boost/test/unit_test.hpp>
+
+#include "run_comparison.hpp"
+
+#include "integrators/integrators.hpp"
+#include "integrators/settling.hpp"
+#include "integrators/simulation.hpp"
+#include "io/checkpoint.hpp"
+#include "physics/parallel.hpp"
+#include "scene/initial_state.hpp"
+
+namespace {
+
+// The 4000-grain thesis drum from its fill: 0.05 s of settling, then 0.1 s of rotation with a
+// frame every 0.02 s; by then the grains have landed and the pile has formed (tens of thousands
+// of contacts, every pass of the kernel on its threads: 4000 grains is above parallel_grains).
+fs::path thesis_run(const std::string& scene, const std::string& sets, int threads, const std::string& name) {
+  const fs::path dir = scratch(name + "-" + std::to_string(threads) + "-threads");
+  const Result r = run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/" + scene + " --out " +
+                               dir.string() +
+                               " --set fill.settle=0.05 --set run.duration=0.1 --set run.fps=50 --set run.transient=0 " +
+                               sets + " --threads " + std::to_string(threads) + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  BOOST_TEST(manifest(dir)["threads"] == threads);
+  return dir;
+}
+
+// The final checkpoint's every byte but its wall time: grains, carried accelerations, the contacts'
+// springs, the largest overlap.
+std::string state_in(const fs::path& run) {
+  drumdem::Checkpoint c = drumdem::read_checkpoint(drumdem::checkpoint_path(run));
+  c.wall_seconds = 0;
+  return drumdem::checkpoint_bytes(c);
+}
+
+void expect_thread_count_invisible(const std::string& scene, const std::string& sets, const std::string& name) {
+  const fs::path one = thesis_run(scene, sets, 1, name);
+  for (const int threads : {2, 3}) {
+    const fs::path many = thesis_run(scene, sets, threads, name);
+    expect_same_frames(one, many, 6);
+    BOOST_TEST(state_in(one) == state_in(many), threads << " threads");
+    BOOST_TEST(manifest(one)["largest_overlap"].dump() == manifest(many)["largest_overlap"].dump(), threads << " threads");
+  }
+}
+
+// The 200-grain small drum, settled for 0.05 s (serial), then each scheme for 0.005 s from it on
+// `threads` threads with every loop sent through the threaded passes (parallel_grains = 1).
+drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<drumdem::Override>& law, int threads) {
+  using namespace drumdem;
+  std::vector<Override> sets = law;
+  sets.push_back({"run.duration", "0.05"});
+  const Scene settling = load_scene_from_string(small_drum_scene("0.05", "100"), sets);
+  Grains g = starting_grains(settling);
+  struct NoFrames : SimulationObserver {
+    void frame(const Grains&, int, double) override {}
+  } none;
+  BOOST_TEST_REQUIRE(!simulate(settling, g, none).fault);
+  sets.push_back({"run.duration", "0.005"});
+  sets.push_back({"integrator.scheme", scheme});
+  const Scene scene = load_scene_from_string(small_drum_scene("0.005", "1000"), sets);
+  const std::size_t threshold = parallel_grains;
+  parallel_grains = 1;
+  use_threads(threads);
+  const SimulationReport report = simulate(scene, g, none);
+  parallel_grains = threshold;
+  use_threads(1);
+  BOOST_TEST_REQUIRE(!report.fault);
+  return g;
+}
+
+bool same_bits(const drumdem::Grains& a, const drumdem::Grains& b) {
+  return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.omega == b.omega;
+}
+
+const std::vector<std::vector<drumdem::Override>> laws = {
+    {{"cohesion.bond", "10"}, {"cohesion.range", "5e-4"}},  // slip-only Coulomb with cohesion
+    {{"contact.friction_model", "cundall-strack"}, {"rolling.friction", "0.1"}},
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(threads)
+
+BOOST_AUTO_TEST_CASE(static_friction_and_rolling_resistance_give_the_same_frames_and_history_on_1_2_and_3_threads,
+                     *boost::unit_test::label("integration")) {
+  expect_thread_count_invisible("thesis-drum.toml",
+                                "--set contact.friction_model=cundall-strack --set rolling.friction=0.1 "
+                                "--set contact.overlap_fault_fraction=0.3",
+                                "static");
+}
+
+BOOST_AUTO_TEST_CASE(cohesion_with_slip_only_friction_gives_the_same_frames_on_1_2_and_3_threads,
+                     *boost::unit_test::label("integration")) {
+  expect_thread_count_invisible("thesis-drum-cohesive.toml", "", "cohesive");
+}
+
+// Every scheme, and each law: the few-grain cases of the verification catalogue never reach
+// parallel_grains, so this sends a small drum through the threaded passes instead (blocks of
+// 100 and of 66-67 grains; with history, the springs follow their pairs across the blocks).
+BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_through_the_threaded_passes) {
+  for (const auto& scheme : drumdem::integrator_names())
+    for (const auto& law : laws) {
+      const drumdem::Grains one = small_drum_after(scheme, law, 1);
+      for (const int threads : {2, 3})
+        BOOST_TEST(same_bits(one, small_drum_after(scheme, law, threads)),
+                   scheme << ", " << law[0].key << ", " << threads << " threads");
+    }
+}
+
+BOOST_AUTO_TEST_SUITE_END()
