@@ -16,6 +16,7 @@ packages=(
   gnuplot-nox          # figures (pngcairo terminal)
   libopenmpi-dev openmpi-bin   # distributed studies (optional at build time; tested in CI)
   clang libclang-rt-14-dev     # libFuzzer targets (scripts/fuzz.sh), the sanitizer build (scripts/sanitize.sh: clang++)
+  libomp-dev                   # OpenMP for clang++ (the sanitizer and fuzz builds); g++ brings its own libgomp
   clang-format                 # clang-format 14: scripts/format.sh, the format check in CI
   jq                           # scripts/fingerprint.sh
 )
