@@ -19,10 +19,10 @@ namespace {
 // of contacts, every pass of the kernel on its threads: 4000 grains is above parallel_grains).
 fs::path thesis_run(const std::string& scene, const std::string& sets, int threads, const std::string& name) {
   const fs::path dir = scratch(name + "-" + std::to_string(threads) + "-threads");
-  const Result r = run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/" + scene + " --out " +
-                               dir.string() +
-                               " --set fill.settle=0.05 --set run.duration=0.1 --set run.fps=50 --set run.transient=0 " +
-                               sets + " --threads " + std::to_string(threads) + " --quiet --no-snapshot");
+  const Result r =
+      run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/" + scene + " --out " + dir.string() +
+                  " --set fill.settle=0.05 --set run.duration=0.1 --set run.fps=50 --set run.transient=0 " + sets +
+                  " --threads " + std::to_string(threads) + " --quiet --no-snapshot");
   BOOST_TEST_REQUIRE(r.status == 0, r.output);
   BOOST_TEST(manifest(dir)["threads"] == threads);
   return dir;
@@ -42,7 +42,8 @@ void expect_thread_count_invisible(const std::string& scene, const std::string& 
     const fs::path many = thesis_run(scene, sets, threads, name);
     expect_same_frames(one, many, 6);
     BOOST_TEST(state_in(one) == state_in(many), threads << " threads");
-    BOOST_TEST(manifest(one)["largest_overlap"].dump() == manifest(many)["largest_overlap"].dump(), threads << " threads");
+    BOOST_TEST(manifest(one)["largest_overlap"].dump() == manifest(many)["largest_overlap"].dump(),
+               threads << " threads");
   }
 }
 
@@ -108,6 +109,26 @@ BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_throu
         BOOST_TEST(same_bits(one, small_drum_after(scheme, law, threads)),
                    scheme << ", " << law[0].key << ", " << threads << " threads");
     }
+}
+
+// OpenMP may give the kernel fewer threads than it asks for; the blocks it planned for the
+// others must still be done (OMP_THREAD_LIMIT caps every team at one thread here, and
+// DRUMDEM_PARALLEL_GRAINS=1 sends the 200-grain drum through the threaded passes).
+BOOST_AUTO_TEST_CASE(fewer_threads_than_asked_still_give_the_same_frames, *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("threads-small-drum", small_drum_scene("0.1", "50"));
+  const fs::path one = scratch("limit-one"), capped = scratch("limit-capped");
+  const std::string run = " --quiet --no-snapshot --no-paraview";
+  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + one.string() + " --threads 1" + run).status ==
+                     0);
+  const Result r = shell("DRUMDEM_PARALLEL_GRAINS=1 OMP_THREAD_LIMIT=1 \"$DRUMDEM\" run " + scene.string() + " --out " +
+                         capped.string() + " --threads 3" + run);
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  int frames = 0;
+  for (const auto& entry : fs::directory_iterator(one / "frames")) {
+    BOOST_TEST(slurp(entry.path()) == slurp(capped / "frames" / entry.path().filename()), entry.path().filename());
+    ++frames;
+  }
+  BOOST_TEST(frames == 6 + 1);  // frames 0..5 and index.csv
 }
 
 BOOST_AUTO_TEST_SUITE_END()

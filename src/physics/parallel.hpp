@@ -59,15 +59,18 @@ std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
   return count;
 }
 
-// Runs first(first_blocks[thread]), a barrier, then second(block, thread) on `team` threads: the
-// first pass on the blocks it is given (first_blocks holds one per thread, in order), the second
-// on equal blocks of [0, n).
+// Runs first(first_blocks[k], k) for every k, a barrier, then second(block, thread) on up to
+// `team` threads: the first pass on the blocks it is given, the second on equal blocks of [0, n),
+// one per thread. OpenMP may start fewer threads than asked (OMP_THREAD_LIMIT, OMP_DYNAMIC, a
+// call from inside another parallel region): each thread then takes every threads-th block, so
+// every block is still done, and a result indexed by k or by thread is still merged in order.
 template <class First, class Second>
 void in_two_passes(int team, const std::vector<Block>& first_blocks, std::size_t n, First&& first, Second&& second) {
 #pragma omp parallel num_threads(team)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    first(first_blocks[thread], thread);
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t k = thread; k < first_blocks.size(); k += threads) first(first_blocks[k], k);
 #pragma omp barrier
     second(my_block(n), thread);
   }
