@@ -131,4 +131,25 @@ BOOST_AUTO_TEST_CASE(fewer_threads_than_asked_still_give_the_same_frames, *boost
   BOOST_TEST(frames == 6 + 1);  // frames 0..5 and index.csv
 }
 
+// A run that faults on threads names the same step, grains and overlap as on one: the per-thread
+// first faults and largest overlaps are merged in the order the one-thread walk meets them. The
+// small drum made too soft (k_n = 2 N/m) overlaps past the fault fraction within 0.05 s.
+BOOST_AUTO_TEST_CASE(a_fault_on_threads_names_what_it_names_on_one, *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("threads-soft-drum", small_drum_scene("0.2", "50"));
+  const std::string run =
+      " --set contact.stiffness=2 --set contact.friction_model=cundall-strack --quiet --no-snapshot --no-paraview";
+  const fs::path one = scratch("fault-one");
+  const Result first = run_drumdem("run " + scene.string() + " --out " + one.string() + " --threads 1" + run);
+  BOOST_TEST_REQUIRE(first.status == 3, first.output);
+  for (const int threads : {2, 3}) {
+    const fs::path many = scratch("fault-" + std::to_string(threads));
+    const Result r = shell("DRUMDEM_PARALLEL_GRAINS=1 \"$DRUMDEM\" run " + scene.string() + " --out " + many.string() +
+                           " --threads " + std::to_string(threads) + run);
+    BOOST_TEST_REQUIRE(r.status == 3, r.output);
+    BOOST_TEST(manifest(one)["fault"].dump() == manifest(many)["fault"].dump(), threads << " threads");
+    BOOST_TEST(manifest(one)["largest_overlap"].dump() == manifest(many)["largest_overlap"].dump());
+    BOOST_TEST(manifest(one)["steps"] == manifest(many)["steps"]);
+  }
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -119,7 +119,8 @@ class ForceKernel {
       if (rebuilt) neighbours_.carry_over(pair_state_);
       if (restored_) place_restored_history();
     }
-    if constexpr (WallLaw::has_state) wall_state_.resize(n);
+    if constexpr (WallLaw::has_state)
+      if (settings_.wall) wall_state_.resize(n);  // a scene without a drum keeps no wall state
     const int team = team_size(n);
     pair_events_.assign(static_cast<std::size_t>(team), {});
     wall_events_.assign(static_cast<std::size_t>(team), {});
