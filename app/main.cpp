@@ -83,9 +83,9 @@ int main(int argc, char** argv) {
                       "Validate the study, list its points and their estimated cost; run nothing");
 
   CLI11_PARSE(app, argc, argv);
-  // A testing hook: the grain count from which loops run on threads (physics/parallel.hpp).
-  if (const char* from = std::getenv("DRUMDEM_PARALLEL_GRAINS")) drumdem::parallel_grains = std::stoul(from);
   try {
+    // A testing hook: the grain count from which loops run on threads (physics/parallel.hpp).
+    if (const char* from = std::getenv("DRUMDEM_PARALLEL_GRAINS")) drumdem::parallel_grains = std::stoul(from);
     if (*run_cmd) {
       drumdem::install_stop_handlers();
       if (as_study_point) drumdem::become_study_point();

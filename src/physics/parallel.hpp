@@ -78,7 +78,6 @@ void in_two_passes(int team, const std::vector<Block>& first_blocks, std::size_t
 
 // The threads every later parallel region of this process uses (drumdem run --threads).
 inline void use_threads(int threads) { omp_set_num_threads(threads); }
-inline int threads_in_use() { return omp_get_max_threads(); }
 // The cores this process may run on: the default thread count.
 inline int available_cores() { return omp_get_num_procs(); }
 
