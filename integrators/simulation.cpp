@@ -1,12 +1,16 @@
 #include "integrators/simulation.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "integrators/integrators.hpp"
 #include "integrators/stability.hpp"
+#include "physics/cell_grid.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/derived.hpp"
 #include "scene/initial_state.hpp"
@@ -224,27 +228,31 @@ double runaway_energy_bound(const Scene& scene, const Grains& g) {
   const double fall = std::abs(scene.gravity) * height;
   const double wall = scene.drum ? 0.5 * std::pow(scene.drum->angular_velocity() * scene.drum->radius, 2) : 0.0;
   const double well = 6.0 * scene.cohesion_force() * scene.cohesion.range / min_mass;
-  // Elastic energy stored in the starting overlaps (explicit grains may start pressed together).
-  // A generated fill has none; a large explicit set is bounded by its worst allowed overlap.
+  // Elastic energy stored in the starting overlaps (explicit grains may start pressed together;
+  // a generated fill has none). Overlapping pairs come from a cell grid, so this is linear in n;
+  // they are summed in ascending (first, second) order, each grain's wall term last.
+  std::vector<std::pair<int, int>> touching;
+  CellGrid grid;
+  grid.build(g.x.data(), g.y.data(), n, 2.0 * max_radius,
+             {*std::min_element(g.x.begin(), g.x.end()), low, *std::max_element(g.x.begin(), g.x.end()), high});
+  grid.for_each_candidate_pair([&](int i, int j) {
+    if (std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]) < g.radius[i] + g.radius[j])
+      touching.emplace_back(std::min(i, j), std::max(i, j));
+  });
+  std::sort(touching.begin(), touching.end());
+  std::vector<double> stored(n, 0.0);
+  for (const auto& [i, j] : touching) {
+    const double overlap = g.radius[i] + g.radius[j] - std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]);
+    stored[i] += 0.5 * scene.contact.stiffness * overlap * overlap;
+    stored[j] += 0.5 * scene.contact.stiffness * overlap * overlap;
+  }
   double elastic = 0;
-  if (n <= 4096) {
-    std::vector<double> stored(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const double overlap = g.radius[i] + g.radius[j] - std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]);
-        if (overlap > 0) {
-          stored[i] += 0.5 * scene.contact.stiffness * overlap * overlap;
-          stored[j] += 0.5 * scene.contact.stiffness * overlap * overlap;
-        }
-      }
-      if (scene.drum) {
-        const double overlap = std::hypot(g.x[i], g.y[i]) + g.radius[i] - scene.drum->radius;
-        if (overlap > 0) stored[i] += 0.5 * scene.contact.stiffness * overlap * overlap;
-      }
-      elastic = std::max(elastic, stored[i] * g.inverse_mass[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (scene.drum) {
+      const double overlap = std::hypot(g.x[i], g.y[i]) + g.radius[i] - scene.drum->radius;
+      if (overlap > 0) stored[i] += 0.5 * scene.contact.stiffness * overlap * overlap;
     }
-  } else {
-    elastic = 6.0 * 0.5 * scene.contact.stiffness * std::pow(0.2 * max_radius, 2) / min_mass;
+    elastic = std::max(elastic, stored[i] * g.inverse_mass[i]);
   }
   return runaway_energy_factor * (start + fall + wall + well + elastic) + 1e-300;
 }

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "integrators/integrators.hpp"
+#include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/initial_state.hpp"
 #include "test_support.hpp"
@@ -354,6 +355,48 @@ BOOST_AUTO_TEST_CASE(neighbour_skin_does_not_change_a_single_bit) {
   BOOST_TEST(thin.carried.ax == thick.carried.ax);
   BOOST_TEST(thin.carried.ay == thick.carried.ay);
   BOOST_TEST(thin.carried.alpha == thick.carried.alpha);
+}
+
+// The runaway bound counts the elastic energy every grain holds in its starting overlaps, from a
+// cell grid (linear in n). Checked against the all-pairs sum on a dense random set: 600 grains,
+// and 10000, above the 4096 grains where a closed-form guess used to stand in.
+BOOST_AUTO_TEST_CASE(the_runaway_bound_holds_the_energy_of_every_starting_overlap) {
+  for (const int n : {600, 10000}) {
+    const double box = 0.02 * std::sqrt(n / 600.0);
+    Scene s = pair_scene(0.9, 0.6, 0.0);
+    s.drum = DrumSpec{box / 2, 0.0};
+    const Grains square = random_grains(n, box, 7);
+    Grains g;  // the square's grains whose centres lie in the drum: some press its wall
+    for (std::size_t i = 0; i < square.size(); ++i) {
+      const double x = square.x[i] - box / 2, y = square.y[i] - box / 2;
+      if (std::hypot(x, y) < box / 2)
+        g.add(x, y, square.vx[i], square.vy[i], square.omega[i], square.radius[i], square.mass[i], 0.5);
+    }
+    std::vector<double> stored(g.size(), 0.0);
+    for (std::size_t i = 0; i < g.size(); ++i)
+      for (std::size_t j = i + 1; j < g.size(); ++j) {
+        const double overlap = g.radius[i] + g.radius[j] - std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]);
+        if (overlap > 0) {
+          stored[i] += 0.5 * s.contact.stiffness * overlap * overlap;
+          stored[j] += 0.5 * s.contact.stiffness * overlap * overlap;
+        }
+      }
+    int on_wall = 0;
+    double elastic = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double overlap = std::hypot(g.x[i], g.y[i]) + g.radius[i] - s.drum->radius;
+      if (overlap > 0) {
+        stored[i] += 0.5 * s.contact.stiffness * overlap * overlap;
+        ++on_wall;
+      }
+      elastic = std::max(elastic, stored[i] / g.mass[i]);
+    }
+    BOOST_TEST_REQUIRE(on_wall > 0);
+    Scene soft = s;
+    soft.contact.stiffness = 0.0;  // the same bound without its elastic term
+    const double measured = (runaway_energy_bound(s, g) - runaway_energy_bound(soft, g)) / runaway_energy_factor;
+    BOOST_TEST(measured == elastic, boost::test_tools::tolerance(1e-12));
+  }
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -1,5 +1,5 @@
-// Accuracy regression: every verification ladder's errors at fixed N and fitted order must not
-// get worse than tests/golden/verification.json (regenerate with
+// Accuracy regression: the full catalogue passes, and no verification ladder's errors at fixed N
+// or fitted order get worse than tests/golden/verification.json (regenerate with
 // `build/app/drumdem verify --write-golden tests/golden/verification.json`).
 #include <boost/test/unit_test.hpp>
 
@@ -13,11 +13,25 @@ using namespace drumdem;
 
 BOOST_AUTO_TEST_SUITE(accuracy_regression)
 
-BOOST_AUTO_TEST_CASE(no_ladder_is_worse_than_the_golden_file) {
+// The full catalogue, run once (about a minute): every ladder and check passes its own bound,
+// and no ladder is worse than the golden file.
+BOOST_AUTO_TEST_CASE(the_full_catalogue_passes_and_no_ladder_is_worse_than_the_golden_file) {
   std::ifstream in(DRUMDEM_SOURCE_DIR "/tests/golden/verification.json");
   BOOST_REQUIRE(in.good());
   const nlohmann::json golden = nlohmann::json::parse(in);
   const Verification v = run_verification({false});
+  for (const auto& l : v.ladders)
+    BOOST_CHECK_MESSAGE(l.pass, l.problem << " " << l.metric << " " << l.scheme << " eps " << l.restitution << " phase "
+                                          << l.onset_phase << ": order " << l.fit.order << ", expected "
+                                          << l.expected_order << " (" << l.verdict << ")");
+  for (const auto& c : v.checks)
+    BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
+                                        << ", bound applied " << c.reference << " (" << c.criterion << ")");
+  // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
+  // and five CVODE-referenced ladders per scheme, four of the sticking tangential spring (slip and
+  // spring, undamped and damped), and four
+  // against the CVODE reference with springs (three stick-slip impacts, the frictional cluster)
+  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 4u + 6u * 4u);
   BOOST_TEST(v.ladders.size() == golden.at("ladders").size());
   for (const auto& r : regressions(v, golden)) BOOST_ERROR(r);
 }

@@ -14,14 +14,15 @@
 
 namespace {
 
-// The 4000-grain thesis drum from its fill: 0.05 s of settling, then 0.1 s of rotation with a
-// frame every 0.02 s; by then the grains have landed and the pile has formed (tens of thousands
-// of contacts, every pass of the kernel on its threads: 4000 grains is above parallel_grains).
+// The 4000-grain thesis drum from its fill: 0.04 s of settling, then 0.05 s of rotation with a
+// frame every 0.01 s (18000 steps): about 7100 grain pairs touch at t = 0 and 6300 at the end,
+// 100 grains the wall, every pass of the kernel on its threads (4000 grains is above
+// parallel_grains).
 fs::path thesis_run(const std::string& scene, const std::string& sets, int threads, const std::string& name) {
   const fs::path dir = scratch(name + "-" + std::to_string(threads) + "-threads");
   const Result r =
       run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/" + scene + " --out " + dir.string() +
-                  " --set fill.settle=0.05 --set run.duration=0.1 --set run.fps=50 --set run.transient=0 " + sets +
+                  " --set fill.settle=0.04 --set run.duration=0.05 --set run.fps=100 --set run.transient=0 " + sets +
                   " --threads " + std::to_string(threads) + " --quiet --no-snapshot");
   BOOST_TEST_REQUIRE(r.status == 0, r.output);
   BOOST_TEST(manifest(dir)["threads"] == threads);

@@ -1,4 +1,5 @@
-// `drumdem verify`: the catalogue passes, and its report and figures are written.
+// `drumdem verify`: its groups, its stated orders, its report and figures (the full catalogue
+// runs once, in test_regression, against its own bounds and the golden file).
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -22,27 +23,11 @@ using namespace drumdem;
 
 BOOST_AUTO_TEST_SUITE(verify)
 
-BOOST_AUTO_TEST_CASE(full_catalogue_passes) {
-  const Verification v = run_verification({false});
-  for (const auto& l : v.ladders)
-    BOOST_CHECK_MESSAGE(l.pass, l.problem << " " << l.metric << " " << l.scheme << " eps " << l.restitution << " phase "
-                                          << l.onset_phase << ": order " << l.fit.order << ", expected "
-                                          << l.expected_order << " (" << l.verdict << ")");
-  for (const auto& c : v.checks)
-    BOOST_CHECK_MESSAGE(c.pass, c.group << " " << c.scheme << " " << c.name << ": measured " << c.measured
-                                        << ", bound applied " << c.reference << " (" << c.criterion << ")");
-  // schemes x restitutions x (2 in-contact + 3 phases x 4 metrics), plus two CVODE-referenced ladders per scheme
-  // and five CVODE-referenced ladders per scheme, four of the sticking tangential spring (slip and
-  // spring, undamped and damped), and four
-  // against the CVODE reference with springs (three stick-slip impacts, the frictional cluster)
-  BOOST_TEST(v.ladders.size() == 6u * 4u * 14u + 6u * 5u + 6u * 4u + 6u * 4u);
-}
-
 BOOST_AUTO_TEST_CASE(declared_orders_are_pinned_by_fitted_slopes) {
   // What the catalogue states (stated_orders, which each header's order_conservative and
   // order_velocity_dependent must equal) is what the fit measures on the smooth in-contact
   // problem, within 0.15: elastic for the first, damped for the second. Only the collision
-  // ladders' group runs here (the full catalogue runs once, in full_catalogue_passes).
+  // ladders' group runs here (the full catalogue runs once, in test_regression).
   Verification v;
   catalogue::collision_ladders(v, {false});
   int pinned = 0;
