@@ -38,8 +38,9 @@ void draw_snapshot(const Scene& scene, const RunOutput& output, const RunResult&
   title << scene.name << ", t = " << result.simulated_time() << " s, " << result.grains << " grains, "
         << scene.drum->rpm << " rpm";
   try {
+    const double mean_radius = scene.fill ? scene.fill->radius : scene.max_radius();
     snapshot_figure(output.writer().last_frame_csv(), result.directory / "snapshot.png", scene.drum->radius,
-                    title.str());
+                    result.grains, mean_radius, title.str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "drumdem run: warning: no snapshot: %s\n", e.what());
   }

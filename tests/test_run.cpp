@@ -6,9 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "scene/scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -152,6 +155,36 @@ mass = 4e-6
   BOOST_TEST(first_line(out / "frames/index.csv") == "frame,time,file");
   BOOST_TEST(contains(slurp(out / "frames/index.csv"), "frame_000000.csv"));
   BOOST_TEST(first_line(out / "frames/frame_000000.csv") == "id,x,y,vx,vy,omega,radius");
+}
+
+// [grains] from = FRAME starts a run from an earlier run's frame: its frame 0 is that frame, byte
+// for byte; a relative path is read from the scene's folder, whatever the working directory; the
+// masses follow the table's rule (an areal density here).
+BOOST_AUTO_TEST_CASE(a_scene_starts_from_an_earlier_runs_frame, *boost::unit_test::label("integration")) {
+  const fs::path earlier = scratch("from-earlier");
+  const fs::path first_scene = write_scene("from-first", small_drum);
+  BOOST_TEST_REQUIRE(run_drumdem("run " + first_scene.string() + " --out " + earlier.string() + " --quiet").status ==
+                     0);
+  const fs::path folder = scratch("from-scenes");
+  fs::create_directories(folder);
+  const double density = 5.0;  // kg/m^2
+  std::ofstream(folder / "from.toml") << "name = \"from-frame\"\n[drum]\nradius = 0.012\nrpm = 40\n"
+                                      << "[grains]\nfrom = \"../from-earlier/frames/frame_000003.csv\"\ndensity = "
+                                      << density << "\ninertia_factor = 0.4\n"
+                                      << "[contact]\nstiffness = 200.0\nrestitution = 0.9\nfriction = 0.6\n"
+                                      << "[integrator]\ndt = 5e-6\n[run]\nduration = 0.01\nfps = 100\n";
+  const fs::path later = scratch("from-later");
+  const Result r = shell("cd / && \"$DRUMDEM\" run " + (folder / "from.toml").string() + " --out " + later.string() +
+                         " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  BOOST_TEST(slurp(later / "frames" / "frame_000000.csv") == slurp(earlier / "frames" / "frame_000003.csv"));
+  BOOST_TEST(slurp(later / "frames" / "frame_000001.csv") != slurp(later / "frames" / "frame_000000.csv"));
+  const drumdem::Scene scene = drumdem::load_scene(folder / "from.toml");
+  BOOST_TEST_REQUIRE(scene.grains.size() == 200u);
+  for (const auto& g : scene.grains) {
+    BOOST_TEST(g.mass == density * std::numbers::pi * g.radius * g.radius);
+    BOOST_TEST(g.inertia_factor == 0.4);
+  }
 }
 
 BOOST_AUTO_TEST_SUITE_END()

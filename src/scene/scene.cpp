@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <sstream>
 
 #include <toml.hpp>
 
+#include "measure/run_frames.hpp"
 #include "scene/toml_reader.hpp"
 #include "scene/toml_text.hpp"
 
@@ -73,6 +75,43 @@ void apply_override(toml::value& root, const Override& o) {
     node = &it->second;
   }
   node->as_table()[path.back()] = parsed;
+}
+
+// [grains] from = "FRAME.csv": an earlier run's frame gives the radii, positions, velocities and
+// spins (a settled million-grain pile is not a 100-MB list of [[grains]]); the table gives the
+// masses (mass per grain, or an areal density) and the inertia factor, as [fill] does. A relative
+// path is resolved against the scene file's folder.
+void grains_from_frame(Reader& r, const std::string& origin, Scene& scene) {
+  if (!r.has("from"))
+    r.fail("from", "missing required key (a frame of an earlier run, e.g. \"frames/frame_000040.csv\")");
+  const std::string from = r.string("from", "");
+  if (r.has("mass") == r.has("density"))
+    r.fail("mass", "give exactly one of 'mass' (kg per grain) or 'density' (areal, kg/m^2)");
+  const double mass = r.has("mass") ? r.positive("mass") : 0.0;
+  const double density = r.has("density") ? r.positive("density") : 0.0;
+  const double inertia_factor = r.number_or("inertia_factor", 0.5);
+  r.within("inertia_factor", inertia_factor, 0.0, 1.0, true, false);
+  r.refuse_unknown_keys();
+  std::filesystem::path path = from;
+  const std::filesystem::path scene_file = origin;
+  if (path.is_relative() && std::filesystem::is_regular_file(scene_file)) path = scene_file.parent_path() / path;
+  Frame frame;
+  try {
+    frame = read_frame_csv(path);
+  } catch (const FrameError& e) {
+    r.fail("from",
+           "= \"" + from + "\"" + (path.string() == from ? "" : " (read as " + path.string() + ")") + ": " + e.what());
+  }
+  if (frame.size() == 0) r.fail("from", "= \"" + from + "\": the frame has no grains");
+  if (frame.size() > static_cast<std::size_t>(max_grain_count))
+    r.fail("from", "= \"" + from + "\" holds " + std::to_string(frame.size()) + " grains; allowed: at most " +
+                       std::to_string(max_grain_count));
+  scene.grains.reserve(frame.size());
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const double r_i = frame.radius[i];
+    scene.grains.push_back({frame.x[i], frame.y[i], frame.vx[i], frame.vy[i], frame.omega[i], r_i,
+                            mass > 0 ? mass : density * std::numbers::pi * r_i * r_i, inertia_factor});
+  }
 }
 
 Scene build(const toml::value& root, const std::string& origin) {
@@ -236,9 +275,15 @@ Scene build(const toml::value& root, const std::string& origin) {
     scene.fill = f;
   }
 
-  if (top.has("grains")) {
+  if (top.has("grains") && top.raw("grains").is_table()) {
+    Reader r(top.raw("grains"), "grains", origin);
+    grains_from_frame(r, origin, scene);
+  } else if (top.has("grains")) {
     const auto& list = top.raw("grains");
-    if (!list.is_array()) throw SceneError(top.where(list) + "grains must be an array of tables ([[grains]])");
+    if (!list.is_array())
+      throw SceneError(
+          top.where(list) +
+          "grains must be an array of tables ([[grains]]) or one table [grains] with from = \"FRAME.csv\"");
     if (list.as_array().size() > static_cast<std::size_t>(max_grain_count))
       throw SceneError(top.where(list) + "grains: too many explicit grains; allowed: at most " +
                        std::to_string(max_grain_count));
@@ -264,8 +309,9 @@ Scene build(const toml::value& root, const std::string& origin) {
   top.refuse_unknown_keys();
 
   if (!scene.fill && scene.grains.empty())
-    throw SceneError(origin + ": no grains: give a [fill] table or [[grains]] tables");
-  if (scene.fill && !scene.grains.empty()) throw SceneError(origin + ": give either [fill] or [[grains]], not both");
+    throw SceneError(origin + ": no grains: give a [fill] table, [[grains]] tables or [grains] from = \"FRAME.csv\"");
+  if (scene.fill && !scene.grains.empty())
+    throw SceneError(origin + ": give either [fill] or [[grains]] / [grains] from, not both");
   if (scene.fill && !scene.drum)
     throw SceneError(origin + ": [fill] generates grains inside the drum and needs a [drum] table");
 
