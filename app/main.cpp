@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet", run.quiet, "No progress on stderr");
   run_cmd->add_flag(
       "--no-paraview", [&](std::int64_t) { run.paraview = false; }, "CSV frames only (no .vtp, no frames.pvd)");
+  std::string frame_format;
+  run_cmd
+      ->add_option("--frame-format", frame_format,
+                   "Frames as csv (the default) or vtk (binary .vtp, for large runs): --set run.frame_format=...")
+      ->check(CLI::IsMember({"csv", "vtk"}));
   run_cmd->add_option("--threads", run.threads, "Threads of the kernel (default: run.threads, else every core)")
       ->check(CLI::Range(1, 1024));
   bool as_study_point = false;  // set by `drumdem study` for the runs it starts (app/point_process.hpp)
@@ -89,6 +94,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) {
       drumdem::install_stop_handlers();
       if (as_study_point) drumdem::become_study_point();
+      if (!frame_format.empty()) run.overrides.push_back("run.frame_format=" + frame_format);
       return drumdem::run_command(run);
     }
     if (*verify_cmd) return drumdem::verify_command(verify);

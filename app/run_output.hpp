@@ -16,8 +16,8 @@ namespace drumdem {
 
 class RunOutput : public SimulationObserver {
  public:
-  RunOutput(const std::filesystem::path& dir, std::size_t grains, bool quiet, bool paraview)
-      : writer_(dir, paraview),
+  RunOutput(const std::filesystem::path& dir, std::size_t grains, bool quiet, FrameFormat format, bool paraview)
+      : writer_(dir, format, paraview),
         directory_(dir),
         grains_(grains),
         quiet_(quiet),

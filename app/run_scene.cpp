@@ -39,8 +39,8 @@ void draw_snapshot(const Scene& scene, const RunOutput& output, const RunResult&
         << scene.drum->rpm << " rpm";
   try {
     const double mean_radius = scene.fill ? scene.fill->radius : scene.max_radius();
-    snapshot_figure(output.writer().last_frame_csv(), result.directory / "snapshot.png", scene.drum->radius,
-                    result.grains, mean_radius, title.str());
+    snapshot_figure(output.writer().last_frame(), result.directory / "snapshot.png", scene.drum->radius, mean_radius,
+                    title.str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "drumdem run: warning: no snapshot: %s\n", e.what());
   }
@@ -150,7 +150,7 @@ RunResult run_scene(const RunOptions& options) {
     std::fprintf(stderr, "drumdem run: %s%s, %zu grains, %s, dt = %g s (%.1f steps per collision), %g s simulated\n",
                  continuing ? "resuming " : "", scene.name.c_str(), grains.size(), scene.integrator.scheme.c_str(),
                  scene.integrator.dt, derived.steps_per_collision, scene.run.duration);
-  RunOutput output(out, grains.size(), options.quiet, options.paraview);
+  RunOutput output(out, grains.size(), options.quiet, scene.run.frame_format, options.paraview);
   output.keep_scene(scene_text, scene_origin, scene_overrides, scene.integrator.scheme);
   std::optional<ResumeState> resume_state;
   if (continuing) {

@@ -19,6 +19,7 @@ packages=(
   libomp-dev                   # OpenMP for clang++ (the sanitizer and fuzz builds); g++ brings its own libgomp
   clang-format                 # clang-format 14: scripts/format.sh, the format check in CI
   jq                           # scripts/fingerprint.sh
+  python3-vtk9                 # an independent reader of the binary .vtp frames (tests/vtk_reads_frame.py)
 )
 
 missing=()

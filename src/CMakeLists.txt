@@ -12,6 +12,7 @@ add_library(drumdem_core
   physics/kernel_factory.cpp
   io/atomic_file.cpp
   io/frame_writer.cpp
+  io/vtk_frame.cpp
   io/checkpoint.cpp
   measure/run_frames.cpp
   measure/statistics.cpp

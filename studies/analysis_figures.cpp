@@ -12,12 +12,7 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
                             const std::filesystem::path& dir) {
   const double R = *run.drum_radius;
   const Frame& last = run.frames.back();
-  {
-    std::ofstream f(dir / "snapshot.csv");
-    f << "x,y,radius,speed\n";
-    for (std::size_t i = 0; i < last.size(); ++i)
-      f << last.x[i] << "," << last.y[i] << "," << last.radius[i] << "," << std::hypot(last.vx[i], last.vy[i]) << "\n";
-  }
+  const std::string grains = grains_plot(last, dir / "snapshot.bin", R, 0.5 * run.mean_diameter());
   {
     std::ofstream f(dir / "surface.csv");
     f << "x,y,frame\n";
@@ -42,15 +37,14 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
   const double a = s.global.slope, b = s.global.intercept, n = std::sqrt(1 + a * a);
   const double mx = -a * b / (1 + a * a), my = b / (1 + a * a);
   std::ostringstream snap;
-  snap << "set terminal pngcairo size 900,860 enhanced font 'Sans,11'\nset output 'snapshot.png'\nset datafile "
-          "separator ','\n"
+  snap << "set terminal pngcairo size 900,860 enhanced font 'Sans,11'\nset output 'snapshot.png'\n"
        << "set size ratio -1\nset xrange [" << -1.05 * R << ":" << 1.05 * R << "]\nset yrange [" << -1.05 * R << ":"
        << 1.05 * R << "]\n"
        << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset cblabel 'speed |v| (m/s)'\nset key top left\n"
        << "set title 'last analysed frame (t = " << last.time << " s): mean surface and its normal'\n"
        << "set object 1 circle at 0,0 size " << R << " front fillstyle empty border lc rgb 'black' lw 2\n"
        << "set palette defined (0 '#2c3e91', 0.35 '#1fa187', 0.7 '#f7d13d', 1 '#d7301f')\n"
-       << "plot 'snapshot.csv' every ::1 using 1:2:3:4 with circles lc palette fs solid noborder title 'grains', "
+       << "plot " << grains << ", "
        << "[" << -R << ":" << R << "] " << a << "*x+" << b << " with lines lw 2 lc rgb 'black' title 'fitted surface', "
        << "'+' using (" << mx << "+($0/100.0)*" << p.wall_depth << "*" << a / n << "):(" << my << "-($0/100.0)*"
        << p.wall_depth << "/" << n

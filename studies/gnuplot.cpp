@@ -4,10 +4,14 @@
 #include <sys/wait.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/atomic_file.hpp"
+#include "measure/run_frames.hpp"
 
 extern char** environ;  // the process environment, passed on to gnuplot
 
@@ -60,21 +64,38 @@ void run_gnuplot(const std::filesystem::path& script_path, const std::string& sc
                              std::to_string(WEXITSTATUS(status)) + ")");
 }
 
-void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesystem::path& png, double drum_radius,
-                     std::size_t grains, double mean_radius, const std::string& title) {
-  const auto data =
-      std::filesystem::relative(std::filesystem::absolute(frame_csv), std::filesystem::absolute(png).parent_path());
+std::string grains_plot(const Frame& grains, const std::filesystem::path& data, double drum_radius,
+                        double mean_radius) {
+  constexpr double plot_pixels = 800;  // the plot's side inside the 900 x 860 canvas, about
+  const bool as_dots = 2.0 * mean_radius / (2.1 * drum_radius) * plot_pixels < 2.0;
+  constexpr std::size_t most_dots = 250000;
+  const std::size_t every = as_dots ? (grains.size() + most_dots - 1) / most_dots : 1;
+  std::string bytes;
+  bytes.reserve(32 * (grains.size() / every + 1));
+  const auto put = [&](double v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (std::size_t i = 0; i < grains.size(); i += every) {
+    put(grains.x[i]);
+    put(grains.y[i]);
+    put(grains.radius[i]);
+    put(std::hypot(grains.vx[i], grains.vy[i]));
+  }
+  write_file_atomically(data, bytes);
+  std::string plot = quoted(data.filename()) + " binary format='%double%double%double%double' ";
+  if (!as_dots) return plot + "using 1:2:3:4 with circles lc palette fs solid 1.0 noborder title 'grains'";
+  return plot + "using 1:2:4 with dots lc palette title " +
+         (every == 1 ? std::string("'grains (dots)'") : "'one grain in " + std::to_string(every) + " (dots)'");
+}
+
+void snapshot_figure(const std::filesystem::path& frame, const std::filesystem::path& png, double drum_radius,
+                     double mean_radius, const std::string& title) {
+  const std::string grains =
+      grains_plot(read_frame(frame), png.parent_path() / (png.stem().string() + ".bin"), drum_radius, mean_radius);
+  const double R = drum_radius * 1.05;
   std::ostringstream s;
   s.precision(10);
-  const double R = drum_radius * 1.05;
-  constexpr double plot_pixels = 800;  // the plot's side inside the 900 x 860 canvas, about
-  const bool as_dots = 2.0 * mean_radius / (2.0 * R) * plot_pixels < 2.0;
-  constexpr std::size_t most_dots = 250000;
-  const std::size_t every = as_dots ? (grains + most_dots - 1) / most_dots : 1;
   s << "# drumdem snapshot: grains as disks coloured by speed, drum outline in black\n"
     << "set terminal pngcairo size 900,860 enhanced font 'Sans,11'\n"
     << "set output " << quoted(png.filename()) << "\n"
-    << "set datafile separator ','\n"
     << "set size ratio -1\n"
     << "set xrange [" << -R << ":" << R << "]\nset yrange [" << -R << ":" << R << "]\n"
     << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset cblabel 'speed |v| (m/s)'\n"
@@ -82,13 +103,7 @@ void snapshot_figure(const std::filesystem::path& frame_csv, const std::filesyst
     << "set palette defined (0 '#2c3e91', 0.35 '#1fa187', 0.7 '#f7d13d', 1 '#d7301f')\n"
     << "set object 1 circle at 0,0 size " << drum_radius << " front fillstyle empty border lc rgb 'black' lw 2\n"
     << "set key top left\n"
-    << "plot " << quoted(data);
-  if (as_dots)
-    s << " every " << every << "::1 using 2:3:(sqrt($4**2+$5**2)) with dots lc palette title "
-      << quoted(every == 1 ? std::string("grains (dots)") : "one grain in " + std::to_string(every) + " (dots)")
-      << "\n";
-  else
-    s << " every ::1 using 2:3:7:(sqrt($4**2+$5**2)) with circles lc palette fs solid 1.0 noborder title 'grains'\n";
+    << "plot " << grains << "\n";
   run_gnuplot(png.parent_path() / (png.stem().string() + ".gp"), s.str());
 }
 

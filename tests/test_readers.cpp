@@ -8,6 +8,9 @@
 
 #include <sys/stat.h>
 
+#include <limits>
+
+#include "io/vtk_frame.hpp"
 #include "measure/run_frames.hpp"
 
 using drumdem::FrameError;
@@ -108,6 +111,44 @@ BOOST_AUTO_TEST_CASE(run_json_must_name_its_drum_in_numbers) {
   fs::remove(dir / "run.json");
   fs::create_directories(dir / "run.json");
   BOOST_TEST(contains(refusal(dir), "run.json is not a regular file"), refusal(dir));
+}
+
+// The binary frame reader: what vtk_frame writes reads back bit for bit; every truncation of it,
+// a count that disagrees with its blocks, and a NaN are refused with a FrameError, never read
+// past the end (the sanitizer build runs this too) or accepted.
+BOOST_AUTO_TEST_CASE(a_binary_frame_reads_back_exactly_and_a_damaged_one_is_refused) {
+  drumdem::Grains g;
+  g.add(0.001, -0.002, 0.25, -1.5, 30.0, 5e-4, 4e-6, 0.5);
+  g.add(-0.001, -0.0021, 1.0 / 3.0, 0.0, -2.0, 4.5e-4, 4e-6, 0.5);
+  const std::string bytes = drumdem::vtk_frame(g);
+  const drumdem::Frame f = drumdem::parse_frame_vtp(bytes, "good.vtp");
+  BOOST_TEST(f.x == g.x);
+  BOOST_TEST(f.y == g.y);
+  BOOST_TEST(f.vx == g.vx);
+  BOOST_TEST(f.vy == g.vy);
+  BOOST_TEST(f.omega == g.omega);
+  BOOST_TEST(f.radius == g.radius);
+  const auto why = [](const std::string& text) -> std::string {
+    try {
+      drumdem::parse_frame_vtp(text, "bad.vtp");
+    } catch (const FrameError& e) {
+      return e.what();
+    }
+    return "read without complaint";
+  };
+  // Every cut before the last block's end (the closing tags after it are not needed).
+  const std::size_t data_end = bytes.rfind("\n</AppendedData>");
+  for (std::size_t cut = 0; cut < data_end; ++cut)
+    BOOST_TEST(why(bytes.substr(0, cut)) != "read without complaint", cut);
+  std::string more = bytes;
+  more.replace(more.find("NumberOfPoints=\"2\""), 18, "NumberOfPoints=\"3\"");
+  BOOST_TEST(contains(why(more), "radius: its block holds 16 bytes; expected 24 for 3 grains"), why(more));
+  std::string nan = bytes;
+  const double not_a_number = std::numeric_limits<double>::quiet_NaN();
+  const std::string data = "<AppendedData encoding=\"raw\">\n_";
+  nan.replace(nan.find(data) + data.size() + 8, 8, reinterpret_cast<const char*>(&not_a_number),
+              8);  // grain 0's radius
+  BOOST_TEST(contains(why(nan), "radius of grain 0 is not finite"), why(nan));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -187,4 +187,42 @@ BOOST_AUTO_TEST_CASE(a_scene_starts_from_an_earlier_runs_frame, *boost::unit_tes
   }
 }
 
+// run.frame_format = "vtk": binary .vtp frames only, which VTK's own reader reads with every value
+// equal to the CSV frame of the same run (tests/vtk_reads_frame.py, python3-vtk9), which
+// `drumdem analyse` measures exactly as it measures the CSV frames, and which [grains] from reads.
+BOOST_AUTO_TEST_CASE(binary_vtk_frames_hold_the_csv_frames_values, *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("vtk-frames", small_drum_scene("0.06", "50"));
+  const fs::path csv = scratch("frames-csv"), vtk = scratch("frames-vtk");
+  const std::string quiet = " --quiet --no-snapshot --set run.transient=0.02";
+  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + csv.string() + quiet).status == 0);
+  BOOST_TEST_REQUIRE(
+      run_drumdem("run " + scene.string() + " --out " + vtk.string() + quiet + " --frame-format vtk").status == 0);
+  BOOST_TEST(!fs::exists(vtk / "frames" / "frame_000003.csv"));
+  BOOST_TEST(slurp(vtk / "frames" / "index.csv").find("frame_000003.vtp") != std::string::npos);
+  for (const fs::path& run : {csv, vtk}) {  // the CSV run's ParaView companions too
+    const Result r =
+        shell("/usr/bin/python3 " + std::string(DRUMDEM_SOURCE_DIR) + "/tests/vtk_reads_frame.py " +
+              (run / "frames" / "frame_000003.vtp").string() + " " + (csv / "frames" / "frame_000003.csv").string());
+    BOOST_TEST(r.status == 0, r.output);
+  }
+  for (const fs::path& run : {csv, vtk}) BOOST_TEST_REQUIRE(run_drumdem("analyse " + run.string()).status == 0);
+  nlohmann::json from_csv = nlohmann::json::parse(slurp(csv / "analysis" / "measurements.json"));
+  nlohmann::json from_vtk = nlohmann::json::parse(slurp(vtk / "analysis" / "measurements.json"));
+  from_csv.erase("run");
+  from_vtk.erase("run");
+  BOOST_TEST(from_csv.dump() == from_vtk.dump());
+
+  const fs::path folder = scratch("vtk-from");
+  fs::create_directories(folder);
+  std::ofstream(folder / "from.toml") << "name = \"from-vtp\"\n[drum]\nradius = 0.012\nrpm = 40\n[grains]\nfrom = \""
+                                      << (vtk / "frames" / "frame_000003.vtp").string() << "\"\nmass = 4e-6\n"
+                                      << "[contact]\nstiffness = 200.0\nrestitution = 0.9\nfriction = 0.6\n"
+                                      << "[integrator]\ndt = 5e-6\n[run]\nduration = 0.01\nfps = 100\n";
+  const fs::path later = scratch("vtk-later");
+  const Result started =
+      run_drumdem("run " + (folder / "from.toml").string() + " --out " + later.string() + " --quiet");
+  BOOST_TEST_REQUIRE(started.status == 0, started.output);
+  BOOST_TEST(slurp(later / "frames" / "frame_000000.csv") == slurp(csv / "frames" / "frame_000003.csv"));
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "io/atomic_file.hpp"
+#include "io/vtk_frame.hpp"
 
 namespace drumdem {
 
@@ -20,48 +21,10 @@ std::string frame_name(int frame) {
   return buffer;
 }
 
-std::string frame_vtp(const Grains& g) {
-  const std::size_t n = g.size();
-  std::string out;
-  out.reserve(n * 160 + 1024);
-  out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
-  out += "<PolyData>\n<Piece NumberOfPoints=\"" + std::to_string(n) +
-         "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
-  out += "<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  out += "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    append(out, g.radius[i]);
-    out += '\n';
-  }
-  out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    append(out, g.vx[i]);
-    out += ' ';
-    append(out, g.vy[i]);
-    out += " 0\n";
-  }
-  out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"omega\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    append(out, g.omega[i]);
-    out += '\n';
-  }
-  out += "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) out += std::to_string(i) + '\n';
-  out +=
-      "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    append(out, g.x[i]);
-    out += ' ';
-    append(out, g.y[i]);
-    out += " 0\n";
-  }
-  out += "</DataArray>\n</Points>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  return out;
-}
 }  // namespace
 
-FrameWriter::FrameWriter(std::filesystem::path run_directory, bool paraview)
-    : directory_(std::move(run_directory)), paraview_(paraview) {
+FrameWriter::FrameWriter(std::filesystem::path run_directory, FrameFormat format, bool paraview)
+    : directory_(std::move(run_directory)), format_(format), vtp_(paraview || format == FrameFormat::vtk) {
   std::filesystem::create_directories(directory_ / "frames");
 }
 
@@ -81,8 +44,8 @@ std::string FrameWriter::frame_csv(const Grains& g) {
 
 void FrameWriter::write(const Grains& grains, int frame, double time) {
   const std::string name = frame_name(frame);
-  write_file_atomically(directory_ / "frames" / (name + ".csv"), frame_csv(grains));
-  if (paraview_) write_file_atomically(directory_ / "frames" / (name + ".vtp"), frame_vtp(grains));
+  if (format_ == FrameFormat::csv) write_file_atomically(directory_ / "frames" / (name + ".csv"), frame_csv(grains));
+  if (vtp_) write_file_atomically(directory_ / "frames" / (name + ".vtp"), vtk_frame(grains));
   entries_.push_back({frame, time, name});
 }
 
@@ -98,18 +61,18 @@ void FrameWriter::write_indexes() const {
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
       "byte_order=\"LittleEndian\">\n<Collection>\n";
   for (const auto& e : entries_) {
-    index += std::to_string(e.frame) + "," + exact_text(e.time) + "," + e.name + ".csv\n";
+    index += std::to_string(e.frame) + "," + exact_text(e.time) + "," + e.name + extension() + "\n";
     pvd +=
         "<DataSet timestep=\"" + exact_text(e.time) + "\" group=\"\" part=\"0\" file=\"frames/" + e.name + ".vtp\"/>\n";
   }
   pvd += "</Collection>\n</VTKFile>\n";
   write_file_atomically(directory_ / "frames" / "index.csv", index);
-  if (paraview_) write_file_atomically(directory_ / "frames.pvd", pvd);
+  if (vtp_) write_file_atomically(directory_ / "frames.pvd", pvd);
 }
 
-std::filesystem::path FrameWriter::last_frame_csv() const {
+std::filesystem::path FrameWriter::last_frame() const {
   if (entries_.empty()) return {};
-  return directory_ / "frames" / (entries_.back().name + ".csv");
+  return directory_ / "frames" / (entries_.back().name + extension());
 }
 
 }  // namespace drumdem

@@ -3,9 +3,12 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include <nlohmann/json.hpp>
+
+#include "io/vtk_frame.hpp"
 
 namespace drumdem {
 
@@ -132,6 +135,29 @@ Frame read_frame_csv(const std::filesystem::path& file) {
   return parse_frame_csv(in, file.string());
 }
 
+Frame parse_frame_vtp(std::string_view bytes, const std::string& name) {
+  try {
+    VtkColumns c = parse_vtk_frame(bytes, name);
+    Frame f;
+    f.x = std::move(c.x);
+    f.y = std::move(c.y);
+    f.vx = std::move(c.vx);
+    f.vy = std::move(c.vy);
+    f.omega = std::move(c.omega);
+    f.radius = std::move(c.radius);
+    return f;
+  } catch (const VtkFrameError& e) {
+    throw FrameError(e.what());
+  }
+}
+
+Frame read_frame(const std::filesystem::path& file) {
+  if (file.extension() != ".vtp") return read_frame_csv(file);
+  std::ifstream in = open_bounded(file, max_frame_bytes, "frame");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return parse_frame_vtp(bytes, file.string());
+}
+
 RunFrames read_run(const std::filesystem::path& dir, double skip) {
   RunFrames run;
   const std::string manifest_name = (dir / "run.json").string();
@@ -171,7 +197,7 @@ RunFrames read_run(const std::filesystem::path& dir, double skip) {
     const double time = number(cells[1], index_name, number_of_line);
     check_frame_name(cells[2], index_name, number_of_line);
     if (time < skip) continue;
-    Frame f = read_frame_csv(dir / "frames" / cells[2]);
+    Frame f = read_frame(dir / "frames" / cells[2]);
     f.index = frame;
     f.time = time;
     run.frames.push_back(std::move(f));

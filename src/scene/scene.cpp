@@ -97,7 +97,7 @@ void grains_from_frame(Reader& r, const std::string& origin, Scene& scene) {
   if (path.is_relative() && std::filesystem::is_regular_file(scene_file)) path = scene_file.parent_path() / path;
   Frame frame;
   try {
-    frame = read_frame_csv(path);
+    frame = read_frame(path);
   } catch (const FrameError& e) {
     r.fail("from",
            "= \"" + from + "\"" + (path.string() == from ? "" : " (read as " + path.string() + ")") + ": " + e.what());
@@ -232,6 +232,13 @@ Scene build(const toml::value& root, const std::string& origin) {
     if (seed < 0) r.fail("seed", "= " + std::to_string(seed) + " is out of range; allowed: >= 0");
     scene.run.seed = static_cast<std::uint64_t>(seed);
     if (r.has("checkpoint_every")) scene.run.checkpoint_every = r.positive("checkpoint_every");
+    const std::string frames = r.string("frame_format", "csv");
+    if (frames == "vtk")
+      scene.run.frame_format = FrameFormat::vtk;
+    else if (frames != "csv")
+      r.fail("frame_format",
+             "= \"" + frames.substr(0, 40) +
+                 "\" is not a frame format; allowed: \"csv\" (text, the default) or \"vtk\" (binary .vtp)");
     if (r.has("threads")) {
       const auto threads = r.integer("threads", 1);
       if (threads < 1 || threads > max_threads)

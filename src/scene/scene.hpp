@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/frame_format.hpp"
+
 namespace drumdem {
 
 struct SceneError : std::runtime_error {
@@ -97,6 +99,7 @@ struct RunSpec {
   // Threads of the kernel (1 to 1024); unset: every core. The results do not depend on it.
   // drumdem run --threads overrides it.
   std::optional<int> threads;
+  FrameFormat frame_format = FrameFormat::csv;  // "csv" or "vtk" (binary .vtp frames)
 };
 
 struct Scene {
