@@ -104,8 +104,48 @@ void friction_laws(benchmark::State& state) {
                  ", " + std::to_string(state.range(1)) + " thread(s)");
 }
 
+// The time loop against size: the thesis drum and its scaled-up scenes (scenes/thesis-drum-*.toml:
+// 4k, 16k, 64k, 256k, 1M grains, the same grains and fill fraction) from their fills, position
+// leapfrog, slip-only Coulomb. A fill is the same jittered lattice at every size, so the cost per
+// grain-step compares sizes, not piles (few grains touch in a fill: the settled 4000-grain pile
+// of the benchmarks above costs more per step). ns per listed pair: the wall time of a step over
+// the pairs the neighbour list holds.
+void drum_size(benchmark::State& state) {
+  static const char* const sizes[] = {"", "-16k", "-64k", "-256k", "-1m"};
+  const Scene scene =
+      load_scene(DRUMDEM_SOURCE_DIR + std::string("/scenes/thesis-drum") + sizes[state.range(0)] + ".toml");
+  use_threads(static_cast<int>(state.range(1)));
+  Grains grains = initial_grains(scene);
+  double listed = 0;
+  with_force_kernel(scene, [&](auto& kernel) {
+    PositionLeapfrog scheme;
+    // One step untimed: the first builds the neighbour list and touches every page (at 1M grains
+    // that is most of what a one-second benchmark would otherwise time).
+    scheme.step(grains, kernel, 0.0, scene.integrator.dt);
+    double t = scene.integrator.dt;
+    for (auto _ : state) {
+      scheme.step(grains, kernel, t, scene.integrator.dt);
+      t += scene.integrator.dt;
+    }
+    listed = static_cast<double>(kernel.neighbours().pairs());
+    return 0;
+  });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
+  state.counters["grains"] = static_cast<double>(grains.size());
+  state.counters["listed_pairs_per_grain"] = listed / static_cast<double>(grains.size());
+  state.counters["ns_per_listed_pair"] = benchmark::Counter(listed * static_cast<double>(state.iterations()) * 1e-9,
+                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(std::to_string(grains.size()) + " grains, " + std::to_string(state.range(1)) + " thread(s)");
+}
+
 }  // namespace
 
+BENCHMARK(drum_size)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})
+    ->MinTime(1.0)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(friction_laws)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})
     ->MinTime(1.0)

@@ -3,25 +3,25 @@
 # 64k, 256k and 1M grains: scenes/thesis-drum*.toml, the same grains, fill fraction and Froude
 # number), runs fill -> time loop -> frames -> snapshot -> `drumdem analyse` for a few hundred
 # steps, on 1 thread and on every core, and prints for each size:
-#   - the grain-steps per second of the time loop alone: two runs of STEPS and 2*STEPS steps,
-#     differenced, so the fill, the runaway bound and the frames drop out;
+#   - the time loop's grain-steps per second, as the run reports it (frames at t = 0 and at the
+#     end included; bench/drum_throughput's drum_size benchmark times the steps alone, precisely);
 #   - the seconds outside the time loop (fill, runaway bound, the two frames, the checkpoint, the
 #     snapshot) and per grain;
 #   - the largest resident memory of the run and per grain;
 #   - the CSV frame's size, and `drumdem analyse`'s seconds and memory on the two frames.
-# The grains start from the fill (a jittered lattice, no settling: fill.settle = 0), so every
-# size starts from the same local structure; it is not a settled pile (fewer contacts per grain
-# than the pile bench/drum_throughput times), which is what makes the sizes comparable at a cost
-# a settled million-grain pile would not allow (hours of settling).
+# The grains start from the fill (fill.settle = 0): the jittered lattice, the same locally at every
+# size, for STEPS steps (2 ms at the default: the grains fall 20 um, so the state is the same at
+# every size). It is not a settled pile: few grains touch yet. A settled million-grain pile would
+# cost hours of settling.
 #
-#   bash scripts/scale-check.sh [STEPS] [SIZES...]    (default: 200 steps; 4k 16k 64k 256k 1m)
+#   bash scripts/scale-check.sh [STEPS] [SIZES...]    (default: 400; 4k 16k 64k 256k 1m)
 #
 # Writes build/scale-check/table.csv, table.md and scaling.png (grain-steps/s against grains,
 # log-log, one line per thread count). Needs build/app/drumdem (bash scripts/build.sh drumdem).
-# About 6 minutes on this 2-core machine at the defaults; 2.5 GB of memory at 1M grains.
+# About 6 minutes on this 2-core machine at the defaults; 0.6 GB of memory at 1M grains.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-steps=${1:-200}
+steps=${1:-400}
 shift || true
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(4k 16k 64k 256k 1m)
@@ -51,23 +51,21 @@ echo "grains,threads,grain_steps_per_second,outside_loop_s,outside_loop_us_per_g
 for size in "${sizes[@]}"; do
   if [ "$size" = 4k ]; then scene=scenes/thesis-drum.toml; else scene=scenes/thesis-drum-$size.toml; fi
   for threads in "${threads_list[@]}"; do
-    short=$out/$size-$threads-short long=$out/$size-$threads-long
+    short=$out/$size-$threads
     short_run=$(run_for "$scene" "$steps" "$threads" "$short")
-    long_run=$(run_for "$scene" $((2 * steps)) "$threads" "$long")
     read -r wall rss loop_short <<< "$short_run"
-    read -r _ _ loop_long <<< "$long_run"
+    rate=$(json "$short/run.json" grain_steps_per_second)
     grains=$(json "$short/run.json" grains)
     frame_bytes=$(stat -c %s "$short/frames/frame_000001.csv")
     /usr/bin/time -f "%e %M" -o "$short.analyse.time" "$drumdem" analyse "$short" --skip 0 > "$short.analyse.log" 2>&1 ||
       { cat "$short.analyse.log" >&2; exit 1; }
     read -r analyse_s analyse_kb < "$short.analyse.time"
-    python3 - "$grains" "$threads" "$steps" "$wall" "$rss" "$loop_short" "$loop_long" "$frame_bytes" "$analyse_s" \
+    python3 - "$grains" "$threads" "$rate" "$wall" "$rss" "$loop_short" "$frame_bytes" "$analyse_s" \
       "$analyse_kb" >> "$out/table.csv" <<'EOF'
 import sys
-n, threads, steps = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
-wall, rss_kb, loop_short, loop_long = map(float, sys.argv[4:8])
-frame, analyse_s, analyse_kb = float(sys.argv[8]), float(sys.argv[9]), float(sys.argv[10])
-rate = n * steps / (loop_long - loop_short)
+n, threads, rate = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3])
+wall, rss_kb, loop_short = map(float, sys.argv[4:7])
+frame, analyse_s, analyse_kb = float(sys.argv[7]), float(sys.argv[8]), float(sys.argv[9])
 outside = wall - loop_short
 print(f"{n},{threads},{rate:.4g},{outside:.3g},{outside / n * 1e6:.3g},{rss_kb / 1024:.0f},{rss_kb * 1024 / n:.0f},"
       f"{frame / 1e6:.1f},{analyse_s:.3g},{analyse_kb / 1024:.0f}")
@@ -98,5 +96,5 @@ done
 joined=$(IFS=,; echo "${plot_lines[*]}")
 gnuplot -e "set terminal pngcairo size 800,560; set output '$out/scaling.png'; set logscale xy; \
 set xlabel 'grains'; set ylabel 'grain-steps per second (time loop)'; set grid; set key bottom left; \
-set title 'drumdem time loop against size (thesis drum scaled, from the fill, $steps steps)'; plot $joined"
+set title 'drumdem run against size (the thesis drum scaled, from its fill, $steps steps)'; plot $joined"
 echo "scale-check: $out/table.md, $out/scaling.png"

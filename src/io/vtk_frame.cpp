@@ -83,8 +83,7 @@ VtkColumns parse_vtk_frame(std::string_view bytes, const std::string& name) {
   const auto fail = [&](const std::string& why) -> VtkFrameError { return VtkFrameError(name + ": " + why); };
   const std::string_view start = "<AppendedData encoding=\"raw\">\n_";
   const std::size_t data_at = bytes.find(start);
-  if (data_at == std::string_view::npos)
-    throw fail("no raw appended data: not a binary .vtp frame written by drumdem");
+  if (data_at == std::string_view::npos) throw fail("no raw appended data: not a binary .vtp frame written by drumdem");
   const std::string_view header = bytes.substr(0, data_at);
   const std::size_t data = data_at + start.size();
   if (header.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">") ==

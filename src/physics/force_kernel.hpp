@@ -44,10 +44,24 @@ struct ContactFault {
   double radius = 0;  // the smaller radius, m
 };
 
-// What one thread met in one evaluation: its first fault and its largest overlap.
+// What one pass over a block met in one evaluation: its first fault and its largest overlap.
 struct ContactEvents {
   std::optional<ContactFault> fault;
   OverlapRecord largest;
+  // Takes what `other`, a pass over other pairs of the same block, met, keeping what the canonical
+  // walk (grain, then partner, ascending) would have met first: so two passes met in another
+  // order give the walk's fault and largest overlap.
+  void merge_canonically(const ContactEvents& other) {
+    const auto earlier = [](int grain, int partner, int than_grain, int than_partner) {
+      return grain != than_grain ? grain < than_grain : partner < than_partner;
+    };
+    if (other.fault && (!fault || earlier(other.fault->grain, other.fault->partner, fault->grain, fault->partner)))
+      fault = other.fault;
+    if (other.largest.fraction > largest.fraction ||
+        (other.largest.fraction == largest.fraction && other.largest.fraction > 0 &&
+         earlier(other.largest.grain, other.largest.partner, largest.grain, largest.partner)))
+      largest = other.largest;
+  }
   void fault_at(int i, int j, double gap, double r) {
     if (!fault) fault = ContactFault{i, j, gap, r};
   }
@@ -123,6 +137,7 @@ class ForceKernel {
       if (settings_.wall) wall_state_.resize(n);  // a scene without a drum keeps no wall state
     const int team = team_size(n);
     pair_events_.assign(static_cast<std::size_t>(team), {});
+    walk_events_.assign(static_cast<std::size_t>(team), {});
     wall_events_.assign(static_cast<std::size_t>(team), {});
     if (team > 1) {
       const std::size_t pairs = neighbours_.pairs();
@@ -184,66 +199,84 @@ class ForceKernel {
 
     // The result must not depend on the number of threads. On one thread, the canonical walk of
     // the list (i ascending, then j) adds each pair's force to i and its opposite to j. On
-    // several, two passes: each pair's force is computed once into its slot, then each grain
-    // sums its own in the order that walk would have added them (the pairs where it is second,
-    // then its own partners). Either way the wall comes last: one order per sum, the same bits.
-    const auto pair_pass = [&](auto gathering, Block block, std::size_t thread) {
-      constexpr bool gather = decltype(gathering)::value;
-      ContactEvents& events = pair_events_[thread];
+    // several, the grains are cut into contiguous blocks, one walk each, and only the pairs that
+    // cross a block boundary are computed apart, first, into their slots. Then each block starts
+    // every grain's sums from the crossing pairs where it is the second grain (the walk meets
+    // those first: their first grain lies in an earlier block) and walks its own rows, computing
+    // its pairs as the walk does and reading its crossing pairs' forces from their slots in their
+    // place. So every grain's sums take the walk's terms in the walk's order: the same bits, and
+    // in grain order the crossing pairs are few (neighbours have nearby indices).
+    const auto add_pair = [&](int i, int j, const PairForce& p) {
+      fx[i] += p.x;
+      fy[i] += p.y;
+      fx[j] -= p.x;
+      fy[j] -= p.y;
+      if constexpr (GrainLaw::has_tangential_force) {
+        torque[i] -= radius[i] * p.cross;
+        torque[j] -= radius[j] * p.cross;
+      }
+      if constexpr (GrainLaw::has_couple) {
+        torque[i] += p.couple;
+        torque[j] -= p.couple;
+      }
+    };
+    // The block's rows; crossing: whether the partners in later blocks come from their slots.
+    const auto walk = [&](Block block, ContactEvents& events, bool crossing) {
       PairForce p;
       for (std::size_t row = block.begin; row < block.end; ++row) {
         const int i = static_cast<int>(row);
         neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
-          const bool touches = pair_force(i, j, slot, events, p);
-          if constexpr (gather) {
-            touching[slot] = touches ? 1 : 0;
-            if (!touches) return;
-            pair_force_x[slot] = p.x;
-            pair_force_y[slot] = p.y;
-            if constexpr (GrainLaw::has_tangential_force) pair_cross[slot] = p.cross;
-            if constexpr (GrainLaw::has_couple) pair_couple[slot] = p.couple;
+          if (!crossing || static_cast<std::size_t>(j) < block.end) {
+            if (pair_force(i, j, slot, events, p)) add_pair(i, j, p);
             return;
           }
-          if (!touches) return;
-          fx[i] += p.x;
-          fy[i] += p.y;
-          fx[j] -= p.x;
-          fy[j] -= p.y;
-          if constexpr (GrainLaw::has_tangential_force) {
-            torque[i] -= radius[i] * p.cross;
-            torque[j] -= radius[j] * p.cross;
-          }
-          if constexpr (GrainLaw::has_couple) {
-            torque[i] += p.couple;
-            torque[j] -= p.couple;
-          }
+          if (!touching[slot]) return;
+          fx[i] += pair_force_x[slot];
+          fy[i] += pair_force_y[slot];
+          if constexpr (GrainLaw::has_tangential_force) torque[i] -= radius[i] * pair_cross[slot];
+          if constexpr (GrainLaw::has_couple) torque[i] += pair_couple[slot];
         });
       }
     };
-    const auto grain_pass = [&](auto gathering, Block block, std::size_t thread) {
-      constexpr bool gather = decltype(gathering)::value;
-      ContactEvents& wall_events = wall_events_[thread];
+    // The pairs from the block's rows to later blocks, into their slots.
+    const auto crossing_pairs = [&](Block block, ContactEvents& events) {
+      PairForce p;
+      for (std::size_t row = block.begin; row < block.end; ++row) {
+        const int i = static_cast<int>(row);
+        if (neighbours_.last_partner(i) < static_cast<int>(block.end)) continue;  // most rows: none crosses
+        neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
+          if (static_cast<std::size_t>(j) < block.end) return;
+          const bool touches = pair_force(i, j, slot, events, p);
+          touching[slot] = touches ? 1 : 0;
+          if (!touches) return;
+          pair_force_x[slot] = p.x;
+          pair_force_y[slot] = p.y;
+          if constexpr (GrainLaw::has_tangential_force) pair_cross[slot] = p.cross;
+          if constexpr (GrainLaw::has_couple) pair_couple[slot] = p.couple;
+        });
+      }
+    };
+    // Each grain's crossing pairs as the second grain: the slots before the block's own.
+    const auto from_earlier_blocks = [&](Block block) {
+      const std::size_t own_slots = neighbours_.first_slot(static_cast<int>(block.begin));
+      for (std::size_t i = block.begin; i < block.end; ++i) {
+        if (neighbours_.first_slot_as_second(static_cast<int>(i)) >= own_slots) continue;  // most grains
+        neighbours_.for_each_slot_as_second(static_cast<int>(i), [&](std::size_t slot) {
+          if (slot >= own_slots || !touching[slot]) return;
+          fx[i] -= pair_force_x[slot];
+          fy[i] -= pair_force_y[slot];
+          if constexpr (GrainLaw::has_tangential_force) torque[i] -= radius[i] * pair_cross[slot];
+          if constexpr (GrainLaw::has_couple) torque[i] -= pair_couple[slot];
+        });
+      }
+    };
+    // The wall last, then forces to accelerations.
+    const auto finish = [&](Block block, ContactEvents& wall_events) {
       const double g_acc = settings_.gravity.acceleration;
       const double* inverse_mass = g.inverse_mass.data();
       const double* inverse_inertia = g.inverse_inertia.data();
       for (std::size_t i = block.begin; i < block.end; ++i) {
-        double sum_x = fx[i], sum_y = fy[i], sum_torque = torque[i];  // the walk's sums, or 0
-        if constexpr (gather) {
-          neighbours_.for_each_slot_as_second(static_cast<int>(i), [&](std::size_t slot) {
-            if (!touching[slot]) return;
-            sum_x -= pair_force_x[slot];
-            sum_y -= pair_force_y[slot];
-            if constexpr (GrainLaw::has_tangential_force) sum_torque -= radius[i] * pair_cross[slot];
-            if constexpr (GrainLaw::has_couple) sum_torque -= pair_couple[slot];
-          });
-          neighbours_.for_each_partner(static_cast<int>(i), [&](int, std::size_t slot) {
-            if (!touching[slot]) return;
-            sum_x += pair_force_x[slot];
-            sum_y += pair_force_y[slot];
-            if constexpr (GrainLaw::has_tangential_force) sum_torque -= radius[i] * pair_cross[slot];
-            if constexpr (GrainLaw::has_couple) sum_torque += pair_couple[slot];
-          });
-        }
+        double sum_x = fx[i], sum_y = fy[i], sum_torque = torque[i];
         if (settings_.wall)
           add_wall(*settings_.wall, g, i, advance, keep, now, watch_fraction, wall_events, sum_x, sum_y, sum_torque);
         fx[i] = sum_x * inverse_mass[i];
@@ -252,22 +285,27 @@ class ForceKernel {
       }
     };
     if (team > 1) {
-      // The pair pass's blocks hold equal numbers of listed pairs: a pile and the grains still
-      // falling onto it have very different numbers, and grains keep their fill order.
+      // The blocks hold equal numbers of listed pairs: a pile and the grains still falling onto
+      // it have very different numbers, and grains keep their fill order.
       pair_blocks_.resize(static_cast<std::size_t>(team));
-      const std::size_t pairs = neighbours_.pairs(), threads = pair_blocks_.size();
-      for (std::size_t t = 0; t < threads; ++t)
-        pair_blocks_[t] = {t == 0 ? 0 : neighbours_.first_grain_from_slot(pairs * t / threads),
-                           t + 1 == threads ? n : neighbours_.first_grain_from_slot(pairs * (t + 1) / threads)};
-      in_two_passes(
-          team, pair_blocks_, n, [&](Block block, std::size_t thread) { pair_pass(std::true_type{}, block, thread); },
-          [&](Block block, std::size_t thread) { grain_pass(std::true_type{}, block, thread); });
+      const std::size_t pairs = neighbours_.pairs(), blocks = pair_blocks_.size();
+      for (std::size_t t = 0; t < blocks; ++t)
+        pair_blocks_[t] = {t == 0 ? 0 : neighbours_.first_grain_from_slot(pairs * t / blocks),
+                           t + 1 == blocks ? n : neighbours_.first_grain_from_slot(pairs * (t + 1) / blocks)};
+      in_block_passes(
+          team, pair_blocks_, [&](Block block, std::size_t k) { crossing_pairs(block, pair_events_[k]); },
+          [&](Block block, std::size_t k) {
+            from_earlier_blocks(block);
+            walk(block, walk_events_[k], true);
+            finish(block, wall_events_[k]);
+          });
+      for (std::size_t k = 0; k < blocks; ++k) pair_events_[k].merge_canonically(walk_events_[k]);
     } else {
-      pair_pass(std::false_type{}, Block{0, n}, 0);
-      grain_pass(std::false_type{}, Block{0, n}, 0);
+      walk(Block{0, n}, pair_events_[0], false);
+      finish(Block{0, n}, wall_events_[0]);
     }
     // The first fault and the largest overlap, as the canonical walk would have met them: the
-    // pairs block by block, then the wall.
+    // pairs block by block (each block's two passes merged above), then the wall.
     for (const auto* events : {&pair_events_, &wall_events_})
       for (const ContactEvents& e : *events) {
         if (e.largest.fraction > largest_overlap_.fraction) largest_overlap_ = e.largest;
@@ -441,9 +479,10 @@ class ForceKernel {
   // Each listed pair's force in the last evaluation (per slot; touching = 0: no contact).
   std::vector<double> pair_force_x_, pair_force_y_, pair_cross_, pair_couple_;
   std::vector<unsigned char> pair_touching_;
-  std::vector<ContactEvents> pair_events_, wall_events_;  // per thread, in thread order
-  std::vector<Block> pair_blocks_;                        // the pair pass's grains, per thread
-  bool committed_before_ = false;                         // a committed evaluation has been made
+  // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
+  std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
+  std::vector<Block> pair_blocks_;  // the pair pass's grains, per thread
+  bool committed_before_ = false;   // a committed evaluation has been made
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
   OverlapRecord largest_overlap_;

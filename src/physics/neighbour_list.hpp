@@ -67,6 +67,16 @@ class NeighbourList {
 
   // The first grain whose pairs come at or after slot k: splitting the grains there gives
   // blocks with equal numbers of pairs.
+  // The first slot of grain i's own pairs (i, j > i): the slots of rows before i come before it.
+  std::size_t first_slot(int i) const { return static_cast<std::size_t>(start_[i]); }
+  // The largest partner of i (partners are in ascending order), or -1 when i lists none.
+  int last_partner(int i) const { return start_[i] == start_[i + 1] ? -1 : partner_[start_[i + 1] - 1]; }
+  // The smallest slot in which i is the second grain (slots are in ascending order), or the
+  // number of pairs when there is none.
+  std::size_t first_slot_as_second(int i) const {
+    return second_start_[i] == second_start_[i + 1] ? partner_.size()
+                                                    : static_cast<std::size_t>(second_slot_[second_start_[i]]);
+  }
   std::size_t first_grain_from_slot(std::size_t k) const {
     return static_cast<std::size_t>(std::lower_bound(start_.begin(), start_.end() - 1, static_cast<int>(k)) -
                                     start_.begin());

@@ -25,13 +25,6 @@ inline int team_size(std::size_t grains) { return parallel_for(grains) ? omp_get
 struct Block {
   std::size_t begin, end;
 };
-// The calling thread's share of [0, n): contiguous blocks in thread order.
-inline Block my_block(std::size_t n) {
-  const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  return {n * thread / threads, n * (thread + 1) / threads};
-}
-
 // Calls each_grain(i) for i in [0, n), on the process's threads when n is large enough. A loop too
 // small for threads never enters OpenMP at all: even a region with if(false) costs libgomp a team
 // allocation and a futex, which a 20-grain verification case would pay every step.
@@ -59,20 +52,20 @@ std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
   return count;
 }
 
-// Runs first(first_blocks[k], k) for every k, a barrier, then second(block, thread) on up to
-// `team` threads: the first pass on the blocks it is given, the second on equal blocks of [0, n),
-// one per thread. OpenMP may start fewer threads than asked (OMP_THREAD_LIMIT, OMP_DYNAMIC, a
-// call from inside another parallel region): each thread then takes every threads-th block, so
-// every block is still done, and a result indexed by k or by thread is still merged in order.
+// Runs first(blocks[k], k) for every k, a barrier, then second(blocks[k], k) for every k, on up to
+// `team` threads; a thread does the same blocks in both passes. OpenMP may start fewer threads
+// than asked (OMP_THREAD_LIMIT, OMP_DYNAMIC, a call from inside another parallel region): each
+// thread then takes every threads-th block, so every block is still done, and a result indexed
+// by k is still merged in order.
 template <class First, class Second>
-void in_two_passes(int team, const std::vector<Block>& first_blocks, std::size_t n, First&& first, Second&& second) {
+void in_block_passes(int team, const std::vector<Block>& blocks, First&& first, Second&& second) {
 #pragma omp parallel num_threads(team)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t k = thread; k < first_blocks.size(); k += threads) first(first_blocks[k], k);
+    for (std::size_t k = thread; k < blocks.size(); k += threads) first(blocks[k], k);
 #pragma omp barrier
-    second(my_block(n), thread);
+    for (std::size_t k = thread; k < blocks.size(); k += threads) second(blocks[k], k);
   }
 }
 
