@@ -1,6 +1,6 @@
 // Throughput of the force kernel + integrator on the thesis drum (4000 grains), after the
 // pile has formed: grain-steps per second for every integrator, without and with cohesion, and
-// for each friction law.
+// for each friction law; and against size (drum_size: 4k to 1M grains, from the fills).
 // The second argument of each benchmark is the kernel's thread count (physics/parallel.hpp).
 #include <benchmark/benchmark.h>
 
