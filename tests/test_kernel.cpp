@@ -399,4 +399,32 @@ BOOST_AUTO_TEST_CASE(the_runaway_bound_holds_the_energy_of_every_starting_overla
   }
 }
 
+// Two passes over one block meet its pairs in another order than the walk; merged, they give the
+// walk's first fault (by grain, then partner) and its largest overlap (the first met on a tie).
+BOOST_AUTO_TEST_CASE(events_merged_canonically_are_what_the_walk_meets_first) {
+  ContactEvents crossing, walked;
+  crossing.fault_at(5, 90, -1e-4, 5e-4);
+  walked.fault_at(5, 9, -1e-4, 5e-4);
+  crossing.largest = {0.3, 2, 80, 0.0};
+  walked.largest = {0.3, 2, 7, 0.0};
+  ContactEvents merged = crossing;
+  merged.merge_canonically(walked);
+  BOOST_TEST_REQUIRE(merged.fault.has_value());
+  BOOST_TEST(merged.fault->partner == 9);
+  BOOST_TEST(merged.largest.partner == 7);
+  ContactEvents other_way = walked;
+  other_way.merge_canonically(crossing);
+  BOOST_TEST(other_way.fault->partner == 9);
+  BOOST_TEST(other_way.largest.partner == 7);
+  ContactEvents later;
+  later.fault_at(6, 7, -1e-4, 5e-4);  // a later row, whatever its partner
+  later.largest = {0.4, 9, 10, 0.0};  // larger wins whatever its place
+  merged.merge_canonically(later);
+  BOOST_TEST(merged.fault->grain == 5);
+  BOOST_TEST(merged.largest.grain == 9);
+  ContactEvents none;
+  merged.merge_canonically(none);
+  BOOST_TEST(merged.fault->partner == 9);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

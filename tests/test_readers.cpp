@@ -149,6 +149,30 @@ BOOST_AUTO_TEST_CASE(a_binary_frame_reads_back_exactly_and_a_damaged_one_is_refu
   nan.replace(nan.find(data) + data.size() + 8, 8, reinterpret_cast<const char*>(&not_a_number),
               8);  // grain 0's radius
   BOOST_TEST(contains(why(nan), "radius of grain 0 is not finite"), why(nan));
+  // Values the writer never writes: a radius of 0, an infinite x, a z off the plane.
+  const auto with_double = [&](std::size_t array, std::size_t index, double value) {
+    std::size_t at = bytes.find(data) + data.size();
+    const std::size_t components[] = {1, 3, 1, 1, 3};  // radius, velocity, omega, id, Points
+    for (std::size_t a = 0; a < array; ++a) at += 8 + 8 * components[a] * 2;
+    std::string out = bytes;
+    out.replace(at + 8 + 8 * index, 8, reinterpret_cast<const char*>(&value), 8);
+    return out;
+  };
+  BOOST_TEST(contains(why(with_double(0, 0, 0.0)), "radius of grain 0 is not > 0"), why(with_double(0, 0, 0.0)));
+  const double infinity = std::numeric_limits<double>::infinity();
+  BOOST_TEST(contains(why(with_double(4, 3, infinity)), "x of grain 1 is not finite"),
+             why(with_double(4, 3, infinity)));
+  BOOST_TEST(contains(why(with_double(4, 5, 1e-3)), "z of grain 1 is not 0"), why(with_double(4, 5, 1e-3)));
+  BOOST_TEST(contains(why(with_double(1, 2, 0.5)), "vz of grain 0 is not 0"), why(with_double(1, 2, 0.5)));
+  // A layout the writer never writes: two components to the velocity, omega read from radius's block.
+  std::string two = bytes;
+  two.replace(two.find("NumberOfComponents=\"3\""), 22, "NumberOfComponents=\"2\"");
+  BOOST_TEST(contains(why(two), "velocity: expected 3 component(s) a grain"), why(two));
+  std::string moved = bytes;
+  const std::size_t omega_tag = moved.find("Name=\"omega\"");
+  const std::size_t offset_at = moved.find("offset=\"", omega_tag) + 8;
+  moved.replace(offset_at, moved.find('"', offset_at) - offset_at, "0");
+  BOOST_TEST(contains(why(moved), "omega: offset 0; drumdem writes it at"), why(moved));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

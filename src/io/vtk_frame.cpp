@@ -90,7 +90,7 @@ VtkColumns parse_vtk_frame(std::string_view bytes, const std::string& name) {
       std::string_view::npos)
     throw fail("expected a little-endian VTK XML PolyData file with UInt64 headers");
 
-  // The number after `key="` in `text`, digits only, below 2^53.
+  // The number after `key="` in `text`: at most 16 digits.
   const auto attribute = [&](std::string_view text, const std::string& key) {
     const std::string look = key + "=\"";
     const std::size_t at = text.find(look);
@@ -116,6 +116,13 @@ VtkColumns parse_vtk_frame(std::string_view bytes, const std::string& name) {
                  std::to_string(expected) + " for " + std::to_string(n) + " grains");
     return bytes.data() + data + offset + 8;
   };
+  // The layout the writer produces, and no other: each array where it puts it, with its
+  // components, appended raw.
+  std::uint64_t expected_offset[arrays];
+  for (std::size_t a = 0, at = 0; a < arrays; ++a) {
+    expected_offset[a] = at;
+    at += 8 + 8 * static_cast<std::uint64_t>(layout[a].components) * n;
+  }
   VtkColumns c;
   const auto doubles = [&](const char* from, std::size_t stride, std::size_t component, std::vector<double>& to,
                            const char* what) {
@@ -125,7 +132,16 @@ VtkColumns parse_vtk_frame(std::string_view bytes, const std::string& name) {
       if (!std::isfinite(to[i])) throw fail(std::string(what) + " of grain " + std::to_string(i) + " is not finite");
     }
   };
-  for (const ArrayLayout& a : layout) {
+  // The third component of a 3-vector is 0 in a 2D frame; anything else is not drumdem's.
+  const auto planar = [&](const char* from, const char* what) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double z = 0;
+      std::memcpy(&z, from + 8 * (3 * i + 2), 8);
+      if (z != 0.0) throw fail(std::string(what) + " of grain " + std::to_string(i) + " is not 0: not a 2D frame");
+    }
+  };
+  for (std::size_t index = 0; index < arrays; ++index) {
+    const ArrayLayout& a = layout[index];
     const std::string opening = std::string("<DataArray type=\"") + a.type + "\"" +
                                 (std::strcmp(a.name, "Points") == 0 ? "" : std::string(" Name=\"") + a.name + "\"");
     const bool points = std::strcmp(a.name, "Points") == 0;  // the one array without a Name, inside <Points>
@@ -136,7 +152,19 @@ VtkColumns parse_vtk_frame(std::string_view bytes, const std::string& name) {
     const std::size_t end = header.find("/>", at);
     if (end == std::string_view::npos) throw fail(std::string("the ") + a.name + " array's tag is not closed");
     const std::string_view array_tag = header.substr(at, end - at);
-    const char* block = read_block(a, attribute(array_tag, "offset"));
+    const bool components_as_written =
+        a.components == 1
+            ? array_tag.find("NumberOfComponents") == std::string_view::npos
+            : array_tag.find("NumberOfComponents=\"" + std::to_string(a.components) + "\"") != std::string_view::npos;
+    if (!components_as_written)
+      throw fail(std::string(a.name) + ": expected " + std::to_string(a.components) + " component(s) a grain");
+    if (array_tag.find("format=\"appended\"") == std::string_view::npos)
+      throw fail(std::string(a.name) + ": expected format=\"appended\"");
+    const std::uint64_t offset = attribute(array_tag, "offset");
+    if (offset != expected_offset[index])
+      throw fail(std::string(a.name) + ": offset " + std::to_string(offset) + "; drumdem writes it at " +
+                 std::to_string(expected_offset[index]));
+    const char* block = read_block(a, offset);
     if (std::strcmp(a.name, "radius") == 0) {
       doubles(block, 1, 0, c.radius, "radius");
       for (std::size_t i = 0; i < n; ++i)
@@ -144,11 +172,13 @@ VtkColumns parse_vtk_frame(std::string_view bytes, const std::string& name) {
     } else if (std::strcmp(a.name, "velocity") == 0) {
       doubles(block, 3, 0, c.vx, "vx");
       doubles(block, 3, 1, c.vy, "vy");
+      planar(block, "vz");
     } else if (std::strcmp(a.name, "omega") == 0) {
       doubles(block, 1, 0, c.omega, "omega");
     } else if (std::strcmp(a.name, "Points") == 0) {
       doubles(block, 3, 0, c.x, "x");
       doubles(block, 3, 1, c.y, "y");
+      planar(block, "z");
     }
   }
   return c;

@@ -65,8 +65,6 @@ class NeighbourList {
     values.swap(moved);
   }
 
-  // The first grain whose pairs come at or after slot k: splitting the grains there gives
-  // blocks with equal numbers of pairs.
   // The first slot of grain i's own pairs (i, j > i): the slots of rows before i come before it.
   std::size_t first_slot(int i) const { return static_cast<std::size_t>(start_[i]); }
   // The largest partner of i (partners are in ascending order), or -1 when i lists none.
@@ -77,6 +75,8 @@ class NeighbourList {
     return second_start_[i] == second_start_[i + 1] ? partner_.size()
                                                     : static_cast<std::size_t>(second_slot_[second_start_[i]]);
   }
+  // The first grain whose pairs come at or after slot k: splitting the grains there gives
+  // blocks with equal numbers of pairs.
   std::size_t first_grain_from_slot(std::size_t k) const {
     return static_cast<std::size_t>(std::lower_bound(start_.begin(), start_.end() - 1, static_cast<int>(k)) -
                                     start_.begin());
