@@ -10,7 +10,7 @@
 # array elements and the size itself take megabytes and are tested by tests/test_bad_input.cpp),
 # and no more: toml11 under AddressSanitizer reads valid TOML as slowly as 30 us a byte (32 kB of
 # dotted table headers: 1 s), so longer inputs would time out without a bug. A finding leaves
-# its input in build-asan/artifacts/ and fails the job: add that input to
+# its input in build-fuzz/artifacts/ and fails the job: add that input to
 # tests/fuzz-regressions/ with its NAME.expected (see the README there; replayed by ctest) and
 # fix the bug. A longer campaign:
 # bash scripts/fuzz.sh 3600
@@ -18,13 +18,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 bash scripts/install-deps.sh
-# The sanitizer build's directory (CMakePresets.json: asan-ubsan, clang++, -O1 -g1, DRUMDEM_FUZZ=ON):
-# after scripts/sanitize.sh, as in CI, the targets are already built.
-cmake --preset asan-ubsan > /dev/null
+cmake --preset fuzz > /dev/null  # CMakePresets.json: clang++, -O1 -g1, DRUMDEM_FUZZ=ON
 cmake --build --preset fuzz -j"$(nproc)"  # the fuzz_scene, fuzz_study and fuzz_frame targets
-mkdir -p build-asan/artifacts
+mkdir -p build-fuzz/artifacts
 for target in scene study frame; do
-  corpus=build-asan/corpus-$target
+  corpus=build-fuzz/corpus-$target
   mkdir -p "$corpus"
   dict=fuzz/toml.dict
   case $target in
@@ -34,8 +32,8 @@ for target in scene study frame; do
   esac
   for dir in "${seeds[@]}"; do find "$dir" -maxdepth 1 -type f -exec cp {} "$corpus"/ \; ; done
   echo "fuzz_$target: $((seconds / 3)) s"
-  ASAN_OPTIONS=detect_leaks=1 ./build-asan/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 3)) \
-    -max_len=32768 -dict=$dict -timeout=2 -rss_limit_mb=2048 -artifact_prefix=build-asan/artifacts/ \
+  ASAN_OPTIONS=detect_leaks=1 ./build-fuzz/fuzz/fuzz_$target "$corpus" -max_total_time=$((seconds / 3)) \
+    -max_len=32768 -dict=$dict -timeout=2 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/artifacts/ \
     -print_final_stats=1 2>&1 | tail -n 12
 done
 echo "fuzzing done: no crash or hang in ${seconds} s"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The sanitizer job: builds drumdem with clang++ (warnings as errors: CI's second compiler),
 # AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ and runs the unit and
-# verification tests under them (the full catalogue, test_verify's full_catalogue_passes, and
+# verification tests under them (the full catalogue, in test_regression (label regression), and
 # the long SIGINT/SIGKILL resume tests run in the release build only: under ASan they took 395,
 # 158, 119 and 60 s; the quick catalogue and test_restart's SIGKILL resume test, 57 s, run here
 # and cover the checkpoint and resume path under the sanitizers). Any report fails the
