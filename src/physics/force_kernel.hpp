@@ -481,7 +481,7 @@ class ForceKernel {
   std::vector<unsigned char> pair_touching_;
   // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
   std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
-  std::vector<Block> pair_blocks_;  // the pair pass's grains, per thread
+  std::vector<Block> pair_blocks_;  // the blocks of grains, each walked by one thread
   bool committed_before_ = false;   // a committed evaluation has been made
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;

@@ -12,18 +12,11 @@ bool NeighbourList::update(const Grains& g, double reach, double max_radius, dou
   if (!stale) {
     const double limit2 = 0.25 * skin * skin;
     // !(d2 <= limit2) also rebuilds on NaN, so a broken state never hides behind an old list.
-    int moved = 0;
     const auto moved_far = [&](std::size_t i) {
       const double dx = g.x[i] - x_at_build_[i], dy = g.y[i] - y_at_build_[i];
       return !(dx * dx + dy * dy <= limit2);
     };
-    if (parallel_for(n)) {
-#pragma omp parallel for reduction(+ : moved) schedule(static)
-      for (std::size_t i = 0; i < n; ++i) moved += moved_far(i);
-    } else {
-      for (std::size_t i = 0; i < n; ++i) moved += moved_far(i);
-    }
-    stale = moved != 0;
+    stale = count_grains(n, moved_far) != 0;
   }
   if (stale) build(g, reach, max_radius, skin, box);
   return stale;
