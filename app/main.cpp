@@ -86,6 +86,10 @@ int main(int argc, char** argv) {
   study_cmd->add_flag("--quiet", study.quiet, "No progress on stderr");
   study_cmd->add_flag("--plan", study.plan,
                       "Validate the study, list its points and their estimated cost; run nothing");
+  study_cmd
+      ->add_flag("--report-only", study.report_only,
+                 "Write the report again from DIR/study.json (a finished study); run nothing")
+      ->excludes("--plan");
 
   CLI11_PARSE(app, argc, argv);
   try {

@@ -350,6 +350,36 @@ int study_command(const StudyOptions& options) {
         study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
     return exit_ok;
   }
+  if (options.report_only) {
+    if (ranks.rank() != 0) return exit_ok;
+    const std::filesystem::path file = options.out / "study.json";
+    const auto written = read_json(file);
+    if (!written)
+      throw StudyError(file.string() +
+                       ": no such file (or not JSON); --report-only rewrites the report of a "
+                       "finished study: run it first without --report-only");
+    const auto& points = (*written)["points"];
+    if (!points.is_array() || points.size() != study.points.size())
+      throw StudyError(file.string() + " has " + std::to_string(points.is_array() ? points.size() : 0) +
+                       " points and " + options.study.string() + " has " + std::to_string(study.points.size()) +
+                       ": was the study file changed since the study ran?");
+    std::vector<nlohmann::json> all;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (points[k].value("id", "") != study.points[k].id)
+        throw StudyError(file.string() + ": point " + std::to_string(k) + " is '" + points[k].value("id", "") +
+                         "', the study file's is '" + study.points[k].id +
+                         "': was the study file changed since the study ran?");
+      all.push_back(points[k]);
+    }
+    StudyReportSettings settings;
+    settings.jobs = options.jobs;
+    const nlohmann::ordered_json selection = write_study_report(study, all, nullptr, options.out, settings);
+    if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
+    std::printf("drumdem study: report %s (from %s; nothing run)\n", (options.out / "report.md").c_str(), file.c_str());
+    if (!study.claims.empty())
+      std::printf("drumdem study: claims %s\n", (options.out / study.claims / "report.md").c_str());
+    return exit_ok;
+  }
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();
 
@@ -450,6 +480,8 @@ int study_command(const StudyOptions& options) {
       write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
   if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
   std::printf("drumdem study: report %s\n", (options.out / "report.md").c_str());
+  if (!study.claims.empty())
+    std::printf("drumdem study: claims %s\n", (options.out / study.claims / "report.md").c_str());
   return exit_ok;
 }
 

@@ -11,7 +11,8 @@ struct StudyOptions {
   std::optional<int> threads;  // threads of each point's kernel; unset: the cores / jobs
   bool select_dt = false;      // print the recommended dt per scheme at the end
   bool quiet = false;
-  bool plan = false;  // validate, print the points and the estimated cost, run nothing
+  bool plan = false;         // validate, print the points and the estimated cost, run nothing
+  bool report_only = false;  // rewrite the report from DIR/study.json, run nothing
 };
 
 // Throughput assumed by --plan, per concurrent run: the thesis drum's rate measured with two runs

@@ -94,7 +94,7 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   Reader top(root, "", origin);
   // Every key a study may have is known before any is read, so an unknown key is refused first.
   for (const char* key : {"name", "description", "expected_run_time", "scene", "allow_coarse_dt", "seeds",
-                          "verification", "work_precision", "set", "sweep", "reference", "tolerance"})
+                          "verification", "work_precision", "set", "sweep", "reference", "tolerance", "claims"})
     top.has(key);
   top.refuse_unknown_keys();
 
@@ -111,6 +111,9 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   s.verification = top.string("verification", s.verification);
   if (s.verification != "none" && s.verification != "quick" && s.verification != "full")
     top.fail("verification", "= \"" + s.verification + "\" is not known; allowed: \"none\", \"quick\", \"full\"");
+  s.claims = top.string("claims", "");
+  if (!s.claims.empty() && s.claims != "thesis-section4")
+    top.fail("claims", "= \"" + s.claims + "\" is not known; allowed: \"thesis-section4\" (or no key)");
   if (top.has("seeds")) {
     const auto& v = top.raw("seeds");
     const std::string where = top.where(v) + "seeds: ";
@@ -141,28 +144,72 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
       s.set.emplace_back(key, sweep_value(value, [&] { return where() + "\"" + key + "\""; }).text);
     }
 
-  const Value* sweep = top.section("sweep");
-  if (!sweep) throw StudyError(origin + ": missing table [sweep]: a study sweeps at least one scene key");
-  for (const auto& entry : sweep->as_table()) {
-    const std::string& key = entry.first;
-    const Value& value = entry.second;
-    const std::string name = "sweep.\"" + key + "\"";
-    const auto where = [&] { return top.where(value) + name; };
-    if (value.is_table())
-      throw StudyError(where() + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
-    if (!value.is_array()) throw StudyError(where() + ": expected a list of values, got " + toml_type_name(value));
-    if (value.as_array().empty()) throw StudyError(where() + ": empty sweep; allowed: at least one value");
-    if (key == "run.seed") throw StudyError(where() + ": seeds are repeats, not a sweep: give them as seeds = [...]");
-    std::vector<SweepValue> values;
-    std::set<std::string> seen;
-    for (const auto& e : value.as_array()) {
-      values.push_back(sweep_value(e, [&] { return top.where(e) + name; }));
-      if (!seen.insert(values.back().text).second)
-        throw StudyError(top.where(e) + name + ": the value " + values.back().label + " is repeated");
+  // [sweep] is one grid; [[sweep]] repeated is a union of grids (each a product of its lists),
+  // which is how the thesis's Figure 21 is laid out: rpm at three Bo, Bo at two rpm, mu at two Bo.
+  if (!top.has("sweep")) throw StudyError(origin + ": missing table [sweep]: a study sweeps at least one scene key");
+  const Value& sweep = top.raw("sweep");
+  std::vector<const Value*> grid_tables;
+  if (sweep.is_table()) {
+    grid_tables.push_back(&sweep);
+  } else if (sweep.is_array() && !sweep.as_array().empty()) {
+    for (const auto& g : sweep.as_array()) {
+      if (!g.is_table())
+        throw StudyError(top.where(g) + "sweep: [[sweep]] entries must be tables, got " + toml_type_name(g));
+      grid_tables.push_back(&g);
     }
-    s.sweep.emplace_back(key, std::move(values));
+  } else {
+    throw StudyError(top.where(sweep) + "sweep must be a table [sweep] or tables [[sweep]], got " +
+                     toml_type_name(sweep));
   }
-  if (s.sweep.empty()) throw StudyError(top.where(*sweep) + "[sweep] is empty: a study sweeps at least one scene key");
+  using Grid = std::vector<std::pair<std::string, std::vector<SweepValue>>>;
+  std::vector<Grid> grids;
+  for (std::size_t g = 0; g < grid_tables.size(); ++g) {
+    const Value& table = *grid_tables[g];
+    const std::string grid_name = grid_tables.size() > 1 ? "sweep[" + std::to_string(g + 1) + "]" : "sweep";
+    Grid grid;
+    for (const auto& entry : table.as_table()) {
+      const std::string& key = entry.first;
+      const Value& value = entry.second;
+      const std::string name = grid_name + ".\"" + key + "\"";
+      const auto where = [&] { return top.where(value) + name; };
+      if (value.is_table())
+        throw StudyError(where() + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
+      if (!value.is_array()) throw StudyError(where() + ": expected a list of values, got " + toml_type_name(value));
+      if (value.as_array().empty()) throw StudyError(where() + ": empty sweep; allowed: at least one value");
+      if (key == "run.seed") throw StudyError(where() + ": seeds are repeats, not a sweep: give them as seeds = [...]");
+      std::vector<SweepValue> values;
+      std::set<std::string> seen;
+      for (const auto& e : value.as_array()) {
+        values.push_back(sweep_value(e, [&] { return top.where(e) + name; }));
+        if (!seen.insert(values.back().text).second)
+          throw StudyError(top.where(e) + name + ": the value " + values.back().label + " is repeated");
+      }
+      grid.emplace_back(key, std::move(values));
+    }
+    if (grid.empty())
+      throw StudyError(top.where(table) + "[" + grid_name + "] is empty: a study sweeps at least one scene key");
+    // Every grid names the same keys, so that every point has a value for each swept key (the
+    // tables, figures and the reference need one); a key held fixed in a grid is a list of one.
+    if (!grids.empty()) {
+      std::string first_keys, these_keys;
+      for (const auto& kv : grids.front()) first_keys += (first_keys.empty() ? "" : ", ") + kv.first;
+      for (const auto& kv : grid) these_keys += (these_keys.empty() ? "" : ", ") + kv.first;
+      if (first_keys != these_keys)
+        throw StudyError(top.where(table) + "[[sweep]] number " + std::to_string(g + 1) + " sweeps " + these_keys +
+                         "; the first sweeps " + first_keys +
+                         ": every [[sweep]] names the same keys (a fixed one as a list of one value)");
+    }
+    grids.push_back(std::move(grid));
+  }
+  // The study's swept values of each key: the union over the grids, in order of appearance.
+  for (const auto& [key, values] : grids.front()) s.sweep.emplace_back(key, std::vector<SweepValue>{});
+  for (const auto& grid : grids)
+    for (std::size_t k = 0; k < grid.size(); ++k)
+      for (const auto& v : grid[k].second) {
+        auto& all = s.sweep[k].second;
+        if (std::none_of(all.begin(), all.end(), [&](const SweepValue& a) { return a.text == v.text; }))
+          all.push_back(v);
+      }
   for (const auto& [key, value_text] : s.set)
     if (s.sweeps(key)) throw StudyError(origin + ": \"" + key + "\" is both in [set] and in [sweep]; keep one");
 
@@ -205,29 +252,45 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
       s.reference[key] = v.label;
     }
 
-  // The grid, in sorted key order, the last key fastest; seeds innermost.
-  std::size_t count = s.seeds.size();
-  for (const auto& [key, values] : s.sweep) {
-    count *= values.size();
-    if (count > max_points)
+  // Each grid in sorted key order, the last key fastest, the grids one after the other; a
+  // configuration that an earlier grid already has is not repeated. Seeds innermost.
+  std::vector<std::vector<const SweepValue*>> combinations;
+  std::set<std::vector<std::string>> seen_combinations;
+  for (const auto& grid : grids) {
+    std::size_t count = 1;
+    for (const auto& [key, values] : grid) {
+      count *= values.size();
+      if (count * s.seeds.size() > max_points)
+        throw StudyError(origin + ": the sweep has more than " + std::to_string(max_points) +
+                         " points; allowed: at most " + std::to_string(max_points));
+    }
+    std::vector<std::size_t> digit(grid.size(), 0);
+    for (std::size_t c = 0; c < count; ++c) {
+      std::size_t rest = c;
+      for (std::size_t k = grid.size(); k-- > 0;) {
+        digit[k] = rest % grid[k].second.size();
+        rest /= grid[k].second.size();
+      }
+      std::vector<const SweepValue*> combination;
+      std::vector<std::string> texts;
+      for (std::size_t k = 0; k < grid.size(); ++k) {
+        combination.push_back(&grid[k].second[digit[k]]);
+        texts.push_back(grid[k].second[digit[k]].text);
+      }
+      if (seen_combinations.insert(texts).second) combinations.push_back(std::move(combination));
+    }
+    if (combinations.size() * s.seeds.size() > max_points)
       throw StudyError(origin + ": the sweep has more than " + std::to_string(max_points) +
                        " points; allowed: at most " + std::to_string(max_points));
   }
-  std::vector<std::size_t> digit(s.sweep.size(), 0);
-  const std::size_t configurations = count / s.seeds.size();
+  const std::size_t configurations = combinations.size();
   for (std::size_t c = 0; c < configurations; ++c) {
-    std::size_t rest = c;
-    for (std::size_t k = s.sweep.size(); k-- > 0;) {
-      digit[k] = rest % s.sweep[k].second.size();
-      rest /= s.sweep[k].second.size();
-    }
     for (std::uint64_t seed : s.seeds) {
       StudyPoint p;
       p.index = static_cast<int>(s.points.size());
       p.configuration = static_cast<int>(c);
       p.seed = seed;
-      for (std::size_t k = 0; k < s.sweep.size(); ++k)
-        p.settings.emplace_back(s.sweep[k].first, s.sweep[k].second[digit[k]]);
+      for (std::size_t k = 0; k < s.sweep.size(); ++k) p.settings.emplace_back(s.sweep[k].first, *combinations[c][k]);
       char prefix[16];
       std::snprintf(prefix, sizeof prefix, "p%04d", p.index);
       p.id = prefix;

@@ -46,6 +46,9 @@ struct Study {
   std::map<std::string, std::string> reference;            // swept key -> value label
   std::string work_precision_observable;
   std::string verification = "quick";  // none | quick | full
+  // A report of claims checked against the study's results, besides report.md: "" (none) or
+  // "thesis-section4" (studies/thesis_claims.hpp, written to DIR/thesis-section4/).
+  std::string claims;
   bool allow_coarse_dt = false;
   std::vector<StudyPoint> points;  // grid of every sweep value, times the seeds
   int configurations = 0;

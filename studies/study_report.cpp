@@ -11,6 +11,7 @@
 #include "integrators/integrators.hpp"
 #include "io/atomic_file.hpp"
 #include "studies/gnuplot.hpp"
+#include "studies/thesis_claims.hpp"
 
 namespace drumdem {
 
@@ -743,6 +744,7 @@ json write_study_report(const Study& study, const std::vector<nlohmann::json>& p
   write_study_json(study, points, analysis, settings, out);
   write_figures(study, analysis, verification, out);
   write_report_md(study, analysis, verification, settings, out);
+  if (study.claims == "thesis-section4") write_thesis_claims(study, analysis, out / "thesis-section4");
   return analysis.selection;
 }
 

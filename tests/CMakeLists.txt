@@ -33,6 +33,7 @@ drumdem_test(test_readers unit test_main.cpp test_readers.cpp)
 drumdem_test(test_richardson unit test_main.cpp test_richardson.cpp)
 drumdem_test(test_static_friction unit test_main.cpp test_static_friction.cpp)
 drumdem_test(test_threads unit test_main.cpp test_threads.cpp)
+drumdem_test(test_claims unit test_main.cpp test_claims.cpp)
 # Slip-only runs (every scheme, a cohesive and a two-grain run) stay bit-identical to the stored
 # digests of their frames (recorded with the binary of commit da5a791, before static friction was
 # added): scripts/fingerprint.sh.

@@ -5,6 +5,7 @@
 #include "test_support.hpp"
 
 #include <random>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,48 @@ struct UninterruptedStudy {
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(study)
+
+// [[sweep]] tables are a union of grids: rpm at two Bo, Bo at one rpm, sharing (30 rpm, Bo 0).
+// The shared configuration is run once, every point has a value for every key, and the study's
+// swept values are the union in order of appearance.
+BOOST_AUTO_TEST_CASE(sweep_tables_are_a_union_of_grids_without_repeats, *boost::unit_test::label("unit")) {
+  const std::string text =
+      std::string("name = \"grids\"\nscene = \"") + DRUMDEM_SOURCE_DIR + R"(/scenes/small-drum.toml"
+seeds = [1, 2]
+verification = "none"
+
+[set]
+"cohesion.range" = 5e-4
+
+[[sweep]]
+"drum.rpm" = [10.0, 30.0, 50.0]
+"cohesion.bond" = [0.0, 5.0]
+
+[[sweep]]
+"drum.rpm" = [30.0]
+"cohesion.bond" = [0.0, 2.0, 10.0]
+
+[tolerance]
+angle_global_deg = 1.0
+)";
+  const drumdem::Study s = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies" / "x.toml");
+  BOOST_TEST(s.configurations == 6 + 2);  // (30, 0) is in both grids
+  BOOST_TEST(s.points.size() == 16u);
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& p : s.points) {
+    BOOST_TEST_REQUIRE(p.settings.size() == 2u);
+    BOOST_TEST(p.settings[0].first == "cohesion.bond");  // sorted key order
+    if (p.seed == 1) BOOST_TEST(seen.emplace(p.settings[0].second.label, p.settings[1].second.label).second);
+  }
+  BOOST_TEST(seen.count({"0", "30"}) == 1u);
+  BOOST_TEST(seen.count({"10", "30"}) == 1u);
+  BOOST_TEST(seen.count({"5", "10"}) == 1u);
+  BOOST_TEST(seen.count({"2", "50"}) == 0u);  // a union, not the product of the unions
+  std::string bonds;
+  for (const auto& v : s.sweep[0].second) bonds += v.label + " ";
+  BOOST_TEST(bonds == "0 5 2 10 ");
+  BOOST_TEST(s.points.back().configuration == 7);
+}
 
 // --plan prices a grain-step by its friction law (app/study_command.cpp, relative_step_cost):
 // the same grain-steps take 2.74/2.24 as long with static friction and 2.74/1.60 with rolling
