@@ -34,7 +34,8 @@ verification = "none"
 claims = "thesis-section4"
 
 [set]
-"run.duration" = )" + duration + R"(
+"run.duration" = )" +
+         duration + R"(
 "run.transient" = 0.2
 "run.fps" = 20.0
 "fill.settle" = 0.1
@@ -75,10 +76,17 @@ struct Values {
 // A point's result as run_point writes it, with the given measurements (each with an
 // uncertainty of 0.2 % plus 0.005) and profile.
 nlohmann::json synthetic_point(const drumdem::StudyPoint& p, const Values& v) {
-  nlohmann::json j = {{"index", p.index},        {"id", p.id},           {"seed", p.seed},
-                      {"configuration", p.configuration}, {"status", "completed"}, {"dt", 2e-5},
-                      {"wall_seconds", 1.0},     {"simulated_time", 1.0}, {"force_evaluations", 1.0},
-                      {"grain_steps_per_second", 1.0}, {"steps", 1.0}};
+  nlohmann::json j = {{"index", p.index},
+                      {"id", p.id},
+                      {"seed", p.seed},
+                      {"configuration", p.configuration},
+                      {"status", "completed"},
+                      {"dt", 2e-5},
+                      {"wall_seconds", 1.0},
+                      {"simulated_time", 1.0},
+                      {"force_evaluations", 1.0},
+                      {"grain_steps_per_second", 1.0},
+                      {"steps", 1.0}};
   for (const auto& [key, value] : p.settings) j["settings"][key] = value.label;
   for (const auto& [name, value] : v.observables) {
     j["observables"][name] = value;
@@ -109,7 +117,8 @@ drumdem::ThesisClaims claims_of(const std::function<Values(double, double, doubl
   for (const auto& p : study.points) {
     const double rpm = setting(p, "drum.rpm"), omega = rpm * 2 * M_PI / 60;
     const double froude = omega * omega * 0.015 / 9.81;  // the small drum's radius
-    points.push_back(synthetic_point(p, make(rpm, froude, setting(p, "cohesion.bond"), setting(p, "contact.friction"))));
+    points.push_back(
+        synthetic_point(p, make(rpm, froude, setting(p, "cohesion.bond"), setting(p, "contact.friction"))));
   }
   const drumdem::StudyAnalysis analysis = drumdem::analyse_study(study, points);
   return drumdem::evaluate_thesis_claims(study, analysis);
@@ -224,14 +233,16 @@ BOOST_AUTO_TEST_CASE(every_claim_fails_on_a_grid_made_against_the_thesis, *boost
       for (const auto& t : row.per_model[k].tests)
         detail += t.what + " = " + std::to_string(t.value) + " +- " + std::to_string(t.uncertainty) + " (" +
                   drumdem::verdict_text(t.verdict) + "); ";
-      BOOST_TEST(row.per_model[k].verdict == Verdict::does_not_hold, row.id << ", " << claims.models[k] << ": " << detail);
+      BOOST_TEST(row.per_model[k].verdict == Verdict::does_not_hold,
+                 row.id << ", " << claims.models[k] << ": " << detail);
     }
 }
 
 // The pipeline on real runs: 30 configurations of 400 grains, 0.4 s each. Every claim gets a
 // verdict and its numbers for both laws, the figures are drawn, and --report-only writes the same
 // claims again from study.json without running anything.
-BOOST_AUTO_TEST_CASE(a_tiny_grid_gives_every_claim_a_verdict_with_its_numbers, *boost::unit_test::label("integration")) {
+BOOST_AUTO_TEST_CASE(a_tiny_grid_gives_every_claim_a_verdict_with_its_numbers,
+                     *boost::unit_test::label("integration")) {
   const fs::path file = write_scene("tiny-section4", tiny_grid("0.4"));
   const fs::path dir = scratch("tiny-section4");
   const Result r = run_drumdem("study " + file.string() + " --out " + dir.string() + " --jobs 2 --quiet");

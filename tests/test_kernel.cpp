@@ -209,6 +209,45 @@ BOOST_AUTO_TEST_CASE(an_effects_couple_turns_the_pair_oppositely_and_a_wall_grai
   BOOST_TEST(a.ax[1] == 0.0);
 }
 
+// A viscous tangential force, -c slip, for testing that the kernel hands the wall's speed at the
+// evaluation's time to the laws: no effect of the thesis is proportional to the slip.
+struct ViscousSlip {
+  static constexpr const char* name = "test viscous slip";
+  static constexpr bool sets_tangential_force = true;
+  double c;  // N s/m
+  void add_tangential(const ContactGeometry& g, ContactForce& f) const {
+    f.tangential_x = -c * g.slip_x;
+    f.tangential_y = -c * g.slip_y;
+  }
+};
+
+// drum.spin_up: the wall's speed grows linearly from 0 at t = 0 to omega_d at t = spin_up, so a
+// grain at rest on the wall feels no slip at t = 0, half the full-speed slip at t = spin_up / 2,
+// and the full-speed slip from t = spin_up on (exactly as a wall without spin-up).
+BOOST_AUTO_TEST_CASE(a_spinning_up_wall_drags_a_grain_at_its_speed_at_the_evaluation_time) {
+  const double r = 5e-4, m = 4e-6, R = 0.01, omega = 3.0, spin_up = 0.4;
+  Grains g;
+  g.add(0.0, -R + r - 1e-5, 0, 0, 0, r, m, 0.5);  // at rest at the bottom, pressed into the wall
+  using Law = ContactLaw<NoDamping, ViscousSlip, NoCohesion>;
+  const auto tangential_at = [&](double time, double ramp) {
+    KernelSettings settings;
+    settings.wall = DrumWall{R, omega, ramp};
+    settings.max_radius = r;
+    ForceKernel<Law, Law> kernel(Law{.spring = {200.0}, .damping = {}, .friction = {1e-3}, .cohesion = {}},
+                                 Law{.spring = {200.0}, .damping = {}, .friction = {1e-3}, .cohesion = {}}, settings);
+    Accelerations a;
+    kernel.compute(g, Evaluation::trial(time), a);
+    return a.ax[0];
+  };
+  const double full = tangential_at(0.0, 0.0);
+  BOOST_TEST(full == 1e-3 * omega * R / m, boost::test_tools::tolerance(1e-12));  // -c slip, slip = -omega R
+  BOOST_TEST(tangential_at(0.0, spin_up) == 0.0);
+  BOOST_TEST(tangential_at(0.1, spin_up) == 0.25 * full, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(tangential_at(0.2, spin_up) == 0.5 * full, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(tangential_at(spin_up, spin_up) == full);
+  BOOST_TEST(tangential_at(5.0, spin_up) == full);
+}
+
 // Forwards to the real kernel and keeps every evaluation it was asked for.
 template <class Kernel>
 struct RecordingKernel {

@@ -271,14 +271,14 @@ class ForceKernel {
       }
     };
     // The wall last, then forces to accelerations.
+    const std::optional<DrumWall> wall = settings_.wall ? std::optional(settings_.wall->at(now)) : std::nullopt;
     const auto finish = [&](Block block, ContactEvents& wall_events) {
       const double g_acc = settings_.gravity.acceleration;
       const double* inverse_mass = g.inverse_mass.data();
       const double* inverse_inertia = g.inverse_inertia.data();
       for (std::size_t i = block.begin; i < block.end; ++i) {
         double sum_x = fx[i], sum_y = fy[i], sum_torque = torque[i];
-        if (settings_.wall)
-          add_wall(*settings_.wall, g, i, advance, keep, now, watch_fraction, wall_events, sum_x, sum_y, sum_torque);
+        if (wall) add_wall(*wall, g, i, advance, keep, now, watch_fraction, wall_events, sum_x, sum_y, sum_torque);
         fx[i] = sum_x * inverse_mass[i];
         fy[i] = sum_y * inverse_mass[i] - g_acc;
         torque[i] = sum_torque * inverse_inertia[i];

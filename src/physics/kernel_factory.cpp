@@ -33,7 +33,7 @@ EffectChoice choose_effects(const Scene& scene) {
 
 KernelSettings kernel_settings(const Scene& scene) {
   KernelSettings s;
-  if (scene.drum) s.wall = DrumWall{scene.drum->radius, scene.drum->angular_velocity()};
+  if (scene.drum) s.wall = DrumWall{scene.drum->radius, scene.drum->angular_velocity(), scene.drum->spin_up};
   s.gravity = Gravity{scene.gravity};
   s.max_radius = scene.max_radius();
   s.overlap_fault_fraction = scene.contact.overlap_fault_fraction;

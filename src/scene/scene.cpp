@@ -127,6 +127,8 @@ Scene build(const toml::value& root, const std::string& origin) {
     drum.radius = r.positive("radius");
     drum.rpm = r.number_or("rpm", 0.0);
     r.within("rpm", drum.rpm, -1e5, 1e5, false, false);
+    drum.spin_up = r.number_or("spin_up", 0.0);
+    r.within("spin_up", drum.spin_up, 0.0, 1e4, false, false);
     r.refuse_unknown_keys();
     scene.drum = drum;
   }
@@ -319,6 +321,11 @@ Scene build(const toml::value& root, const std::string& origin) {
     throw SceneError(origin + ": no grains: give a [fill] table, [[grains]] tables or [grains] from = \"FRAME.csv\"");
   if (scene.fill && !scene.grains.empty())
     throw SceneError(origin + ": give either [fill] or [[grains]] / [grains] from, not both");
+  // The analysis takes the drum at full speed (its frame's velocities subtract omega_d r).
+  if (scene.drum && scene.drum->spin_up > scene.run.transient)
+    throw SceneError(origin + ": drum.spin_up = " + exact_text(scene.drum->spin_up) +
+                     " s is out of range; allowed: at most run.transient (" + exact_text(scene.run.transient) +
+                     " s), so that the analysed frames are all at full speed");
   if (scene.fill && !scene.drum)
     throw SceneError(origin + ": [fill] generates grains inside the drum and needs a [drum] table");
 

@@ -40,7 +40,8 @@ struct FillSpec {
 struct DrumSpec {
   double radius = 0;                // m
   double rpm = 0;                   // counter-clockwise positive
-  double angular_velocity() const;  // rad/s
+  double spin_up = 0;               // s from rest to rpm, linearly from t = 0 (0: at full speed from t = 0)
+  double angular_velocity() const;  // rad/s, at full speed
 };
 
 // coulomb_slip: the thesis's slip-only Coulomb law (no force at zero slip); cundall_strack:

@@ -6,7 +6,7 @@ nlohmann::ordered_json scene_to_json(const Scene& s) {
   nlohmann::ordered_json j;
   j["name"] = s.name;
   j["gravity"] = s.gravity;
-  if (s.drum) j["drum"] = {{"radius", s.drum->radius}, {"rpm", s.drum->rpm}};
+  if (s.drum) j["drum"] = {{"radius", s.drum->radius}, {"rpm", s.drum->rpm}, {"spin_up", s.drum->spin_up}};
   auto& c = j["contact"];
   c["stiffness"] = s.contact.stiffness;
   if (s.contact.delta_max) {

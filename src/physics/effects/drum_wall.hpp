@@ -13,6 +13,15 @@ namespace drumdem {
 struct DrumWall {
   double radius;            // R, m
   double angular_velocity;  // omega_d, rad/s, counter-clockwise positive
+  double spin_up = 0;       // s: omega_d grows linearly from 0 at t = 0 to its value at t = spin_up
+
+  // The wall at time t: during the spin-up its speed is omega_d t / spin_up (drum.spin_up).
+  DrumWall at(double time) const {
+    if (!(spin_up > 0) || time >= spin_up) return *this;
+    DrumWall w = *this;
+    w.angular_velocity = angular_velocity * (time > 0 ? time / spin_up : 0.0);
+    return w;
+  }
 
   // True when grain i (centre at distance^2 r2 from the axis) touches the wall.
   bool touches(double r2, double grain_radius) const {
