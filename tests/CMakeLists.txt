@@ -2,8 +2,14 @@
 # regression (the golden file), study; and, on each case that starts the drumdem binary (a
 # boost::unit_test::label("integration") decorator), integration. Every Boost.Test case is
 # registered as its own ctest test; `ctest -L integration` runs the command-line tests alone.
+# The Boost.Test module (main, the label lister) is compiled once for every test executable.
+add_library(drumdem_test_main OBJECT test_main.cpp)
+target_link_libraries(drumdem_test_main PRIVATE Boost::unit_test_framework)
+target_compile_definitions(drumdem_test_main PRIVATE BOOST_TEST_DYN_LINK)
 function(drumdem_test name labels)
-  add_executable(${name} ${ARGN})
+  set(sources ${ARGN})
+  list(REMOVE_ITEM sources test_main.cpp)
+  add_executable(${name} ${sources} $<TARGET_OBJECTS:drumdem_test_main>)
   target_link_libraries(${name} PRIVATE drumdem_app Boost::unit_test_framework)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK)
   target_compile_definitions(${name} PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
