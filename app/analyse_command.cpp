@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "core/exact_text.hpp"
 #include "drumdem/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_status.hpp"
@@ -18,11 +20,11 @@
 namespace drumdem {
 
 namespace {
-double transient_of(const std::filesystem::path& run) {
+double scene_number(const std::filesystem::path& run, const char* table, const char* key) {
   std::ifstream in(run / "run.json");
   if (!in) return 0;
   try {
-    return nlohmann::json::parse(in)["scene"]["run"].value("transient", 0.0);
+    return nlohmann::json::parse(in)["scene"][table].value(key, 0.0);
   } catch (const std::exception&) {
     return 0;
   }
@@ -35,7 +37,12 @@ nlohmann::ordered_json or_null(const std::optional<double>& v) {
 
 RunMeasurements measure_run(const std::filesystem::path& run_dir, double skip_seconds,
                             const std::filesystem::path& out_dir, bool quiet) {
-  const double skip = skip_seconds >= 0 ? skip_seconds : transient_of(run_dir);
+  const double skip = skip_seconds >= 0 ? skip_seconds : scene_number(run_dir, "run", "transient");
+  // The drum-frame velocities subtract the full-speed omega r: frames of the spin-up would be wrong.
+  if (const double spin_up = scene_number(run_dir, "drum", "spin_up"); skip < spin_up)
+    throw std::runtime_error("--skip " + exact_text(skip) + " s is out of range for " + run_dir.string() +
+                             ": its drum spins up for " + exact_text(spin_up) +
+                             " s (drum.spin_up); allowed: --skip >= " + exact_text(spin_up));
   const RunFrames run = read_run(run_dir, skip);
   const SurfaceAnalysis surface = analyse_surface(run);
   if (run.status != to_string(RunStatus::completed) && !quiet)

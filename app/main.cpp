@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
                       "Validate the study, list its points and their estimated cost; run nothing");
   study_cmd
       ->add_flag("--report-only", study.report_only,
-                 "Write the report again from DIR/study.json (a finished study); run nothing")
+                 "Write the report again from DIR/study.json (a finished study); run no point")
       ->excludes("--plan");
 
   CLI11_PARSE(app, argc, argv);

@@ -358,6 +358,18 @@ int study_command(const StudyOptions& options) {
       throw StudyError(file.string() +
                        ": no such file (or not JSON); --report-only rewrites the report of a "
                        "finished study: run it first without --report-only");
+    // The points' ids encode only the swept values and seeds: the rest of what made them must match.
+    const auto& made = (*written)["study"];
+    const auto differs = [&](const char* field, const nlohmann::json& mine) {
+      if (made.value(field, nlohmann::json()) != mine)
+        throw StudyError(file.string() + ": its study's " + field + " is " +
+                         made.value(field, nlohmann::json()).dump() + ", " + options.study.string() + "'s is " +
+                         mine.dump() + ": was the study file changed since the study ran?");
+    };
+    differs("set", study.base_overrides());
+    differs("seeds", study.seeds);
+    if (std::filesystem::path(made.value("scene", "")).filename() != study.scene.filename())
+      differs("scene", study.scene.string());
     const auto& points = (*written)["points"];
     if (!points.is_array() || points.size() != study.points.size())
       throw StudyError(file.string() + " has " + std::to_string(points.is_array() ? points.size() : 0) +
@@ -371,11 +383,17 @@ int study_command(const StudyOptions& options) {
                          "': was the study file changed since the study ran?");
       all.push_back(points[k]);
     }
+    // The report describes the run that made the points, not this command.
     StudyReportSettings settings;
-    settings.jobs = options.jobs;
-    const nlohmann::ordered_json selection = write_study_report(study, all, nullptr, options.out, settings);
+    settings.ranks = made.value("ranks", 1);
+    settings.jobs = made.value("jobs", 1);
+    std::optional<Verification> verification;
+    if (study.verification != "none") verification = run_verification({study.verification == "quick"});
+    const nlohmann::ordered_json selection =
+        write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
     if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
-    std::printf("drumdem study: report %s (from %s; nothing run)\n", (options.out / "report.md").c_str(), file.c_str());
+    std::printf("drumdem study: report %s (from %s; no point run)\n", (options.out / "report.md").c_str(),
+                file.c_str());
     if (!study.claims.empty())
       std::printf("drumdem study: claims %s\n", (options.out / study.claims / "report.md").c_str());
     return exit_ok;

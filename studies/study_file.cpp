@@ -307,6 +307,20 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
     }
   }
   s.configurations = static_cast<int>(configurations);
+  // With several grids each [reference] value is swept, but their combination may not be.
+  if (!s.reference.empty()) {
+    const bool found_reference = std::any_of(s.points.begin(), s.points.end(), [&](const StudyPoint& p) {
+      for (const auto& [key, value] : p.settings)
+        if (s.reference.count(key) && s.reference.at(key) != value.label) return false;
+      return true;
+    });
+    if (!found_reference) {
+      std::string named;
+      for (const auto& [key, label] : s.reference) named += (named.empty() ? "" : ", ") + key + " = " + label;
+      throw StudyError(origin + ": [reference] (" + named +
+                       ") is no configuration of the grids; allowed: a combination one [[sweep]] runs");
+    }
+  }
 
   // Every point's scene is loaded now, so a bad value stops the study before anything runs.
   std::vector<Override> base;

@@ -103,6 +103,7 @@ struct GridPoint {
 struct Model {
   std::string name;
   std::vector<GridPoint> points;  // completed configurations only
+  std::vector<GridPoint> all;     // every configuration, completed or not
 };
 
 struct Sample {
@@ -183,7 +184,8 @@ ClaimTest slope_test(const std::vector<Sample>& s, int sign, const std::string& 
 }
 
 // A difference a - b of two samples, expected of a sign.
-ClaimTest difference_test(const Sample* a, const Sample* b, int sign, const std::string& what, const std::string& unit) {
+ClaimTest difference_test(const Sample* a, const Sample* b, int sign, const std::string& what,
+                          const std::string& unit) {
   ClaimTest t;
   t.what = what;
   t.unit = unit;
@@ -265,16 +267,27 @@ const Sample* at_x(const std::vector<Sample>& s, double x) {
 
 // The values of one axis that have a series of at least three points for an observable, the
 // other keys held at `fixed`: the Bo values with an rpm series, the rpm values with a Bo series.
+//
+// Only the longest such series count: the grid's own sweeps (Bo 0 ... 20 at 30 and 70 rpm), not
+// the three Bo values that the rpm sweep leaves at every other rpm. Points are counted whether
+// or not they completed, so a failed point does not drop its series.
 std::vector<double> values_with_series(const Model& m, Axis along, Axis of, const Fixed& fixed) {
   std::set<double> candidates;
-  for (const auto& p : m.points) candidates.insert(axis_of(p, of));
+  for (const auto& p : m.all) candidates.insert(axis_of(p, of));
+  std::map<double, std::size_t> length;
+  for (double v : candidates)
+    for (const auto& p : m.all) {
+      if (!same(axis_of(p, of), v)) continue;
+      if (of != Axis::rpm && along != Axis::rpm && along != Axis::froude && !same(p.rpm, fixed.rpm)) continue;
+      if (of != Axis::mu && along != Axis::mu && !same(p.mu, fixed.mu)) continue;
+      if (along == Axis::mu && p.mu == 0) continue;
+      ++length[v];
+    }
+  std::size_t longest = 0;
+  for (const auto& [v, n] : length) longest = std::max(longest, n);
   std::vector<double> out;
-  for (double v : candidates) {
-    const double rpm = of == Axis::rpm ? v : fixed.rpm;
-    const double bond = of == Axis::bond ? v : NAN;
-    const double mu = of == Axis::mu ? v : fixed.mu;
-    if (series(m, "angle_global_deg", along, rpm, bond, mu).size() >= 3) out.push_back(v);
-  }
+  for (const auto& [v, n] : length)
+    if (n >= 3 && n == longest) out.push_back(v);
   return out;
 }
 
@@ -290,7 +303,7 @@ const std::vector<ClaimText>& claim_texts() {
        "régions sont présentes dans les profils de vitesse mesurés (voir Figure 24(a)).",
        "As for the flowing region, it has a linear velocity profile. [...] The three regions are present in the "
        "measured velocity profiles.",
-       "Bo 0, 30 rpm: a flowing layer exists; a straight line through the profile's bins from the second (below the "
+       "Bo 0, 30 rpm: a straight line through the profile's bins from the second (below the "
        "one-diameter surface layer) to the flowing layer's depth has R^2 >= 0.95 (below 0.90: does not hold); "
        "below it the mean |velocity| in the drum frame is at most 10 % of the surface velocity (above 20 %: does "
        "not hold)."},
@@ -370,8 +383,7 @@ const std::vector<ClaimText>& claim_texts() {
        "Friction slightly tends to flatten the surface, or even to make it convex.",
        "At each Bo with a mu series (30 rpm): the slope of theta_bottom - theta_top (positive on a convex surface) "
        "against mu is positive."},
-      {"friction-leaves-global-angle", "4.3", "45",
-       "cet angle ne semble pas influencé par le coefficient de friction.",
+      {"friction-leaves-global-angle", "4.3", "45", "cet angle ne semble pas influencé par le coefficient de friction.",
        "This angle does not seem influenced by the friction coefficient.",
        "At each Bo with a mu series (30 rpm, mu 0.2 to 1): the global angle's spread is at most 1 degree (the "
        "study's tolerance)."},
@@ -479,18 +491,18 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
       if (const auto f = fitted_slope(x, y, u_empty)) {
         linear.value = f->r_squared;
         linear.uncertainty = 0;
-        linear.verdict = f->r_squared >= 0.95 ? Verdict::holds
+        linear.verdict = f->r_squared >= 0.95  ? Verdict::holds
                          : f->r_squared < 0.90 ? Verdict::does_not_hold
                                                : Verdict::not_resolved;
       }
       if (below_bins > 0 && surface->value > 0) {
         still.value = below / below_bins / surface->value;
         still.uncertainty = 0;
-        still.verdict = still.value <= 0.1 ? Verdict::holds : still.value > 0.2 ? Verdict::does_not_hold
-                                                                                : Verdict::not_resolved;
+        still.verdict = still.value <= 0.1  ? Verdict::holds
+                        : still.value > 0.2 ? Verdict::does_not_hold
+                                            : Verdict::not_resolved;
       }
     }
-    tests.push_back(level_test(at, 1e-9, 1.0, "flowing-layer depth at Bo 0, " + number(fixed.rpm) + " rpm", "R"));
     tests.push_back(linear);
     tests.push_back(still);
   } else if (id == "flowing-layer-thickens") {
@@ -508,7 +520,7 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
       if (const auto f = fitted_slope(x, y, u)) {
         t.value = f->r_squared;
         t.uncertainty = 0;
-        t.verdict = f->r_squared >= 0.95 ? Verdict::holds
+        t.verdict = f->r_squared >= 0.95  ? Verdict::holds
                     : f->r_squared < 0.90 ? Verdict::does_not_hold
                                           : Verdict::not_resolved;
       }
@@ -516,17 +528,17 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
     }
   } else if (id == "no-plug-flow-without-cohesion") {
     const auto s = series(m, "plug_flow_depth_over_R", Axis::rpm, NAN, 0.0, fixed.mu);
-    tests.push_back(level_test(at_x(s, fixed.rpm), 0.0, 0.05,
-                               "plug-flow depth at Bo 0, " + number(fixed.rpm) + " rpm", "R"));
+    tests.push_back(
+        level_test(at_x(s, fixed.rpm), 0.0, 0.05, "plug-flow depth at Bo 0, " + number(fixed.rpm) + " rpm", "R"));
   } else if (id == "plug-flow-grows-and-saturates") {
     const auto s = along_bond("plug_flow_depth_over_R", fixed.rpm);
     const Sample* first = s.empty() ? nullptr : &s.front();
     const Sample* last = s.empty() ? nullptr : &s.back();
-    tests.push_back(difference_test(last, first, +1,
-                                    "plug depth at the largest Bo minus at the smallest, " + number(fixed.rpm) + " rpm",
-                                    "R"));
+    tests.push_back(difference_test(
+        last, first, +1, "plug depth at the largest Bo minus at the smallest, " + number(fixed.rpm) + " rpm", "R"));
     tests.push_back(level_test(last, 0.25, 0.42, "plug depth at the largest Bo", "R"));
-    tests.push_back(bend_test(s, -1, "upper-half chord slope minus lower-half, plug depth against Bo", "R per unit Bo"));
+    tests.push_back(
+        bend_test(s, -1, "upper-half chord slope minus lower-half, plug depth against Bo", "R per unit Bo"));
   } else if (id == "plug-flow-independent-of-froude") {
     for (double b : bonds_with_rpm_series)
       if (b > 0)
@@ -549,8 +561,8 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
     per_rpm_slope("angle_top_deg", -1, "theta_top", "deg");
   } else if (id == "theta-mid-constant-with-cohesion") {
     for (double r : rpms_with_bond_series)
-      tests.push_back(
-          spread_test(along_bond("angle_mid_deg", r), 2.0, "spread of theta_mid over Bo at " + number(r) + " rpm", "deg"));
+      tests.push_back(spread_test(along_bond("angle_mid_deg", r), 2.0,
+                                  "spread of theta_mid over Bo at " + number(r) + " rpm", "deg"));
   } else if (id == "global-angle-follows-dury") {
     per_bond_slope("angle_global_deg", +1, "the global angle", "deg");
     std::vector<DuryPoint> points;
@@ -567,8 +579,8 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
         t.value = fit.residual_rms_deg;
         t.uncertainty = 0;
         t.verdict = fit.residual_rms_deg <= 1.5 ? Verdict::holds
-                    : fit.residual_rms_deg > 3 ? Verdict::does_not_hold
-                                               : Verdict::not_resolved;
+                    : fit.residual_rms_deg > 3  ? Verdict::does_not_hold
+                                                : Verdict::not_resolved;
       } catch (const std::exception& e) {
         t.what += " (no fit: " + std::string(e.what()) + ")";
       }
@@ -581,16 +593,16 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
       for (std::size_t k = 1; k + 1 < s.size(); ++k)
         if (!interior || s[k].value > interior->value) interior = &s[k];
       const Sample* end = s.empty() ? nullptr : (s.front().value > s.back().value ? &s.front() : &s.back());
-      tests.push_back(difference_test(interior, end, +1,
-                                      "largest interior global angle minus the larger end, " + number(r) + " rpm",
-                                      "deg"));
+      tests.push_back(difference_test(
+          interior, end, +1, "largest interior global angle minus the larger end, " + number(r) + " rpm", "deg"));
     }
   } else if (id == "friction-flattens-the-surface") {
     for (double b : bonds_with_mu_series) {
       const auto bottom = along_mu("angle_bottom_deg", b), top = along_mu("angle_top_deg", b);
       std::vector<Sample> convexity;
       for (const auto& p : bottom)
-        if (const Sample* q = at_x(top, p.x)) convexity.push_back({p.x, p.value - q->value, std::hypot(p.u, q->u), p.point});
+        if (const Sample* q = at_x(top, p.x))
+          convexity.push_back({p.x, p.value - q->value, std::hypot(p.u, q->u), p.point});
       tests.push_back(slope_test(convexity, +1, "slope of theta_bottom - theta_top against mu at Bo " + number(b),
                                  "deg per unit mu"));
     }
@@ -617,14 +629,14 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
     for (double b : bonds_with_rpm_series) {
       const auto s = along_froude("isoperimetric_ratio", b);
       tests.push_back(slope_test(s, -1, "slope of the ratio against Fr at Bo " + number(b), "per unit Fr"));
-      tests.push_back(
-          bend_test(s, +1, "upper-half chord slope minus lower-half, ratio against Fr at Bo " + number(b), "per unit Fr"));
+      tests.push_back(bend_test(s, +1, "upper-half chord slope minus lower-half, ratio against Fr at Bo " + number(b),
+                                "per unit Fr"));
     }
   } else if (id == "isoperimetric-rises-with-bond") {
     per_rpm_slope("isoperimetric_ratio", +1, "the ratio", "1");
   } else if (id == "sigma-theta-mid-grows-without-cohesion") {
-    tests.push_back(slope_test(along_froude("fluct_theta_mid_deg", 0.0), +1, "slope of sigma_theta_mid against Fr at Bo 0",
-                               "deg per unit Fr"));
+    tests.push_back(slope_test(along_froude("fluct_theta_mid_deg", 0.0), +1,
+                               "slope of sigma_theta_mid against Fr at Bo 0", "deg per unit Fr"));
   } else if (id == "sigma-theta-mid-levels-with-cohesion") {
     const auto upper_chord = [&](double b) -> std::optional<Sample> {
       const auto s = along_froude("fluct_theta_mid_deg", b);
@@ -649,8 +661,8 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
     const auto with = along_froude("fluct_spatiotemporal_over_d", largest_bond);
     const Sample* a = with.empty() ? nullptr : &with.back();
     const Sample* b = (a && largest_bond > 0) ? at_x(without, a->x) : nullptr;
-    tests.push_back(difference_test(a, b, +1,
-                                    "<sigma>/d at Bo " + number(largest_bond) + " minus at Bo 0, largest rpm", "1"));
+    tests.push_back(
+        difference_test(a, b, +1, "<sigma>/d at Bo " + number(largest_bond) + " minus at Bo 0, largest rpm", "1"));
   }
   std::vector<Verdict> verdicts;
   for (const auto& t : tests) verdicts.push_back(t.verdict);
@@ -658,27 +670,31 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
   return o;
 }
 
-// The models the study ran: one per friction law and dt (rolling resistance belongs to its law:
-// mu = 0 points run without it, as it needs friction).
+// The models the study ran: one per combination of the swept keys other than the grid's own
+// (drum.rpm, cohesion.bond, contact.friction): the friction law, dt, and any other key a study
+// sweeps, so that points of two schemes, say, are never pooled in one fit. Rolling resistance
+// belongs to its law: its mu = 0 points run without it (it needs friction).
 std::vector<Model> models_of(const Study& study, const StudyAnalysis& analysis, const Scene& base) {
   std::vector<Model> out;
   std::map<std::string, std::size_t> index;
   std::map<std::string, double> rolling;
   for (const auto& c : analysis.configurations) {
     std::string law = friction_model_key(base.contact.friction_model);
-    std::string rolling_label;
-    std::string dt = short_number(c.dt);
+    std::string rolling_label, others;
     for (const auto& [key, label] : c.settings) {
-      if (key == "contact.friction_model") law = label;
-      if (key == "rolling.friction") rolling_label = label;
+      if (key == "contact.friction_model")
+        law = label;
+      else if (key == "rolling.friction")
+        rolling_label = label;
+      else if (key != "drum.rpm" && key != "cohesion.bond" && key != "contact.friction" && key != "integrator.dt")
+        others += ", " + key.substr(key.find('.') + 1) + " " + label;
     }
-    const std::string key = law + ", dt " + dt;
+    const std::string key = law + others + ", dt " + short_number(c.dt);
     if (!index.count(key)) {
       index[key] = out.size();
-      out.push_back({key, {}});
+      out.push_back({key, {}, {}});
     }
     if (!rolling_label.empty()) rolling[key] = std::max(rolling[key], std::stod(rolling_label));
-    if (!c.completed()) continue;
     const auto value = [&](const std::string& k, double fallback) {
       const double v = axis_value(c, k);
       return std::isfinite(v) ? v : fallback;
@@ -687,7 +703,8 @@ std::vector<Model> models_of(const Study& study, const StudyAnalysis& analysis, 
                 value("contact.friction", base.contact.friction)};
     const double omega = p.rpm * 2 * std::numbers::pi / 60;
     p.froude = omega * omega * base.drum->radius / base.gravity;
-    out[index[key]].points.push_back(p);
+    out[index[key]].all.push_back(p);
+    if (c.completed()) out[index[key]].points.push_back(p);
   }
   for (auto& m : out) {
     const double r = rolling.count(m.name) ? rolling[m.name] : base.rolling.friction;
@@ -705,12 +722,19 @@ Scene base_scene(const Study& study) {
   for (const auto& o : study.base_overrides()) overrides.push_back(parse_override(o));
   Scene scene = load_scene(study.scene, overrides);
   if (!scene.drum)
-    throw StudyError(study.file.string() + ": claims = \"thesis-section4\" needs a drum scene; " + study.scene.string() +
-                     " has no [drum]");
+    throw StudyError(study.file.string() + ": claims = \"thesis-section4\" needs a drum scene; " +
+                     study.scene.string() + " has no [drum]");
   return scene;
 }
 
-Fixed fixed_values(const Scene& base) { return {base.drum->rpm, base.contact.friction}; }
+// The grid's fixed speed and friction (the thesis's 30 rpm and 0.6): the study's [reference]
+// values when it names them, otherwise the base scene's.
+Fixed fixed_values(const Study& study, const Scene& base) {
+  Fixed f{base.drum->rpm, base.contact.friction};
+  if (study.reference.count("drum.rpm")) f.rpm = std::stod(study.reference.at("drum.rpm"));
+  if (study.reference.count("contact.friction")) f.mu = std::stod(study.reference.at("contact.friction"));
+  return f;
+}
 
 // Markdown table cells cannot hold a bare '|'.
 std::string escaped(const std::string& text) {
@@ -727,7 +751,9 @@ std::string cell(const ClaimOutcome& o) {
       s += "n/a";
     else
       s += number(t.value) +
-           (!std::isfinite(t.uncertainty) ? " ± ? (no uncertainty)" : t.uncertainty > 0 ? " ± " + number(t.uncertainty, 2) : "") +
+           (!std::isfinite(t.uncertainty) ? " ± ? (no uncertainty)"
+            : t.uncertainty > 0           ? " ± " + number(t.uncertainty, 2)
+                                          : "") +
            (t.unit.empty() || t.unit == "1" ? "" : " " + t.unit);
     s += " (" + verdict_text(t.verdict) + ")";
   }
@@ -771,8 +797,9 @@ void figure(const std::filesystem::path& dir, const std::string& stem, const std
   } else {
     g << "plot ";
     for (std::size_t k = 0; k < curves.size(); ++k)
-      g << (k ? ", " : "") << "'" << stem << ".dat' index " << k << " using 1:2:3 with yerrorlines dt " << curves[k].dash
-        << " lc " << (k % 8 + 1) << " pt " << (k % 12 + 1) << " title '" << gp(curves[k].title) << "'";
+      g << (k ? ", " : "") << "'" << stem << ".dat' index " << k << " using 1:2:3 with yerrorlines dt "
+        << curves[k].dash << " lc " << (k % 8 + 1) << " pt " << (k % 12 + 1) << " title '" << gp(curves[k].title)
+        << "'";
     g << "\n";
   }
   run_gnuplot(dir / (stem + ".gp"), g.str());
@@ -854,16 +881,18 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
   int figure_number = 34;
   for (double b : bonds_rpm) {
     const std::string stem = "fig" + std::to_string(figure_number) + "-local-angles-vs-froude-bo" + number(b);
-    figure(dir, stem, "Local angles against Fr, Bo " + number(b) + " (thesis Figure " + std::to_string(figure_number) + ")",
-           "Fr", "angle (degrees)", curves_of(angles, Axis::froude, one(NAN, b, fixed.mu, "")));
+    figure(dir, stem,
+           "Local angles against Fr, Bo " + number(b) + " (thesis Figure " + std::to_string(figure_number) + ")", "Fr",
+           "angle (degrees)", curves_of(angles, Axis::froude, one(NAN, b, fixed.mu, "")));
     out.push_back({std::to_string(figure_number), stem + ".png"});
     if (figure_number < 36) ++figure_number;
   }
   figure_number = 37;
   for (double r : rpms_bond) {
     const std::string stem = "fig" + std::to_string(figure_number) + "-local-angles-vs-bond-rpm" + number(r);
-    figure(dir, stem, "Local angles against Bo, " + number(r) + " rpm (thesis Figure " + std::to_string(figure_number) + ")",
-           "Bo", "angle (degrees)", curves_of(angles, Axis::bond, one(r, NAN, fixed.mu, "")));
+    figure(dir, stem,
+           "Local angles against Bo, " + number(r) + " rpm (thesis Figure " + std::to_string(figure_number) + ")", "Bo",
+           "angle (degrees)", curves_of(angles, Axis::bond, one(r, NAN, fixed.mu, "")));
     out.push_back({std::to_string(figure_number), stem + ".png"});
     if (figure_number < 38) ++figure_number;
   }
@@ -878,7 +907,8 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
       {"fig30-plug-flow-vs-bond", "30", "Plug-flow depth against Bo (thesis Figure 30)", "Bo", "plug-flow depth d/R"},
       {"fig39-global-angle-vs-froude", "39, 41", "Global angle against Fr (thesis Figures 39, 41)", "Fr",
        "global angle (degrees)"},
-      {"fig42-global-angle-vs-bond", "42", "Global angle against Bo (thesis Figure 42)", "Bo", "global angle (degrees)"},
+      {"fig42-global-angle-vs-bond", "42", "Global angle against Bo (thesis Figure 42)", "Bo",
+       "global angle (degrees)"},
       {"fig43-44-local-angles-vs-mu", "43, 44", "Local angles against mu, 30 rpm (thesis Figures 43, 44)", "mu",
        "angle (degrees)"},
       {"fig45-global-angle-vs-mu", "45", "Global angle against mu, 30 rpm (thesis Figure 45)", "mu",
@@ -901,7 +931,8 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
     else if (s.stem == "fig26-surface-velocity-vs-bond")
       curves = curves_of({{"surface_velocity", "v_s"}}, Axis::bond, at_each_rpm(fixed.mu));
     else if (s.stem == "fig24-flowing-layer-vs-froude")
-      curves = curves_of({{"flowing_layer_depth_over_R", "depth"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
+      curves =
+          curves_of({{"flowing_layer_depth_over_R", "depth"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
     else if (s.stem == "fig29-plug-flow-vs-froude")
       curves = curves_of({{"plug_flow_depth_over_R", "plug"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
     else if (s.stem == "fig30-plug-flow-vs-bond")
@@ -919,8 +950,8 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
     else if (s.stem == "fig48-isoperimetric-vs-bond")
       curves = curves_of({{"isoperimetric_ratio", "ratio"}}, Axis::bond, at_each_rpm(fixed.mu));
     else if (s.stem == "fig51-fluctuations-vs-froude")
-      curves =
-          curves_of({{"fluct_spatiotemporal_over_d", "<sigma>/d"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
+      curves = curves_of({{"fluct_spatiotemporal_over_d", "<sigma>/d"}}, Axis::froude,
+                         at_each_bond(bonds_rpm, NAN, fixed.mu));
     else if (s.stem == "fig52-sigma-theta-mid-vs-froude")
       curves = curves_of({{"fluct_theta_mid_deg", "sigma"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
     else if (s.stem == "fig55-fluctuations-vs-bond")
@@ -929,7 +960,8 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
     out.push_back({s.thesis, s.stem + ".png"});
   }
   // Velocity profiles: against rpm at each Bo (Figure 24), against Bo (26), against mu (27).
-  const auto profiles = [&](const std::function<bool(const GridPoint&)>& keep, const std::function<std::string(const GridPoint&)>& name) {
+  const auto profiles = [&](const std::function<bool(const GridPoint&)>& keep,
+                            const std::function<std::string(const GridPoint&)>& name) {
     std::vector<std::pair<std::string, const Configuration*>> list;
     for (const auto& m : models)
       for (const auto& p : m.points)
@@ -964,7 +996,7 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
 
 ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis) {
   const Scene base = base_scene(study);
-  const Fixed fixed = fixed_values(base);
+  const Fixed fixed = fixed_values(study, base);
   const auto models = models_of(study, analysis, base);
   ThesisClaims out;
   for (const auto& m : models) out.models.push_back(m.name);
@@ -980,7 +1012,7 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
   std::filesystem::create_directories(dir);
   const ThesisClaims claims = evaluate_thesis_claims(study, analysis);
   const Scene base = base_scene(study);
-  const Fixed fixed = fixed_values(base);
+  const Fixed fixed = fixed_values(study, base);
   const auto models = models_of(study, analysis, base);
 
   json j;
@@ -988,8 +1020,12 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
   j["models"] = claims.models;
   j["rows"] = json::array();
   for (const auto& r : claims.rows) {
-    json row = {{"id", r.id},       {"section", r.section},   {"figures", r.figures},
-                {"quote_fr", r.quote_fr}, {"quote_en", r.quote_en}, {"criterion", r.criterion}};
+    json row = {{"id", r.id},
+                {"section", r.section},
+                {"figures", r.figures},
+                {"quote_fr", r.quote_fr},
+                {"quote_en", r.quote_en},
+                {"criterion", r.criterion}};
     row["outcomes"] = json::array();
     for (std::size_t k = 0; k < r.per_model.size(); ++k) {
       json o = {{"model", claims.models[k]}, {"verdict", verdict_text(r.per_model[k].verdict)}};
@@ -1039,8 +1075,10 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
   n = 0;
   for (const auto& r : claims.rows) {
     md << "### " << ++n << ". " << r.id << " (section " << r.section << ", Figure " << r.figures << ")\n\n"
-       << "> " << r.quote_fr << "\n\n*" << r.quote_en << "*\n\nTest: " << r.criterion << "\n\n| model | verdict and numbers |\n|---|---|\n";
-    for (std::size_t k = 0; k < r.per_model.size(); ++k) md << "| " << claims.models[k] << " | " << cell(r.per_model[k]) << " |\n";
+       << "> " << r.quote_fr << "\n\n*" << r.quote_en << "*\n\nTest: " << r.criterion
+       << "\n\n| model | verdict and numbers |\n|---|---|\n";
+    for (std::size_t k = 0; k < r.per_model.size(); ++k)
+      md << "| " << claims.models[k] << " | " << cell(r.per_model[k]) << " |\n";
     md << "\n";
   }
   md << "## Figures (the thesis's data figures, both models on the same axes: one dash type per model)\n\n";

@@ -18,6 +18,13 @@
 // a run: the flowing-layer and plug-flow depths, the isoperimetric ratio, the fluctuations) can
 // hold a range it lies in, but can resolve nothing else: its tests are "not resolved". A fitted
 // slope always has one (from the residuals when its points have none).
+// Three tests judge a shape, not a value, and have fixed thresholds instead: the R^2 of a straight
+// line (a linear profile, a surface velocity linear in rpm: holds >= 0.95, does not hold < 0.90),
+// the still layer's speed (holds <= 10 %, does not hold > 20 % of the surface velocity) and the
+// Dury fit's RMS residual (holds <= 1.5 degrees, does not hold > 3); between: not resolved.
+// Series: a trend along Fr (rpm) is tested at each Bo the grid sweeps rpm at (mu at the study's
+// reference value, else the base scene's); along Bo at each rpm the grid sweeps Bo at (only the
+// longest such series: the grid's own Bo sweeps); along mu at each Bo it sweeps mu at.
 // A claim holds when each of its tests holds; it does not hold when any does not.
 #include <filesystem>
 #include <optional>

@@ -151,20 +151,21 @@ Values as_the_thesis_says(double rpm, double fr, double bond, double mu) {
   return v;
 }
 
-// Measurements that contradict every claim.
+// Measurements that contradict every test of every claim.
 Values against_the_thesis(double rpm, double fr, double bond, double mu) {
   Values v;
   auto& o = v.observables;
   const double depth = 0.6 - 2 * fr;
-  const double surface = 2 - 0.01 * rpm + 0.02 * bond + 0.5 * mu;
+  // Falling with rpm, and not on a line (R^2 0.87 over 30, 70, 100 rpm).
+  const double surface = (rpm <= 30 ? 1.0 : rpm <= 70 ? 0.85 : 0.4) * (1 + 0.02 * bond) + 0.5 * mu;
   o["flowing_layer_depth_over_R"] = depth + 0.3 * mu;
   o["surface_velocity"] = surface;
-  o["plug_flow_depth_over_R"] = 0.2 + 0.06 * bond + 1.0 * fr;
+  o["plug_flow_depth_over_R"] = 0.5 + 0.3 * std::exp(-bond / 3) + 1.0 * fr;  // falling, flattening, deep
   o["angle_bottom_deg"] = 20 + 30 * fr - 1.0 * bond - 3 * mu;
   o["angle_mid_deg"] = 25 - 20 * fr + 0.5 * bond;
   o["angle_top_deg"] = 26 + 30 * fr + 0.5 * bond + 3 * mu;
   o["angle_global_deg"] = 50 - 100 * fr + 0.3 * bond + 5 * mu;
-  o["isoperimetric_ratio"] = 0.7 + 1.0 * fr - 0.01 * bond;
+  o["isoperimetric_ratio"] = 0.7 + 0.3 * (1 - std::exp(-fr / 0.05)) - 0.01 * bond;  // rising, flattening
   o["fluct_theta_mid_deg"] = 3 - 5 * fr + 20 * fr * bond;
   o["fluct_spatiotemporal_over_d"] = 2 - 3 * fr - 0.05 * bond;
   v.profile = [=](double d) { return d <= 0.8 * depth ? surface : 0.5 * surface; };
@@ -224,17 +225,19 @@ BOOST_AUTO_TEST_CASE(every_claim_holds_on_a_grid_made_as_the_thesis_describes, *
     }
 }
 
-BOOST_AUTO_TEST_CASE(every_claim_fails_on_a_grid_made_against_the_thesis, *boost::unit_test::label("unit")) {
+// Every test of every claim, not only one per claim: each test's "does not hold" can be reached.
+BOOST_AUTO_TEST_CASE(every_test_of_every_claim_fails_on_a_grid_made_against_the_thesis,
+                     *boost::unit_test::label("unit")) {
   const auto claims = claims_of(against_the_thesis);
   BOOST_TEST(claims.rows.size() == 25u);
   for (const auto& row : claims.rows)
     for (std::size_t k = 0; k < row.per_model.size(); ++k) {
-      std::string detail;
+      BOOST_TEST(row.per_model[k].verdict == Verdict::does_not_hold, row.id << ", " << claims.models[k]);
+      BOOST_TEST(!row.per_model[k].tests.empty(), row.id);
       for (const auto& t : row.per_model[k].tests)
-        detail += t.what + " = " + std::to_string(t.value) + " +- " + std::to_string(t.uncertainty) + " (" +
-                  drumdem::verdict_text(t.verdict) + "); ";
-      BOOST_TEST(row.per_model[k].verdict == Verdict::does_not_hold,
-                 row.id << ", " << claims.models[k] << ": " << detail);
+        BOOST_TEST(t.verdict == Verdict::does_not_hold, row.id << ", " << claims.models[k] << ": " << t.what << " = "
+                                                               << t.value << " +- " << t.uncertainty << " ("
+                                                               << drumdem::verdict_text(t.verdict) << ")");
     }
 }
 
@@ -273,8 +276,13 @@ BOOST_AUTO_TEST_CASE(a_tiny_grid_gives_every_claim_a_verdict_with_its_numbers,
   fs::remove_all(dir / "points");  // nothing left to run from: the report comes from study.json
   const Result again = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");
   BOOST_TEST_REQUIRE(again.status == 0, again.output);
-  BOOST_TEST(contains(again.output, "nothing run"));
+  BOOST_TEST(contains(again.output, "no point run"));
   BOOST_TEST(slurp(claims_dir / "claims.json") == before);
+  // A study file changed since (another run.duration) is refused, naming what differs.
+  const fs::path changed = write_scene("tiny-section4-changed", tiny_grid("0.5"));
+  const Result refused = run_drumdem("study " + changed.string() + " --out " + dir.string() + " --report-only");
+  BOOST_TEST(refused.status != 0);
+  BOOST_TEST(contains(refused.output, "its study's set is"), refused.output);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -89,6 +89,20 @@ BOOST_AUTO_TEST_CASE(an_existing_run_is_kept_unless_forced, *boost::unit_test::l
                  .status == 0);
 }
 
+// The analysis subtracts the drum's full-speed motion: frames of its spin-up are refused.
+BOOST_AUTO_TEST_CASE(analyse_refuses_frames_of_the_drums_spin_up, *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("spin-up", small_drum);
+  const fs::path out = scratch("spin-up");
+  BOOST_TEST_REQUIRE(run_drumdem("run " + scene.string() + " --out " + out.string() +
+                                 " --no-snapshot --quiet --set run.duration=0.1 --set run.fps=40 --set "
+                                 "run.transient=0.05 --set drum.spin_up=0.05")
+                         .status == 0);
+  const Result early = run_drumdem("analyse " + out.string() + " --skip 0.02");
+  BOOST_TEST(early.status != 0);
+  BOOST_TEST(contains(early.output, "its drum spins up for 0.05 s (drum.spin_up); allowed: --skip >= 0.05"),
+             early.output);
+}
+
 BOOST_AUTO_TEST_CASE(bad_input_writes_nothing, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("bad", small_drum);
   const fs::path out = scratch("bad-out");

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "integrators/integrators.hpp"
+#include "physics/kernel_factory.hpp"
 #include "scene/initial_state.hpp"
 #include "scene/scene.hpp"
 
@@ -106,6 +107,15 @@ BOOST_AUTO_TEST_CASE(shipped_scenes_load) {
   BOOST_TEST(load_scene(DRUMDEM_SOURCE_DIR "/scenes/thesis-drum-cohesive.toml").cohesion.bond == 10.0);
   const Grains g = initial_grains(thesis);
   BOOST_TEST(g.size() == 4000u);
+}
+
+// drum.spin_up reaches the kernel's wall (physics/kernel_factory.cpp); 0 when not given.
+BOOST_AUTO_TEST_CASE(the_drum_spin_up_reaches_the_kernels_wall) {
+  const Scene ramped = load_scene(DRUMDEM_SOURCE_DIR "/scenes/small-drum.toml", {parse_override("drum.spin_up=0.25")});
+  BOOST_TEST(ramped.drum->spin_up == 0.25);
+  BOOST_TEST(kernel_settings(ramped).wall->spin_up == 0.25);
+  BOOST_TEST(kernel_settings(ramped).wall->angular_velocity == ramped.drum->angular_velocity());
+  BOOST_TEST(kernel_settings(load_scene(DRUMDEM_SOURCE_DIR "/scenes/small-drum.toml")).wall->spin_up == 0.0);
 }
 
 BOOST_AUTO_TEST_CASE(overrides_set_any_key) {
