@@ -134,12 +134,20 @@ struct Fixed {
   double rpm, mu;
 };
 
-// An observable's value at a point; plug-flow depth without an inflection is no plug flow: 0.
+// An observable's value at a point. A run whose profile has no inflection has no plug flow: depth
+// 0. The configuration's mean then counts such seeds as 0, its uncertainty is their scatter (none
+// for one seed: a single run's "no plug flow" is not an exact zero).
 std::optional<std::pair<double, double>> observable(const GridPoint& p, const std::string& name) {
   const auto it = p.c->observables.find(name);
   if (it == p.c->observables.end() || !it->second.value) {
-    if (name == "plug_flow_depth_over_R") return std::make_pair(0.0, 0.0);
-    return std::nullopt;
+    if (name != "plug_flow_depth_over_R" || p.c->runs.empty()) return std::nullopt;
+    const double n = static_cast<double>(p.c->runs.size());
+    std::vector<double> depths;
+    for (const auto* r : p.c->runs) depths.push_back(json_optional_number((*r)["observables"], name).value_or(0.0));
+    double mean = 0, s2 = 0;
+    for (double d : depths) mean += d / n;
+    for (double d : depths) s2 += (d - mean) * (d - mean) / std::max(1.0, n - 1);
+    return std::make_pair(mean, n > 1 ? std::sqrt(s2 / n) : NAN);
   }
   double value = *it->second.value;
   if (name == "surface_velocity") value = std::abs(value);  // the thesis's figures plot it negative

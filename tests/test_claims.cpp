@@ -139,7 +139,7 @@ Values as_the_thesis_says(double rpm, double fr, double bond, double mu) {
   const double surface = 0.01 * rpm * (1 - 0.04 * bond);
   o["flowing_layer_depth_over_R"] = depth;
   o["surface_velocity"] = surface;
-  if (bond > 0) o["plug_flow_depth_over_R"] = 0.33 * (1 - std::exp(-bond / 3));  // none without cohesion
+  o["plug_flow_depth_over_R"] = 0.01 + 0.33 * (1 - std::exp(-bond / 3));  // hardly any without cohesion
   o["angle_bottom_deg"] = 20 - 30 * fr + 1.0 * bond + 3 * (mu - 0.6);
   o["angle_mid_deg"] = 25 + 20 * fr;
   o["angle_top_deg"] = 26 + 100 * fr - 600 * fr * fr - 0.5 * bond - 3 * (mu - 0.6);  // peaks near Fr 0.08
