@@ -780,7 +780,8 @@ std::string gp(const std::string& text) {
 struct Curve {
   std::string title;
   std::vector<Sample> samples;
-  int dash;
+  int dash;        // one per model
+  int colour = 1;  // one per observable and fixed value, the same in every model
 };
 
 void figure(const std::filesystem::path& dir, const std::string& stem, const std::string& title,
@@ -806,8 +807,8 @@ void figure(const std::filesystem::path& dir, const std::string& stem, const std
     g << "plot ";
     for (std::size_t k = 0; k < curves.size(); ++k)
       g << (k ? ", " : "") << "'" << stem << ".dat' index " << k << " using 1:2:3 with yerrorlines dt "
-        << curves[k].dash << " lc " << (k % 8 + 1) << " pt " << (k % 12 + 1) << " title '" << gp(curves[k].title)
-        << "'";
+        << curves[k].dash << " lc " << ((curves[k].colour - 1) % 8 + 1) << " pt " << (curves[k].dash * 2 % 12 + 4)
+        << " title '" << gp(curves[k].title) << "'";
     g << "\n";
   }
   run_gnuplot(dir / (stem + ".gp"), g.str());
@@ -862,11 +863,14 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
   const auto curves_of = [&](const std::vector<std::pair<std::string, std::string>>& observables, Axis axis,
                              const std::function<std::vector<std::pair<std::string, std::vector<double>>>()>& fixings) {
     std::vector<Curve> curves;
-    for (std::size_t mi = 0; mi < models.size(); ++mi)
+    for (std::size_t mi = 0; mi < models.size(); ++mi) {
+      int colour = 0;
       for (const auto& [fix_label, fix] : fixings())
         for (const auto& [name, symbol] : observables)
           curves.push_back({symbol + (fix_label.empty() ? "" : ", " + fix_label) + ", " + models[mi].name,
-                            series(models[mi], name, axis, fix[0], fix[1], fix[2]), static_cast<int>(mi) + 1});
+                            series(models[mi], name, axis, fix[0], fix[1], fix[2]), static_cast<int>(mi) + 1,
+                            ++colour});
+    }
     return curves;
   };
   const auto at_each_bond = [&](const std::set<double>& bonds, double rpm, double mu) {
