@@ -780,8 +780,9 @@ std::string gp(const std::string& text) {
 struct Curve {
   std::string title;
   std::vector<Sample> samples;
-  int dash;        // one per model
-  int colour = 1;  // one per observable and fixed value, the same in every model
+  int dash;            // one per model
+  int colour = 1;      // one per observable and fixed value, the same in every model
+  bool model = false;  // a model's curve (a thin line, no points), not measurements
 };
 
 void figure(const std::filesystem::path& dir, const std::string& stem, const std::string& title,
@@ -806,9 +807,12 @@ void figure(const std::filesystem::path& dir, const std::string& stem, const std
   } else {
     g << "plot ";
     for (std::size_t k = 0; k < curves.size(); ++k)
-      g << (k ? ", " : "") << "'" << stem << ".dat' index " << k << " using 1:2:3 with yerrorlines dt "
-        << curves[k].dash << " lc " << ((curves[k].colour - 1) % 8 + 1) << " pt " << (curves[k].dash * 2 % 12 + 4)
-        << " title '" << gp(curves[k].title) << "'";
+      g << (k ? ", " : "") << "'" << stem << ".dat' index " << k
+        << (curves[k].model ? " using 1:2 with lines lw 0.8 dt 3"
+                            : " using 1:2:3 with yerrorlines dt " + std::to_string(curves[k].dash))
+        << " lc " << ((curves[k].colour - 1) % 8 + 1)
+        << (curves[k].model ? "" : " pt " + std::to_string(curves[k].dash * 2 % 12 + 4)) << " title '"
+        << gp(curves[k].title) << "'";
     g << "\n";
   }
   run_gnuplot(dir / (stem + ".gp"), g.str());
@@ -850,6 +854,7 @@ struct FigureSpec {
 // The counterparts of the thesis's data figures: both models on the same axes (a model per dash
 // type). Returns (thesis figure, png) pairs for the report.
 std::vector<std::pair<std::string, std::string>> write_figures(const std::vector<Model>& models, const Fixed& fixed,
+                                                               double drum_radius, double gravity,
                                                                const std::filesystem::path& dir) {
   std::vector<std::pair<std::string, std::string>> out;
   std::set<double> bonds_rpm, rpms_bond, bonds_mu;
@@ -949,9 +954,39 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
       curves = curves_of({{"plug_flow_depth_over_R", "plug"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
     else if (s.stem == "fig30-plug-flow-vs-bond")
       curves = curves_of({{"plug_flow_depth_over_R", "plug"}}, Axis::bond, at_each_rpm(fixed.mu));
-    else if (s.stem == "fig39-global-angle-vs-froude")
+    else if (s.stem == "fig39-global-angle-vs-froude") {
       curves = curves_of({{"angle_global_deg", "Theta"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig42-global-angle-vs-bond")
+      // Figure 41: the cohesive Dury model fitted to each model's mu = 0.6 points (as claim 14).
+      for (const auto& m : models) {
+        std::vector<DuryPoint> points;
+        for (const auto& p : m.points)
+          if (same(p.mu, fixed.mu))
+            if (const auto v = observable(p, "angle_global_deg"))
+              points.push_back({p.rpm * 2 * std::numbers::pi / 60, drum_radius, p.bond, p.mu, v->first});
+        if (points.size() < 3) continue;
+        DuryFit fit;
+        try {
+          fit = fit_dury(points);
+        } catch (const std::exception&) {
+          continue;
+        }
+        int colour = 0;
+        for (double b : bonds_rpm) {
+          Curve c{"Dury model, Bo " + number(b) + ", " + m.name + " (c = " + number(fit.c) + " s/m^2)",
+                  {},
+                  1,
+                  ++colour,
+                  true};
+          for (int k = 0; k <= 40; ++k) {
+            const double rpm = 2.5 * k + 5;
+            const double omega = rpm * 2 * std::numbers::pi / 60;
+            const DuryPoint q{omega, drum_radius, b, fixed.mu, 0.0};
+            c.samples.push_back({omega * omega * drum_radius / gravity, dury_angle_deg(fit.c, q), 0.0, nullptr});
+          }
+          curves.push_back(std::move(c));
+        }
+      }
+    } else if (s.stem == "fig42-global-angle-vs-bond")
       curves = curves_of({{"angle_global_deg", "Theta"}}, Axis::bond, at_each_rpm(fixed.mu));
     else if (s.stem == "fig43-44-local-angles-vs-mu")
       curves = curves_of(angles, Axis::mu, at_each_bond(bonds_mu, fixed.rpm, NAN));
@@ -1053,7 +1088,7 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
     j["rows"].push_back(row);
   }
 
-  const auto figures = write_figures(models, fixed, dir);
+  const auto figures = write_figures(models, fixed, base.drum->radius, base.gravity, dir);
 
   std::ostringstream md;
   md << "# The thesis's section 4, claim by claim: " << study.name << "\n\n";
