@@ -338,6 +338,8 @@ json selection_of(const Study& study, const std::vector<Configuration>& configs)
   json selection = json::array();
   if (!study.sweeps("integrator.dt")) return selection;
   for (const auto& [family, members] : dt_families(configs)) {
+    // One dt is no ladder: nothing to select (a [[sweep]] study may tie each law to its own dt).
+    if (members.size() < 2) continue;
     const Configuration* chosen = nullptr;
     std::string stopped_by;
     std::set<std::string> noisy;

@@ -14,8 +14,9 @@
 //    the report says so); "resolved" means |error| > 2 u: the observable is still changing.
 //  - velocity_profile: the RMS over depth bins of the difference of the rotating-frame profile
 //    from the reference's; its uncertainty is the RMS of the bins' combined uncertainties.
-//  - dt selection, per family (the configurations that differ only by integrator.dt): the
-//    largest dt such that it and every finer dt completed and stayed within every tolerance.
+//  - dt selection, per family (the configurations that differ only by integrator.dt) with two
+//    dts or more: the largest dt such that it and every finer dt completed and stayed within
+//    every tolerance.
 //    Its cost for a thesis-length run (50 s simulated) is the measured wall time per simulated
 //    second times 50, against the same at the thesis's dt of 5e-6 s (measured when that dt is
 //    in the family, otherwise scaled from the family's finest dt by the number of steps).
