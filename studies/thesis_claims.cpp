@@ -299,6 +299,16 @@ std::vector<double> values_with_series(const Model& m, Axis along, Axis of, cons
   return out;
 }
 
+// The global angles the cohesive Dury model is fitted to: every completed point at the grid's mu.
+std::vector<DuryPoint> dury_points(const Model& m, const Fixed& fixed, double drum_radius) {
+  std::vector<DuryPoint> points;
+  for (const auto& p : m.points)
+    if (same(p.mu, fixed.mu))
+      if (const auto v = observable(p, "angle_global_deg"))
+        points.push_back({p.rpm * 2 * std::numbers::pi / 60, drum_radius, p.bond, p.mu, v->first});
+  return points;
+}
+
 struct ClaimText {
   const char *id, *section, *figures, *quote_fr, *quote_en, *criterion;
 };
@@ -573,11 +583,7 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
                                   "spread of theta_mid over Bo at " + number(r) + " rpm", "deg"));
   } else if (id == "global-angle-follows-dury") {
     per_bond_slope("angle_global_deg", +1, "the global angle", "deg");
-    std::vector<DuryPoint> points;
-    for (const auto& p : m.points)
-      if (same(p.mu, fixed.mu))
-        if (const auto v = observable(p, "angle_global_deg"))
-          points.push_back({p.rpm * 2 * std::numbers::pi / 60, base.drum->radius, p.bond, p.mu, v->first});
+    const auto points = dury_points(m, fixed, base.drum->radius);
     ClaimTest t{"RMS residual of the Dury fit", NAN, NAN, "deg", Verdict::not_measured};
     if (points.size() >= 3) {
       try {
@@ -682,7 +688,7 @@ ClaimOutcome evaluate(const std::string& id, const Model& m, const Fixed& fixed,
 // (drum.rpm, cohesion.bond, contact.friction): the friction law, dt, and any other key a study
 // sweeps, so that points of two schemes, say, are never pooled in one fit. Rolling resistance
 // belongs to its law: its mu = 0 points run without it (it needs friction).
-std::vector<Model> models_of(const Study& study, const StudyAnalysis& analysis, const Scene& base) {
+std::vector<Model> models_of(const StudyAnalysis& analysis, const Scene& base) {
   std::vector<Model> out;
   std::map<std::string, std::size_t> index;
   std::map<std::string, double> rolling;
@@ -721,7 +727,6 @@ std::vector<Model> models_of(const Study& study, const StudyAnalysis& analysis, 
       m.name = m.name.substr(0, comma) + " + rolling " + number(r) + m.name.substr(comma);
     }
   }
-  (void)study;
   return out;
 }
 
@@ -847,10 +852,6 @@ void profile_figure(const std::filesystem::path& dir, const std::string& stem, c
   run_gnuplot(dir / (stem + ".gp"), g.str());
 }
 
-struct FigureSpec {
-  std::string stem, thesis, title, x_label, y_label;
-};
-
 // The counterparts of the thesis's data figures: both models on the same axes (a model per dash
 // type). Returns (thesis figure, png) pairs for the report.
 std::vector<std::pair<std::string, std::string>> write_figures(const std::vector<Model>& models, const Fixed& fixed,
@@ -865,12 +866,13 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
   }
   const std::vector<std::pair<std::string, std::string>> angles = {
       {"angle_bottom_deg", "theta_{bottom}"}, {"angle_mid_deg", "theta_{mid}"}, {"angle_top_deg", "theta_{top}"}};
+  using Fixings = std::vector<std::pair<std::string, std::vector<double>>>;  // label, {rpm, Bo, mu}
   const auto curves_of = [&](const std::vector<std::pair<std::string, std::string>>& observables, Axis axis,
-                             const std::function<std::vector<std::pair<std::string, std::vector<double>>>()>& fixings) {
+                             const Fixings& fixings) {
     std::vector<Curve> curves;
     for (std::size_t mi = 0; mi < models.size(); ++mi) {
       int colour = 0;
-      for (const auto& [fix_label, fix] : fixings())
+      for (const auto& [fix_label, fix] : fixings)
         for (const auto& [name, symbol] : observables)
           curves.push_back({symbol + (fix_label.empty() ? "" : ", " + fix_label) + ", " + models[mi].name,
                             series(models[mi], name, axis, fix[0], fix[1], fix[2]), static_cast<int>(mi) + 1,
@@ -878,29 +880,16 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
     }
     return curves;
   };
-  const auto at_each_bond = [&](const std::set<double>& bonds, double rpm, double mu) {
-    return [&bonds, rpm, mu] {
-      std::vector<std::pair<std::string, std::vector<double>>> f;
-      for (double b : bonds) f.push_back({"Bo " + number(b), {rpm, b, mu}});
-      return f;
-    };
-  };
-  const auto at_each_rpm = [&](double mu) {
-    return [&rpms_bond, mu] {
-      std::vector<std::pair<std::string, std::vector<double>>> f;
-      for (double r : rpms_bond) f.push_back({number(r) + " rpm", {r, NAN, mu}});
-      return f;
-    };
-  };
-  const auto one = [](double rpm, double bond, double mu, const std::string& label) {
-    return [=] { return std::vector<std::pair<std::string, std::vector<double>>>{{label, {rpm, bond, mu}}}; };
-  };
+  Fixings each_bond_of_rpm_series, each_rpm_of_bond_series, each_bond_of_mu_series;
+  for (double b : bonds_rpm) each_bond_of_rpm_series.push_back({"Bo " + number(b), {NAN, b, fixed.mu}});
+  for (double r : rpms_bond) each_rpm_of_bond_series.push_back({number(r) + " rpm", {r, NAN, fixed.mu}});
+  for (double b : bonds_mu) each_bond_of_mu_series.push_back({"Bo " + number(b), {fixed.rpm, b, NAN}});
   int figure_number = 34;
   for (double b : bonds_rpm) {
     const std::string stem = "fig" + std::to_string(figure_number) + "-local-angles-vs-froude-bo" + number(b);
     figure(dir, stem,
            "Local angles against Fr, Bo " + number(b) + " (thesis Figure " + std::to_string(figure_number) + ")", "Fr",
-           "angle (degrees)", curves_of(angles, Axis::froude, one(NAN, b, fixed.mu, "")));
+           "angle (degrees)", curves_of(angles, Axis::froude, {{"", {NAN, b, fixed.mu}}}));
     out.push_back({std::to_string(figure_number), stem + ".png"});
     if (figure_number < 36) ++figure_number;
   }
@@ -909,60 +898,69 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
     const std::string stem = "fig" + std::to_string(figure_number) + "-local-angles-vs-bond-rpm" + number(r);
     figure(dir, stem,
            "Local angles against Bo, " + number(r) + " rpm (thesis Figure " + std::to_string(figure_number) + ")", "Bo",
-           "angle (degrees)", curves_of(angles, Axis::bond, one(r, NAN, fixed.mu, "")));
+           "angle (degrees)", curves_of(angles, Axis::bond, {{"", {r, NAN, fixed.mu}}}));
     out.push_back({std::to_string(figure_number), stem + ".png"});
     if (figure_number < 38) ++figure_number;
   }
+  struct FigureSpec {
+    std::string stem, thesis, title, x_label, y_label;
+    std::vector<std::pair<std::string, std::string>> observables;  // name, legend symbol
+    Axis axis;
+    const Fixings& curves;  // one curve per fixed value (and model)
+  };
+  const std::vector<std::pair<std::string, std::string>> surface = {{"surface_velocity", "v_s"}},
+                                                         global = {{"angle_global_deg", "Theta"}},
+                                                         plug = {{"plug_flow_depth_over_R", "plug"}},
+                                                         ratio = {{"isoperimetric_ratio", "ratio"}},
+                                                         fluctuations = {{"fluct_spatiotemporal_over_d", "<sigma>/d"}};
   const std::vector<FigureSpec> specs = {
       {"fig24-surface-velocity-vs-rpm", "24", "Surface velocity against rpm (the profiles' d/R = 0, thesis Figure 24)",
-       "rpm", "|surface velocity| (m/s)"},
+       "rpm", "|surface velocity| (m/s)", surface, Axis::rpm, each_bond_of_rpm_series},
       {"fig26-surface-velocity-vs-bond", "26", "Surface velocity against Bo (thesis Figures 24(b,c), 26)", "Bo",
-       "|surface velocity| (m/s)"},
-      {"fig24-flowing-layer-vs-froude", "24(a)", "Flowing-layer depth against Fr (thesis Figure 24(a), dashes)", "Fr",
-       "flowing-layer depth d/R"},
-      {"fig29-plug-flow-vs-froude", "29", "Plug-flow depth against Fr (thesis Figure 29)", "Fr", "plug-flow depth d/R"},
-      {"fig30-plug-flow-vs-bond", "30", "Plug-flow depth against Bo (thesis Figure 30)", "Bo", "plug-flow depth d/R"},
+       "|surface velocity| (m/s)", surface, Axis::bond, each_rpm_of_bond_series},
+      {"fig24-flowing-layer-vs-froude",
+       "24(a)",
+       "Flowing-layer depth against Fr (thesis Figure 24(a), dashes)",
+       "Fr",
+       "flowing-layer depth d/R",
+       {{"flowing_layer_depth_over_R", "depth"}},
+       Axis::froude,
+       each_bond_of_rpm_series},
+      {"fig29-plug-flow-vs-froude", "29", "Plug-flow depth against Fr (thesis Figure 29)", "Fr", "plug-flow depth d/R",
+       plug, Axis::froude, each_bond_of_rpm_series},
+      {"fig30-plug-flow-vs-bond", "30", "Plug-flow depth against Bo (thesis Figure 30)", "Bo", "plug-flow depth d/R",
+       plug, Axis::bond, each_rpm_of_bond_series},
       {"fig39-global-angle-vs-froude", "39, 41", "Global angle against Fr (thesis Figures 39, 41)", "Fr",
-       "global angle (degrees)"},
-      {"fig42-global-angle-vs-bond", "42", "Global angle against Bo (thesis Figure 42)", "Bo",
-       "global angle (degrees)"},
+       "global angle (degrees)", global, Axis::froude, each_bond_of_rpm_series},
+      {"fig42-global-angle-vs-bond", "42", "Global angle against Bo (thesis Figure 42)", "Bo", "global angle (degrees)",
+       global, Axis::bond, each_rpm_of_bond_series},
       {"fig43-44-local-angles-vs-mu", "43, 44", "Local angles against mu, 30 rpm (thesis Figures 43, 44)", "mu",
-       "angle (degrees)"},
+       "angle (degrees)", angles, Axis::mu, each_bond_of_mu_series},
       {"fig45-global-angle-vs-mu", "45", "Global angle against mu, 30 rpm (thesis Figure 45)", "mu",
-       "global angle (degrees)"},
+       "global angle (degrees)", global, Axis::mu, each_bond_of_mu_series},
       {"fig47-isoperimetric-vs-froude", "47", "Isoperimetric ratio against Fr (thesis Figure 47)", "Fr",
-       "isoperimetric ratio 4 pi A / L^2"},
+       "isoperimetric ratio 4 pi A / L^2", ratio, Axis::froude, each_bond_of_rpm_series},
       {"fig48-isoperimetric-vs-bond", "48", "Isoperimetric ratio against Bo (thesis Figure 48)", "Bo",
-       "isoperimetric ratio 4 pi A / L^2"},
+       "isoperimetric ratio 4 pi A / L^2", ratio, Axis::bond, each_rpm_of_bond_series},
       {"fig51-fluctuations-vs-froude", "51", "Spatio-temporal fluctuations against Fr (thesis Figure 51)", "Fr",
-       "<sigma>/d"},
-      {"fig52-sigma-theta-mid-vs-froude", "52", "Fluctuation of theta_mid against Fr (thesis Figure 52)", "Fr",
-       "sigma of theta_mid (degrees)"},
+       "<sigma>/d", fluctuations, Axis::froude, each_bond_of_rpm_series},
+      {"fig52-sigma-theta-mid-vs-froude",
+       "52",
+       "Fluctuation of theta_mid against Fr (thesis Figure 52)",
+       "Fr",
+       "sigma of theta_mid (degrees)",
+       {{"fluct_theta_mid_deg", "sigma"}},
+       Axis::froude,
+       each_bond_of_rpm_series},
       {"fig55-fluctuations-vs-bond", "55", "Spatio-temporal fluctuations against Bo (thesis Figure 55)", "Bo",
-       "<sigma>/d"},
+       "<sigma>/d", fluctuations, Axis::bond, each_rpm_of_bond_series},
   };
   for (const auto& s : specs) {
-    std::vector<Curve> curves;
-    if (s.stem == "fig24-surface-velocity-vs-rpm")
-      curves = curves_of({{"surface_velocity", "v_s"}}, Axis::rpm, at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig26-surface-velocity-vs-bond")
-      curves = curves_of({{"surface_velocity", "v_s"}}, Axis::bond, at_each_rpm(fixed.mu));
-    else if (s.stem == "fig24-flowing-layer-vs-froude")
-      curves =
-          curves_of({{"flowing_layer_depth_over_R", "depth"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig29-plug-flow-vs-froude")
-      curves = curves_of({{"plug_flow_depth_over_R", "plug"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig30-plug-flow-vs-bond")
-      curves = curves_of({{"plug_flow_depth_over_R", "plug"}}, Axis::bond, at_each_rpm(fixed.mu));
-    else if (s.stem == "fig39-global-angle-vs-froude") {
-      curves = curves_of({{"angle_global_deg", "Theta"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
-      // Figure 41: the cohesive Dury model fitted to each model's mu = 0.6 points (as claim 14).
+    std::vector<Curve> curves = curves_of(s.observables, s.axis, s.curves);
+    if (s.stem == "fig39-global-angle-vs-froude")
+      // Figure 41: the cohesive Dury model fitted to each model's points (as claim 14).
       for (const auto& m : models) {
-        std::vector<DuryPoint> points;
-        for (const auto& p : m.points)
-          if (same(p.mu, fixed.mu))
-            if (const auto v = observable(p, "angle_global_deg"))
-              points.push_back({p.rpm * 2 * std::numbers::pi / 60, drum_radius, p.bond, p.mu, v->first});
+        const auto points = dury_points(m, fixed, drum_radius);
         if (points.size() < 3) continue;
         DuryFit fit;
         try {
@@ -986,23 +984,6 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
           curves.push_back(std::move(c));
         }
       }
-    } else if (s.stem == "fig42-global-angle-vs-bond")
-      curves = curves_of({{"angle_global_deg", "Theta"}}, Axis::bond, at_each_rpm(fixed.mu));
-    else if (s.stem == "fig43-44-local-angles-vs-mu")
-      curves = curves_of(angles, Axis::mu, at_each_bond(bonds_mu, fixed.rpm, NAN));
-    else if (s.stem == "fig45-global-angle-vs-mu")
-      curves = curves_of({{"angle_global_deg", "Theta"}}, Axis::mu, at_each_bond(bonds_mu, fixed.rpm, NAN));
-    else if (s.stem == "fig47-isoperimetric-vs-froude")
-      curves = curves_of({{"isoperimetric_ratio", "ratio"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig48-isoperimetric-vs-bond")
-      curves = curves_of({{"isoperimetric_ratio", "ratio"}}, Axis::bond, at_each_rpm(fixed.mu));
-    else if (s.stem == "fig51-fluctuations-vs-froude")
-      curves = curves_of({{"fluct_spatiotemporal_over_d", "<sigma>/d"}}, Axis::froude,
-                         at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig52-sigma-theta-mid-vs-froude")
-      curves = curves_of({{"fluct_theta_mid_deg", "sigma"}}, Axis::froude, at_each_bond(bonds_rpm, NAN, fixed.mu));
-    else if (s.stem == "fig55-fluctuations-vs-bond")
-      curves = curves_of({{"fluct_spatiotemporal_over_d", "<sigma>/d"}}, Axis::bond, at_each_rpm(fixed.mu));
     figure(dir, s.stem, s.title, s.x_label, s.y_label, curves);
     out.push_back({s.thesis, s.stem + ".png"});
   }
@@ -1041,10 +1022,9 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
 
 }  // namespace
 
-ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis) {
-  const Scene base = base_scene(study);
-  const Fixed fixed = fixed_values(study, base);
-  const auto models = models_of(study, analysis, base);
+namespace {
+
+ThesisClaims evaluate_models(const std::vector<Model>& models, const Fixed& fixed, const Scene& base) {
   ThesisClaims out;
   for (const auto& m : models) out.models.push_back(m.name);
   for (const auto& t : claim_texts()) {
@@ -1055,12 +1035,19 @@ ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& ana
   return out;
 }
 
+}  // namespace
+
+ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis) {
+  const Scene base = base_scene(study);
+  return evaluate_models(models_of(analysis, base), fixed_values(study, base), base);
+}
+
 void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
-  const ThesisClaims claims = evaluate_thesis_claims(study, analysis);
   const Scene base = base_scene(study);
   const Fixed fixed = fixed_values(study, base);
-  const auto models = models_of(study, analysis, base);
+  const auto models = models_of(analysis, base);
+  const ThesisClaims claims = evaluate_models(models, fixed, base);
 
   json j;
   j["study"] = study.name;
