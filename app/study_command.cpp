@@ -323,6 +323,64 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   return result;
 }
 
+// --report-only: the points of a finished study, from DIR/study.json, and the ranks and jobs of
+// the run that made them (the report describes that run, not this command).
+std::vector<nlohmann::json> points_from_study_json(const Study& study, const StudyOptions& options,
+                                                   StudyReportSettings& settings) {
+  const std::filesystem::path file = options.out / "study.json";
+  const auto written = read_json(file);
+  if (!written)
+    throw StudyError(file.string() +
+                     ": no such file (or not JSON); --report-only rewrites the report of a "
+                     "finished study: run it first without --report-only");
+  // The points' ids encode only the swept values and seeds: the rest of what made them must match.
+  const auto& made = (*written)["study"];
+  const auto differs = [&](const char* field, const nlohmann::json& mine) {
+    if (made.value(field, nlohmann::json()) != mine)
+      throw StudyError(file.string() + ": its study's " + field + " is " + made.value(field, nlohmann::json()).dump() +
+                       ", " + options.study.string() + "'s is " + mine.dump() +
+                       ": was the study file changed since the study ran?");
+  };
+  differs("set", study.base_overrides());
+  differs("seeds", study.seeds);
+  if (std::filesystem::path(made.value("scene", "")).filename() != study.scene.filename())
+    differs("scene", study.scene.string());
+  const auto& points = (*written)["points"];
+  if (!points.is_array() || points.size() != study.points.size())
+    throw StudyError(file.string() + " has " + std::to_string(points.is_array() ? points.size() : 0) + " points and " +
+                     options.study.string() + " has " + std::to_string(study.points.size()) +
+                     ": was the study file changed since the study ran?");
+  std::vector<nlohmann::json> all;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (points[k].value("id", "") != study.points[k].id)
+      throw StudyError(file.string() + ": point " + std::to_string(k) + " is '" + points[k].value("id", "") +
+                       "', the study file's is '" + study.points[k].id +
+                       "': was the study file changed since the study ran?");
+    all.push_back(points[k]);
+  }
+  settings.ranks = made.value("ranks", 1);
+  settings.jobs = made.value("jobs", 1);
+  return all;
+}
+
+// The study's reports from its points' results, and where they are.
+int write_reports(const Study& study, const std::vector<nlohmann::json>& all, const StudyOptions& options,
+                  const StudyReportSettings& settings, const std::string& whence) {
+  std::optional<Verification> verification;
+  if (study.verification != "none") {
+    if (!options.quiet)
+      std::fprintf(stderr, "drumdem study: verification catalogue (%s)\n", study.verification.c_str());
+    verification = run_verification({study.verification == "quick"});
+  }
+  const nlohmann::ordered_json selection =
+      write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
+  if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
+  std::printf("drumdem study: report %s%s\n", (options.out / "report.md").c_str(), whence.c_str());
+  if (!study.claims.empty())
+    std::printf("drumdem study: claims %s\n", (options.out / study.claims / "report.md").c_str());
+  return exit_ok;
+}
+
 }  // namespace
 
 int study_command(const StudyOptions& options) {
@@ -352,51 +410,10 @@ int study_command(const StudyOptions& options) {
   }
   if (options.report_only) {
     if (ranks.rank() != 0) return exit_ok;
-    const std::filesystem::path file = options.out / "study.json";
-    const auto written = read_json(file);
-    if (!written)
-      throw StudyError(file.string() +
-                       ": no such file (or not JSON); --report-only rewrites the report of a "
-                       "finished study: run it first without --report-only");
-    // The points' ids encode only the swept values and seeds: the rest of what made them must match.
-    const auto& made = (*written)["study"];
-    const auto differs = [&](const char* field, const nlohmann::json& mine) {
-      if (made.value(field, nlohmann::json()) != mine)
-        throw StudyError(file.string() + ": its study's " + field + " is " +
-                         made.value(field, nlohmann::json()).dump() + ", " + options.study.string() + "'s is " +
-                         mine.dump() + ": was the study file changed since the study ran?");
-    };
-    differs("set", study.base_overrides());
-    differs("seeds", study.seeds);
-    if (std::filesystem::path(made.value("scene", "")).filename() != study.scene.filename())
-      differs("scene", study.scene.string());
-    const auto& points = (*written)["points"];
-    if (!points.is_array() || points.size() != study.points.size())
-      throw StudyError(file.string() + " has " + std::to_string(points.is_array() ? points.size() : 0) +
-                       " points and " + options.study.string() + " has " + std::to_string(study.points.size()) +
-                       ": was the study file changed since the study ran?");
-    std::vector<nlohmann::json> all;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      if (points[k].value("id", "") != study.points[k].id)
-        throw StudyError(file.string() + ": point " + std::to_string(k) + " is '" + points[k].value("id", "") +
-                         "', the study file's is '" + study.points[k].id +
-                         "': was the study file changed since the study ran?");
-      all.push_back(points[k]);
-    }
-    // The report describes the run that made the points, not this command.
     StudyReportSettings settings;
-    settings.ranks = made.value("ranks", 1);
-    settings.jobs = made.value("jobs", 1);
-    std::optional<Verification> verification;
-    if (study.verification != "none") verification = run_verification({study.verification == "quick"});
-    const nlohmann::ordered_json selection =
-        write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
-    if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
-    std::printf("drumdem study: report %s (from %s; no point run)\n", (options.out / "report.md").c_str(),
-                file.c_str());
-    if (!study.claims.empty())
-      std::printf("drumdem study: claims %s\n", (options.out / study.claims / "report.md").c_str());
-    return exit_ok;
+    const auto all = points_from_study_json(study, options, settings);
+    return write_reports(study, all, options, settings,
+                         " (from " + (options.out / "study.json").string() + "; no point run)");
   }
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();
@@ -485,22 +502,10 @@ int study_command(const StudyOptions& options) {
     const auto index = j["index"].get<std::size_t>();  // before the move: C++17 evaluates the right side first
     all[index] = std::move(j);
   }
-  std::optional<Verification> verification;
-  if (study.verification != "none") {
-    if (!options.quiet)
-      std::fprintf(stderr, "drumdem study: verification catalogue (%s)\n", study.verification.c_str());
-    verification = run_verification({study.verification == "quick"});
-  }
   StudyReportSettings settings;
   settings.ranks = ranks.size();
   settings.jobs = options.jobs;
-  const nlohmann::ordered_json selection =
-      write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
-  if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
-  std::printf("drumdem study: report %s\n", (options.out / "report.md").c_str());
-  if (!study.claims.empty())
-    std::printf("drumdem study: claims %s\n", (options.out / study.claims / "report.md").c_str());
-  return exit_ok;
+  return write_reports(study, all, options, settings, "");
 }
 
 }  // namespace drumdem
