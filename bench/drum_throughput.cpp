@@ -4,8 +4,13 @@
 // The second argument of each benchmark is the kernel's thread count (physics/parallel.hpp).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <numeric>
+#include <random>
 #include <stdexcept>
+
+#include "core/grain_order.hpp"
 
 #include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
@@ -116,6 +121,21 @@ void drum_size(benchmark::State& state) {
       load_scene(DRUMDEM_SOURCE_DIR + std::string("/scenes/thesis-drum") + sizes[state.range(0)] + ".toml");
   use_threads(static_cast<int>(state.range(1)));
   Grains grains = initial_grains(scene);
+  // Memory order: 0 the fill's (rows of the lattice: spatially ordered), 1 shuffled (what a long
+  // run's mixing tends to), 2 shuffled and then sorted into cell order.
+  const auto memory_order = state.range(2);
+  if (memory_order >= 1) {
+    GrainOrder shuffled(grains.size());
+    std::iota(shuffled.begin(), shuffled.end(), 0);
+    std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(12345));
+    reorder(grains, shuffled);
+  }
+  if (memory_order == 2) {
+    const double r = scene.drum->radius;
+    double largest = 0;
+    for (double radius : grains.radius) largest = std::max(largest, radius);
+    reorder(grains, cell_order(grains, 2.4 * largest, Box{-r, -r, r, r}));
+  }
   double listed = 0;
   with_force_kernel(scene, [&](auto& kernel) {
     PositionLeapfrog scheme;
@@ -135,13 +155,16 @@ void drum_size(benchmark::State& state) {
   state.counters["listed_pairs_per_grain"] = listed / static_cast<double>(grains.size());
   state.counters["ns_per_listed_pair"] = benchmark::Counter(listed * static_cast<double>(state.iterations()) * 1e-9,
                                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::to_string(grains.size()) + " grains, " + std::to_string(state.range(1)) + " thread(s)");
+  state.SetLabel(std::to_string(grains.size()) + " grains, " + std::to_string(state.range(1)) + " thread(s), " +
+                 (memory_order == 0   ? "fill order"
+                  : memory_order == 1 ? "shuffled"
+                                      : "shuffled, then cell order"));
 }
 
 }  // namespace
 
 BENCHMARK(drum_size)
-    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}, {0, 1, 2}})
     ->MinTime(1.0)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true)

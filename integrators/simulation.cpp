@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/grain_order.hpp"
 #include "integrators/integrators.hpp"
 #include "integrators/stability.hpp"
 #include "physics/cell_grid.hpp"
@@ -111,13 +112,16 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   const double earlier_wall = resume ? resume->wall_seconds : 0.0;
   const std::uint64_t earlier_evaluations = resume ? resume->force_evaluations : 0;
   int next_frame = 0;
+  // Frames are written in id order whatever order the grains are kept in (core/grain_order.hpp).
+  Grains frame_copy;
+  const auto write_frame = [&](double time) { observer.frame(in_id_order(g, frame_copy), next_frame++, time); };
   if (resume) {
     next_frame = resume->frames_written;
     integrator.acc = resume->carried;
     kernel.restore_history(resume->history, g.size(), resume->step);
     kernel.carry_largest_overlap(resume->largest_overlap);
   } else {
-    observer.frame(g, next_frame++, 0.0);
+    write_frame(0.0);
     integrator.start(g, kernel, 0.0);
   }
   std::uint64_t next_frame_step = next_frame < frames ? step_of_frame(scene, next_frame) : steps + 1;
@@ -153,11 +157,11 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
           << (-c.gap / c.radius * 100.0)
           << "% of its radius (allowed: " << kernel.settings().overlap_fault_fraction * 100.0 << "%)";
       } else {
-        f.grain = bad;
+        f.grain = g.id[static_cast<std::size_t>(bad)];
         const bool finite = std::isfinite(g.x[bad]) && std::isfinite(g.y[bad]) && std::isfinite(g.vx[bad]) &&
                             std::isfinite(g.vy[bad]) && std::isfinite(g.omega[bad]);
         const bool inside = g.x[bad] * g.x[bad] + g.y[bad] * g.y[bad] < limit2;
-        s << "step " << step << " (t = " << now << " s): grain " << bad;
+        s << "step " << step << " (t = " << now << " s): grain " << f.grain;
         if (!finite)
           s << " has a non-finite state";
         else if (!inside)
@@ -175,10 +179,22 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
       break;
     }
     report.steps = step;
+    // Every run.sort_every steps the grains are put in cell order, neighbours next to each other
+    // in memory, before this step's frame and checkpoint (a resumed run then holds the same
+    // order as the uninterrupted one, which is what keeps it bit for bit).
+    if (scene.run.sort_every && step % scene.run.sort_every == 0) {
+      const GrainOrder order = kernel.cell_order(g);
+      if (!is_identity(order)) {
+        reorder(g, order);
+        reorder(integrator.acc, order);
+        kernel.grains_reordered(order);
+        ++report.grain_sorts;
+      }
+    }
 
     bool checkpoint_now = false;
     if (step == next_frame_step) {
-      observer.frame(g, next_frame++, now);
+      write_frame(now);
       next_frame_step = next_frame < frames ? step_of_frame(scene, next_frame) : steps + 1;
       checkpoint_now = checkpoint_steps == 0;
     }
@@ -196,6 +212,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   }
 
   report.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
+  if (!is_identity(g.id)) reorder(g, id_order(g));  // the caller gets the grains in id order
   const std::uint64_t steps_now = report.steps - (first_step - 1);
   report.grain_steps_per_second =
       report.wall_seconds > 0 ? static_cast<double>(steps_now) * static_cast<double>(g.size()) / report.wall_seconds

@@ -70,6 +70,9 @@ struct SimulationReport {
   // resumed (what proves a resume did not start over).
   std::uint64_t started_at_step = 0;
   std::uint64_t force_evaluations = 0;
+  // Re-sorts into cell order that moved grains (run.sort_every), in this session of the time
+  // loop (a resumed run counts from its resume).
+  std::uint64_t grain_sorts = 0;
   int frames = 0;
   double wall_seconds = 0;
   double grain_steps_per_second = 0;

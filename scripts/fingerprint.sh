@@ -14,16 +14,22 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 sum() { (cd "$1" && find . -type f \( -name '*.csv' -o -name '*.vtp' -o -name '*.pvd' \) \
   -not -path './analysis/*' | sort | xargs sha256sum) | sha256sum | cut -c1-16; }
+# The runs keep their grains in fill order (run.sort_every = 0), the order the digests were
+# recorded in: re-sorting changes the order forces are summed in, so the last line is the one
+# run with the default re-sorting.
 for scheme in euler trapezoid velocity-leapfrog position-leapfrog velocity-leapfrog-predicted position-leapfrog-predicted; do
   "$bin" run scenes/small-drum.toml --set integrator.scheme=\"$scheme\" --set run.duration=0.1 --set run.transient=0 \
-    --set fill.count=200 --quiet --no-snapshot --allow-coarse-dt --out "$work/$scheme" > /dev/null
+    --set fill.count=200 --set run.sort_every=0 --quiet --no-snapshot --allow-coarse-dt --out "$work/$scheme" > /dev/null
   echo "run $scheme $(sum "$work/$scheme")"
 done
 "$bin" run scenes/thesis-drum-cohesive.toml --set fill.count=300 --set drum.radius=0.015 --set run.duration=0.1 \
-  --set run.transient=0 --set run.fps=40 --quiet --no-snapshot --out "$work/cohesive" > /dev/null
+  --set run.transient=0 --set run.fps=40 --set run.sort_every=0 --quiet --no-snapshot --out "$work/cohesive" > /dev/null
 echo "run cohesive $(sum "$work/cohesive")"
-"$bin" run scenes/two-grain.toml --quiet --no-snapshot --out "$work/two" > /dev/null
+"$bin" run scenes/two-grain.toml --set run.sort_every=0 --quiet --no-snapshot --out "$work/two" > /dev/null
 echo "run two-grain $(sum "$work/two")"
+"$bin" run scenes/small-drum.toml --set run.duration=0.1 --set run.transient=0 --set fill.count=200 \
+  --quiet --no-snapshot --allow-coarse-dt --out "$work/sorted" > /dev/null
+echo "run position-leapfrog-sorted $(sum "$work/sorted")"
 [ "${2:-all}" = runs ] && exit 0
 "$bin" analyse "$work/position-leapfrog" > /dev/null
 echo "analyse $(jq -S 'del(.run, .drumdem_version)' "$work/position-leapfrog/analysis/measurements.json" | sha256sum | cut -c1-16)"

@@ -7,6 +7,7 @@ add_library(drumdem_core
   scene/toml_reader.cpp
   scene/initial_state.cpp
   scene/derived.cpp
+  core/grain_order.cpp
   physics/cell_grid.cpp
   physics/neighbour_list.cpp
   physics/kernel_factory.cpp

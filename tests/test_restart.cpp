@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/grain_order.hpp"
 #include "io/checkpoint.hpp"
 
 namespace {
@@ -342,7 +343,7 @@ BOOST_AUTO_TEST_CASE(the_checkpoint_is_versioned_and_little_endian_whatever_the_
   c.grains.add(1.0, -2.0, 0, 0, 0, 5e-4, 4e-6, 0.5);
   const std::string bytes = drumdem::checkpoint_bytes(c);
   const std::size_t header_end = bytes.find('\n', bytes.find('\n') + 1);
-  BOOST_TEST(bytes.substr(0, bytes.find('\n')) == "drumdem-checkpoint 3");
+  BOOST_TEST(bytes.substr(0, bytes.find('\n')) == "drumdem-checkpoint 4");
   const auto header = nlohmann::json::parse(bytes.substr(bytes.find('\n') + 1, header_end - bytes.find('\n') - 1));
   BOOST_TEST(header["byte_order"] == "little-endian");
   BOOST_TEST(header["arrays"].size() == 13u);
@@ -370,10 +371,10 @@ BOOST_AUTO_TEST_CASE(an_unknown_version_a_foreign_array_list_or_a_hostile_grain_
     }
     return std::string("read without complaint");
   };
-  std::string v4 = body;
-  v4.replace(0, 20, "drumdem-checkpoint 4");
-  BOOST_TEST(contains(refusal(with_checksum(v4)), "is format version '4'; this drumdem reads versions 1 to 3"),
-             refusal(with_checksum(v4)));
+  std::string v5 = body;
+  v5.replace(0, 20, "drumdem-checkpoint 5");
+  BOOST_TEST(contains(refusal(with_checksum(v5)), "is format version '5'; this drumdem reads versions 1 to 4"),
+             refusal(with_checksum(v5)));
   std::string foreign = body;
   foreign.replace(foreign.find("\"x\","), 4, "\"q\",");
   BOOST_TEST(contains(refusal(with_checksum(foreign)), "holds the arrays [\"q\",\"y\""),
@@ -389,13 +390,16 @@ BOOST_AUTO_TEST_CASE(version_1_and_2_checkpoints_read_as_the_same_state_as_today
                      *boost::unit_test::label("integration")) {
   // tests/fixtures/checkpoint-v1-two-grain.bin: the checkpoint drumdem 0.1 (format 1) wrote at the
   // end of `drumdem run scenes/two-grain.toml`; checkpoint-v2-two-grain.bin, the one format 2 wrote
-  // (commit da5a791); today's run of the same scene writes format 3 and reads both as its own state.
+  // (commit da5a791); today's run of the same scene writes format 4 (its grains in the order it
+  // kept them, with their ids) and reads both as its own state, compared grain by grain in id order.
   const fs::path run = scratch("two-grain-today");
   const Result r = run_drumdem("run " + std::string(DRUMDEM_SOURCE_DIR) + "/scenes/two-grain.toml --out " +
                                run.string() + " --quiet --no-snapshot");
   BOOST_TEST_REQUIRE(r.status == 0, r.output);
-  BOOST_TEST(first_line(drumdem::checkpoint_path(run)) == "drumdem-checkpoint 3");
-  const auto now = drumdem::read_checkpoint(drumdem::checkpoint_path(run));
+  BOOST_TEST(first_line(drumdem::checkpoint_path(run)) == "drumdem-checkpoint 4");
+  auto now = drumdem::read_checkpoint(drumdem::checkpoint_path(run));
+  drumdem::reorder(now.carried, drumdem::id_order(now.grains));
+  drumdem::reorder(now.grains, drumdem::id_order(now.grains));
   for (const char* fixture : {"checkpoint-v1-two-grain.bin", "checkpoint-v2-two-grain.bin"}) {
     BOOST_TEST_CONTEXT(fixture) {
       const auto old = drumdem::read_checkpoint(fs::path(DRUMDEM_SOURCE_DIR) / "tests/fixtures" / fixture);

@@ -222,7 +222,7 @@ BOOST_AUTO_TEST_CASE(a_grain_leaving_the_wall_leaves_no_wall_spring) {
   });
 }
 
-// A version 3 checkpoint holds the history bit for bit; a forged one is refused by name.
+// A checkpoint holds the history bit for bit; a forged one is refused by name.
 BOOST_AUTO_TEST_CASE(the_checkpoint_keeps_the_contact_history_and_refuses_a_forged_one) {
   Checkpoint c;
   c.scene_toml = "name = \"x\"";
@@ -244,7 +244,7 @@ BOOST_AUTO_TEST_CASE(the_checkpoint_keeps_the_contact_history_and_refuses_a_forg
   BOOST_TEST(back.history.second == c.history.second);
   BOOST_TEST(back.history.pair_values == c.history.pair_values);
   BOOST_TEST(back.history.wall_values == c.history.wall_values);
-  BOOST_TEST(slurp(file).rfind("drumdem-checkpoint 3\n", 0) == 0u);
+  BOOST_TEST(slurp(file).rfind("drumdem-checkpoint 4\n", 0) == 0u);
 
   auto refused = [&](Checkpoint forged, const std::string& why) {
     write_checkpoint(file, forged);

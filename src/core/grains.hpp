@@ -15,12 +15,18 @@ struct Grains {
   std::vector<double> inertia;       // moment of inertia, kg m^2
   std::vector<double> inverse_mass;  // 1/kg, cached: the integrators divide by mass every step
   std::vector<double> inverse_inertia;
+  // The grain's identity: its row in the scene's grain list or fill, and in every frame. A run
+  // may keep its grains in another order in memory (core/grain_order.hpp); frames, checkpoints
+  // and diagnostics name a grain by its id.
+  std::vector<int> id;
 
   std::size_t size() const { return x.size(); }
 
   void resize(std::size_t n) {
     for (auto* a : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inertia, &inverse_mass, &inverse_inertia})
       a->assign(n, 0.0);
+    id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<int>(i);
   }
 
   void add(double px, double py, double pvx, double pvy, double spin, double r, double m, double inertia_factor) {
@@ -35,6 +41,7 @@ struct Grains {
     inertia.push_back(moment);
     inverse_mass.push_back(1.0 / m);
     inverse_inertia.push_back(1.0 / moment);
+    id.push_back(static_cast<int>(id.size()));
   }
 };
 

@@ -9,13 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/grain_order.hpp"
 #include "io/atomic_file.hpp"
 
 namespace drumdem {
 
 namespace {
 constexpr std::string_view magic_prefix = "drumdem-checkpoint ";
-constexpr int current_version = 3;
+constexpr int current_version = 4;
 
 std::uint64_t fnv1a(std::string_view bytes) {
   std::uint64_t h = 14695981039346656037ull;
@@ -90,10 +91,11 @@ constexpr std::size_t arrays = 13;
 
 // The bytes after the header: the per-grain arrays, then (version 3) the contact history: the
 // pairs' first and second grains (unsigned 64-bit), their state (fields per pair) and each
-// grain's wall state (fields per grain, or none).
-std::size_t payload_bytes(std::size_t grains, std::size_t fields, std::size_t pairs, std::size_t walls) {
+// grain's wall state (fields per grain, or none), then (version 4) each grain's id (unsigned
+// 64-bit), the grains being in the order the run kept them in memory.
+std::size_t payload_bytes(int version, std::size_t grains, std::size_t fields, std::size_t pairs, std::size_t walls) {
   return arrays * grains * sizeof(double) + 2 * pairs * sizeof(std::uint64_t) +
-         (pairs + walls) * fields * sizeof(double);
+         (pairs + walls) * fields * sizeof(double) + (version >= 4 ? grains * sizeof(std::uint64_t) : 0);
 }
 
 nlohmann::json section_names() {
@@ -128,7 +130,7 @@ std::string checkpoint_bytes(const Checkpoint& c) {
       {"contact_fields", c.history.fields},
       {"contact_pairs", c.history.pairs()},
       {"wall_contacts", c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size()},
-      {"bytes", payload_bytes(n, c.history.fields.size(), c.history.pairs(),
+      {"bytes", payload_bytes(current_version, n, c.history.fields.size(), c.history.pairs(),
                               c.history.fields.empty() ? 0 : c.history.wall_values.size() / c.history.fields.size())}};
   header["largest_overlap"] = {{"fraction", c.largest_overlap.fraction},
                                {"grain", c.largest_overlap.grain},
@@ -145,6 +147,9 @@ std::string checkpoint_bytes(const Checkpoint& c) {
   for (const std::int64_t j : h.second) append_little_endian(out, static_cast<std::uint64_t>(j));
   append_doubles(out, h.pair_values, h.pair_values.size());
   append_doubles(out, h.wall_values, h.wall_values.size());
+  for (std::size_t i = 0; i < n; ++i)
+    append_little_endian(out,
+                         static_cast<std::uint64_t>(c.grains.id.size() == n ? c.grains.id[i] : static_cast<int>(i)));
   append_little_endian(out, fnv1a(out));
   return out;
 }
@@ -174,9 +179,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     version = 2;
   else if (version_text == "3")
     version = 3;
+  else if (version_text == "4")
+    version = 4;
   else
     throw bad("is format version '" + version_text.substr(0, 20) +
-              "'; this drumdem reads versions 1 to 3 (written by " + "a newer drumdem? resume it with that one)");
+              "'; this drumdem reads versions 1 to 4 (written by " + "a newer drumdem? resume it with that one)");
   // Version 1 held its numbers in the byte order of the machine that wrote it: every machine
   // drumdem 1 ran on was little-endian, so it reads as version 2's little-endian layout.
   if (version == 1 && std::endian::native != std::endian::little)
@@ -226,12 +233,12 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
       if (walls != 0 && (walls != n || c.history.fields.empty())) throw bad("has an inconsistent wall contact count");
       if (pairs != 0 && c.history.fields.empty()) throw bad("has contact pairs without contact fields");
     }
-    if (h.at("bytes").get<std::size_t>() != payload_bytes(n, c.history.fields.size(), pairs, walls))
+    if (h.at("bytes").get<std::size_t>() != payload_bytes(version, n, c.history.fields.size(), pairs, walls))
       throw bad("has an inconsistent header");
   } catch (const nlohmann::json::exception& e) {
     throw bad(std::string("has an unreadable header: ") + e.what());
   }
-  if (bytes.size() != eol + 1 + payload_bytes(n, c.history.fields.size(), pairs, walls) + sizeof stored)
+  if (bytes.size() != eol + 1 + payload_bytes(version, n, c.history.fields.size(), pairs, walls) + sizeof stored)
     throw bad("has the wrong size for its grain count");
   c.grains.resize(n);
   c.carried.resize(n);
@@ -264,6 +271,16 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   for (const auto* values : {&history.pair_values, &history.wall_values})
     for (const double v : *values)
       if (!std::isfinite(v)) throw bad("holds a non-finite contact state");
+  p += history.wall_values.size() * sizeof(double);
+  if (version >= 4) {  // before it, the grains were always in id order (resize made them so)
+    for (auto& id : c.grains.id) {
+      const std::uint64_t v = read_little_endian(p);
+      p += sizeof v;
+      id = v < n ? static_cast<int>(v) : -1;
+    }
+    if (!ids_are_a_permutation(c.grains.id))
+      throw bad("has grain ids that are not 0 to " + std::to_string(n - 1) + ", each once");
+  }
   return c;
 }
 

@@ -8,14 +8,16 @@
 // list is rebuilt in canonical pair order (forces do not depend on when it was built), and the
 // seeded RNG is used only for the fill, before t = 0.
 //
-// File format (DIR/checkpoint.bin), version 3: the line "drumdem-checkpoint 3", one line of JSON
+// File format (DIR/checkpoint.bin), version 4: the line "drumdem-checkpoint 4", one line of JSON
 // (the header below, with "grains", "bytes", "byte_order": "little-endian", "arrays", the names
 // of the per-grain arrays in file order, and "contact_fields", "contact_pairs", "wall_contacts"),
 // then the 13 arrays of IEEE 754 doubles, little-endian whatever machine wrote them (x y vx vy
 // omega radius mass inertia inverse_mass inverse_inertia ax ay alpha), then the contact history:
 // the pairs' first grains and second grains (unsigned 64-bit, canonical order), their state
 // (contact_fields numbers per pair), each grain's wall state (contact_fields per grain, or none),
-// then an FNV-1a 64-bit checksum of everything before it, little-endian. Version 2 (no contact
+// then each grain's id (unsigned 64-bit: the grains are in the order the run kept them in memory,
+// core/grain_order.hpp), then an FNV-1a 64-bit checksum of everything before it, little-endian.
+// Version 3 (no ids) is read with the grains in id order; version 2 (no contact
 // history) is read as a checkpoint without contact state; version 1 (no byte_order, no arrays,
 // the writer's byte order) is read on a little-endian machine and refused by name on any other;
 // an unknown version is refused by name. Written atomically: a crash at any instant leaves the

@@ -42,6 +42,9 @@ class CellGrid {
     }
   }
 
+  // The grains of the last build, cell by cell (row-major), each cell's in index order.
+  const std::vector<int>& grains_in_cell_order() const { return sorted_; }
+
   double cell_side() const { return side_; }
   int cells_x() const { return cells_x_; }
   int cells_y() const { return cells_y_; }

@@ -41,6 +41,13 @@ struct ContactLaw {
     if constexpr (has_contact_state<Rolling>) f(Rolling::state_name, state.rolling.moment);
   }
 
+  // The state with the pair's two grains exchanged (each effect says how its own reads).
+  static State as_seen_from_partner(State s) {
+    if constexpr (has_contact_state<Friction>) s.friction = Friction::as_seen_from_partner(s.friction);
+    if constexpr (has_contact_state<Rolling>) s.rolling = Rolling::as_seen_from_partner(s.rolling);
+    return s;
+  }
+
   NormalSpring spring;
   Damping damping;
   Friction friction;

@@ -12,7 +12,10 @@
 //                                                one per grain for the wall, hands it to the
 //                                                effect, keeps the change only on a committed
 //                                                evaluation, zeroes it when the contact opens
-//                                                and checkpoints it under state_name.
+//                                                and checkpoints it under state_name; with it
+//   static State as_seen_from_partner(State)     the same contact's state with the two grains'
+//                                                roles exchanged (a run that re-sorts its grains
+//                                                can make the second grain the first).
 // A contact law's flags are the OR over its effects (physics/contact_law.hpp); a law with none
 // set skips the torque accumulation and the history arrays altogether.
 namespace drumdem {

@@ -22,6 +22,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/grain_order.hpp"
 #include "core/grains.hpp"
 #include "physics/cell_grid.hpp"
 #include "physics/contact_history.hpp"
@@ -305,12 +306,73 @@ class ForceKernel {
       finish(Block{0, n}, wall_events_[0]);
     }
     // The first fault and the largest overlap, as the canonical walk would have met them: the
-    // pairs block by block (each block's two passes merged above), then the wall.
+    // pairs block by block (each block's two passes merged above), then the wall. Both are
+    // reported with the grains' ids (the grains' places in memory are not their names).
+    const auto id_of = [&](int place) { return place < 0 ? place : g.id[static_cast<std::size_t>(place)]; };
     for (const auto* events : {&pair_events_, &wall_events_})
       for (const ContactEvents& e : *events) {
-        if (e.largest.fraction > largest_overlap_.fraction) largest_overlap_ = e.largest;
-        if (!fault_ && e.fault) fault_ = e.fault;
+        if (e.largest.fraction > largest_overlap_.fraction) {
+          largest_overlap_ = e.largest;
+          largest_overlap_.grain = id_of(e.largest.grain);
+          largest_overlap_.partner = id_of(e.largest.partner);
+        }
+        if (!fault_ && e.fault) {
+          fault_ = e.fault;
+          fault_->grain = id_of(e.fault->grain);
+          fault_->partner = id_of(e.fault->partner);
+        }
       }
+  }
+
+  // The order that puts the grains cell by cell on this kernel's grid (core/grain_order.hpp).
+  GrainOrder cell_order(const Grains& g) const {
+    const double skin = settings_.skin_fraction * settings_.max_radius;
+    return drumdem::cell_order(g, 2.0 * settings_.max_radius + grain_law_.reach() + skin, bounds(g));
+  }
+
+  // The grains have been reordered (order[k]: the place before of the grain now at k): each
+  // contact's state follows its two grains, and the neighbour list is rebuilt at the next
+  // evaluation. A pair whose second grain now comes first takes its state as seen from that side.
+  void grains_reordered(const GrainOrder& order) {
+    if constexpr (WallLaw::has_state) {
+      std::vector<typename WallLaw::State> scratch;
+      if (wall_state_.size() == order.size()) drumdem::reorder(wall_state_, order, scratch);
+    }
+    if constexpr (GrainLaw::has_state) {
+      const ContactHistory before = history();
+      std::vector<int> place(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) place[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+      struct Held {
+        std::int64_t first, second;
+        typename GrainLaw::State state;
+      };
+      std::vector<Held> held;
+      held.reserve(before.pairs());
+      const double* v = before.pair_values.data();
+      for (std::size_t k = 0; k < before.pairs(); ++k) {
+        Held h{place[static_cast<std::size_t>(before.first[k])], place[static_cast<std::size_t>(before.second[k])], {}};
+        GrainLaw::for_each_state_field(h.state, [&](const char*, double& value) { value = *v++; });
+        if (h.first > h.second) {
+          std::swap(h.first, h.second);
+          h.state = GrainLaw::as_seen_from_partner(h.state);
+        }
+        held.push_back(h);
+      }
+      std::sort(held.begin(), held.end(), [](const Held& a, const Held& b) {
+        return a.first != b.first ? a.first < b.first : a.second < b.second;
+      });
+      ContactHistory after;
+      after.fields = before.fields;
+      for (Held& h : held) {
+        after.first.push_back(h.first);
+        after.second.push_back(h.second);
+        GrainLaw::for_each_state_field(h.state,
+                                       [&](const char*, double& value) { after.pair_values.push_back(value); });
+      }
+      restored_ = std::move(after);
+      pair_state_.clear();
+    }
+    neighbours_.forget();
   }
 
   std::uint64_t evaluations() const { return evaluations_; }
@@ -331,16 +393,22 @@ class ForceKernel {
       typename GrainLaw::State names_of{};
       GrainLaw::for_each_state_field(names_of, [&](const char* name, double&) { h.fields.emplace_back(name); });
       if constexpr (GrainLaw::has_state) {
-        neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
-          if (slot >= pair_state_.size()) return;
-          typename GrainLaw::State s = pair_state_[slot];
-          bool any = false;
-          GrainLaw::for_each_state_field(s, [&](const char*, double& v) { any = any || v != 0.0; });
-          if (!any) return;
-          h.first.push_back(i);
-          h.second.push_back(j);
-          GrainLaw::for_each_state_field(s, [&](const char*, double& v) { h.pair_values.push_back(v); });
-        });
+        if (restored_) {  // not yet placed on the list (a resume, or a sort, since the last evaluation)
+          h.first = restored_->first;
+          h.second = restored_->second;
+          h.pair_values = restored_->pair_values;
+        } else {
+          neighbours_.for_each_pair([&](int i, int j, std::size_t slot) {
+            if (slot >= pair_state_.size()) return;
+            typename GrainLaw::State s = pair_state_[slot];
+            bool any = false;
+            GrainLaw::for_each_state_field(s, [&](const char*, double& v) { any = any || v != 0.0; });
+            if (!any) return;
+            h.first.push_back(i);
+            h.second.push_back(j);
+            GrainLaw::for_each_state_field(s, [&](const char*, double& v) { h.pair_values.push_back(v); });
+          });
+        }
       }
       if constexpr (WallLaw::has_state) {
         for (typename WallLaw::State s : wall_state_)

@@ -82,6 +82,14 @@ class NeighbourList {
                                     start_.begin());
   }
 
+  // The grains were moved to other places in memory: the next update() rebuilds, and the list
+  // before it holds none of their pairs (nothing is carried over from it).
+  void forget() {
+    x_at_build_.clear();
+    start_.clear();
+    partner_.clear();
+  }
+
   std::uint64_t builds() const { return builds_; }
   std::size_t pairs() const { return partner_.size(); }
   const CellGrid& grid() const { return grid_; }

@@ -43,6 +43,7 @@ namespace {
 constexpr int max_grain_count = 2'000'000;
 constexpr double max_frames = 1e6;
 constexpr std::int64_t max_threads = 1024;
+constexpr std::int64_t max_sort_every = 1'000'000'000;
 
 using Reader = TableReader<SceneError>;
 
@@ -248,6 +249,11 @@ Scene build(const toml::value& root, const std::string& origin) {
                               std::to_string(max_threads) + " (leave it out to use every core)");
       scene.run.threads = static_cast<int>(threads);
     }
+    const auto sort_every = r.integer("sort_every", static_cast<std::int64_t>(RunSpec::default_sort_every));
+    if (sort_every < 0 || sort_every > max_sort_every)
+      r.fail("sort_every", "= " + std::to_string(sort_every) + " is out of range; allowed: 0 (never re-sort) to " +
+                               std::to_string(max_sort_every) + " steps");
+    scene.run.sort_every = static_cast<std::uint64_t>(sort_every);
     if (scene.run.duration * scene.run.fps > max_frames)
       r.fail("fps", "= " + exact_text(scene.run.fps) + " with duration " + exact_text(scene.run.duration) +
                         " s asks for " + exact_text(scene.run.duration * scene.run.fps) + " frames; allowed: at most " +

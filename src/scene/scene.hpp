@@ -101,6 +101,11 @@ struct RunSpec {
   // drumdem run --threads overrides it.
   std::optional<int> threads;
   FrameFormat frame_format = FrameFormat::csv;  // "csv" or "vtk" (binary .vtp frames)
+  // Steps between re-sorts of the grains into cell order in memory (core/grain_order.hpp); 0:
+  // never. Invisible in every output (frames, analyses, diagnostics name grains by id), but it
+  // sets the order forces are summed in, so it belongs to a run's identity like dt.
+  std::uint64_t sort_every = default_sort_every;
+  static constexpr std::uint64_t default_sort_every = 1000;
 };
 
 struct Scene {

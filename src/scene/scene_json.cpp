@@ -31,6 +31,7 @@ nlohmann::ordered_json scene_to_json(const Scene& s) {
   j["run"] = {{"duration", s.run.duration}, {"fps", s.run.fps}, {"transient", s.run.transient}, {"seed", s.run.seed}};
   if (s.run.checkpoint_every) j["run"]["checkpoint_every"] = *s.run.checkpoint_every;
   if (s.run.threads) j["run"]["threads"] = *s.run.threads;
+  if (s.run.sort_every != RunSpec::default_sort_every) j["run"]["sort_every"] = s.run.sort_every;
   if (s.run.frame_format != FrameFormat::csv) j["run"]["frame_format"] = frame_format_key(s.run.frame_format);
   if (s.fill)
     j["fill"] = {{"count", s.fill->count},  {"radius", s.fill->radius},   {"spread", s.fill->spread},

@@ -23,6 +23,9 @@ struct CundallStrackFriction {
     double spring = 0;  // xi, m
   };
   static constexpr const char* state_name = "tangential_spring";
+  // From the partner's side n and t both turn round and so does the slip of one grain relative
+  // to the other: xi along t is the same number.
+  static State as_seen_from_partner(State s) { return s; }
 
   double coefficient;          // mu, dimensionless
   double stiffness;            // k_t, N/m

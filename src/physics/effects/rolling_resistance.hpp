@@ -27,6 +27,9 @@ struct EpsdRollingResistance {
     double moment = 0;  // M_k, N m
   };
   static constexpr const char* state_name = "rolling_moment";
+  // The moment is the one on the first grain, driven by omega_first - omega_second: from the
+  // partner's side it changes sign.
+  static State as_seen_from_partner(State s) { return {-s.moment}; }
 
   double coefficient;      // mu_r, dimensionless
   double stiffness_scale;  // 2.25 k_n mu_r^2, N/m: k_r = stiffness_scale R_r^2 (N m/rad)
