@@ -132,7 +132,15 @@ double relative_step_cost(const Scene& scene) {
 struct PointCost {
   double grain_steps = 0;
   double slip_only_equivalent = 0;
+  double grains = 0;
 };
+
+// How much faster than one thread --plan takes a run on `threads` to be (a scene below
+// parallel_grains runs on one thread whatever is asked).
+double planned_thread_speedup(double grains, int threads) {
+  if (threads <= 1 || grains < static_cast<double>(parallel_grains)) return 1.0;
+  return 1.0 + planning_gain_per_extra_thread * (threads - 1);
+}
 
 PointCost estimated_cost(const Study& study, const StudyPoint& point) {
   std::vector<Override> overrides;
@@ -148,7 +156,7 @@ PointCost estimated_cost(const Study& study, const StudyPoint& point) {
   const double collision_time = std::numbers::pi * std::sqrt(0.5 * scene.reference_mass() / scene.contact.stiffness);
   const double settle_steps = scene.fill ? scene.fill->settle / (collision_time / settle_steps_per_collision) : 0.0;
   const double run_steps = evaluations * scene.run.duration / scene.integrator.dt;
-  return {grains * (run_steps + settle_steps), grains * (relative_step_cost(scene) * run_steps + settle_steps)};
+  return {grains * (run_steps + settle_steps), grains * (relative_step_cost(scene) * run_steps + settle_steps), grains};
 }
 
 // Longest point first, each to the rank with the least work so far: deterministic and balanced.
@@ -388,12 +396,13 @@ int study_command(const StudyOptions& options) {
   const Study study = load_study(options.study);
   if (options.jobs < 1 || options.jobs > 256)
     throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
+  const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
   if (options.plan) {
     double total = 0, equivalent = 0;
     for (const auto& p : study.points) {
       const PointCost cost = estimated_cost(study, p);
       total += cost.grain_steps;
-      equivalent += cost.slip_only_equivalent;
+      equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point);
       std::string settings;
       for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
       std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());
@@ -401,10 +410,11 @@ int study_command(const StudyOptions& options) {
     const double workers = static_cast<double>(ranks.size()) * options.jobs;
     std::printf(
         "drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
-        "concurrent run(s) at %.2g slip-only grain-steps/s each (a static-friction step counts %.2f, with rolling "
-        "resistance %.2f)%s\n",
+        "concurrent run(s) of %d thread(s) at %.2g slip-only grain-steps/s each on one thread (each thread more "
+        "adds %.2f of it from %zu grains up; a static-friction step counts %.2f, with rolling resistance %.2f)%s\n",
         study.points.size(), total, equivalent / (planning_grain_steps_per_second * workers) / 60.0, workers,
-        planning_grain_steps_per_second, static_friction_step_cost, rolling_resistance_step_cost,
+        threads_per_point, planning_grain_steps_per_second, planning_gain_per_extra_thread, parallel_grains,
+        static_friction_step_cost, rolling_resistance_step_cost,
         study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
     return exit_ok;
   }
@@ -427,7 +437,6 @@ int study_command(const StudyOptions& options) {
   // Longest first, so the last point to finish is a short one.
   std::stable_sort(mine.begin(), mine.end(), [&](auto* a, auto* b) { return cost[a->index] > cost[b->index]; });
   // The cores are shared between the points that run at once; the results do not depend on it.
-  const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
   if (!options.quiet && ranks.rank() == 0)
     std::fprintf(stderr,
                  "drumdem study: %s: %zu points (%d configurations x %zu seeds) on %d rank(s) x %d job(s) x %d "

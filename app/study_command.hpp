@@ -18,6 +18,12 @@ struct StudyOptions {
 // Throughput assumed by --plan, per concurrent run: the thesis drum's rate measured with two runs
 // at once on the 2-core development VM (one run alone: 2.6e7, README, Throughput).
 inline constexpr double planning_grain_steps_per_second = 2.2e7;
+// What each thread beyond the first adds to a run of at least parallel_grains grains, for --plan:
+// the 4000-grain thesis drum after 5 s of rotation, re-sorted into cell order, ran at 2.95-3.18e7
+// grain-steps/s on 2 threads against 2.02e7 on 1 on the 2-core VM (README, Throughput), a gain of
+// 0.46-0.57; the lower end is taken, and more threads are assumed to add as much each (not
+// measured here: this machine has 2 cores).
+inline constexpr double planning_gain_per_extra_thread = 0.46;
 
 // `drumdem study`: runs (or resumes) every point of a study, analyses it, and on rank 0 writes
 // study.json, points.csv, report.md and the figures. Under mpirun the points are spread over

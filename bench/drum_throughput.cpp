@@ -1,7 +1,9 @@
 // Throughput of the force kernel + integrator on the thesis drum (4000 grains), after the
 // pile has formed: grain-steps per second for every integrator, without and with cohesion, and
-// for each friction law; and against size (drum_size: 4k to 1M grains, from the fills).
-// The second argument of each benchmark is the kernel's thread count (physics/parallel.hpp).
+// for each friction law; and against size (drum_size: 4k to 1M grains, from the fills, in fill order,
+// shuffled, and shuffled then sorted into cell order).
+// The second argument of each benchmark is the kernel's thread count (physics/parallel.hpp); drum_size's
+// third is the grains' memory order.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -130,14 +132,13 @@ void drum_size(benchmark::State& state) {
     std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(12345));
     reorder(grains, shuffled);
   }
-  if (memory_order == 2) {
-    const double r = scene.drum->radius;
-    double largest = 0;
-    for (double radius : grains.radius) largest = std::max(largest, radius);
-    reorder(grains, cell_order(grains, 2.4 * largest, Box{-r, -r, r, r}));
-  }
   double listed = 0;
   with_force_kernel(scene, [&](auto& kernel) {
+    if (memory_order == 2) {  // as a run re-sorts (integrators/simulation.cpp)
+      const GrainOrder order = kernel.cell_order(grains);
+      reorder(grains, order);
+      kernel.grains_reordered(order);
+    }
     PositionLeapfrog scheme;
     // One step untimed: the first builds the neighbour list and touches every page (at 1M grains
     // that is most of what a one-second benchmark would otherwise time).

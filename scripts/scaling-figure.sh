@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's scaling table and figure: runs bench/drum_throughput's drum_size benchmark (the
-# thesis drum and its scaled-up scenes, 4k to 1M grains, from their fills, position leapfrog,
+# thesis drum and its scaled-up scenes, 4k to 1M grains, from their fills in fill order, position leapfrog,
 # slip-only Coulomb; 1 thread and every core; median of 3 repetitions of >= 1 s) and writes
 # docs/scaling.dat (grains, threads, grain-steps/s, ns per listed pair, listed pairs per grain)
 # and docs/scaling.png (grain-steps/s against grains, log-log, one line per thread count).
@@ -11,7 +11,7 @@ bench=build/bench/drum_throughput
 [ -x "$bench" ] || { echo "scaling-figure: $bench is missing: run bash scripts/build.sh" >&2; exit 1; }
 json=$(mktemp)
 trap 'rm -f "$json"' EXIT
-"$bench" --benchmark_filter='drum_size' --benchmark_format=json > "$json"
+"$bench" --benchmark_filter='drum_size/[0-9]+/[0-9]+/0/' --benchmark_format=json > "$json"
 python3 - "$json" "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)" "$(nproc)" <<'EOF'
 import json, sys
 data = json.load(open(sys.argv[1]))

@@ -172,6 +172,45 @@ angle_global_deg = 2.0
   BOOST_TEST(rolling_minutes / slip_minutes == 2.74 / 1.60, boost::test_tools::tolerance(0.005));
 }
 
+// --plan prices a point's threads by the measured two-thread gain (app/study_command.hpp,
+// planning_gain_per_extra_thread) from parallel_grains up, and not below it (the 200-grain
+// small drum runs on one thread whatever is asked).
+BOOST_AUTO_TEST_CASE(plan_prices_threads_from_parallel_grains_up, *boost::unit_test::label("unit")) {
+  auto minutes = [](const std::string& scene, int threads) {
+    const std::string text = R"(
+name = "plan-threads"
+scene = ")" + std::string(DRUMDEM_SOURCE_DIR) +
+                             "/scenes/" + scene + R"("
+allow_coarse_dt = true
+seeds = [1]
+verification = "none"
+
+[set]
+"run.duration" = 1000.0
+"fill.settle" = 0.0
+
+[sweep]
+"integrator.dt" = [1e-5]
+
+[tolerance]
+angle_global_deg = 2.0
+)";
+    const Result r =
+        run_drumdem("study " + write_scene("plan-threads", text).string() + " --out " +
+                    scratch("plan-threads").string() + " --plan --jobs 1 --threads " + std::to_string(threads));
+    BOOST_TEST_REQUIRE(r.status == 0, r.output);
+    BOOST_TEST(contains(r.output, "of " + std::to_string(threads) + " thread(s)"), r.output);
+    const auto about = r.output.find("about ");
+    BOOST_TEST_REQUIRE(about != std::string::npos, r.output);
+    return std::stod(r.output.substr(about + 6));
+  };
+  BOOST_TEST(minutes("thesis-drum.toml", 1) / minutes("thesis-drum.toml", 2) == 1.46,
+             boost::test_tools::tolerance(0.005));
+  BOOST_TEST(minutes("thesis-drum.toml", 1) / minutes("thesis-drum.toml", 3) == 1.92,
+             boost::test_tools::tolerance(0.005));
+  BOOST_TEST(minutes("small-drum.toml", 1) == minutes("small-drum.toml", 2));
+}
+
 BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection,
                      *boost::unit_test::label("integration")) {
   UninterruptedStudy s;
