@@ -73,8 +73,9 @@ ResumePoint resume_point(const std::filesystem::path& dir, const std::filesystem
     throw SceneError(std::string("--resume: ") + e.what());
   }
   const Checkpoint& checkpoint = r.checkpoint;
-  const Scene stored =
+  Scene stored =
       load_scene_from_string(checkpoint.scene_toml, parse_overrides(checkpoint.overrides), checkpoint.scene_origin);
+  if (checkpoint.format_version < 4) stored.run.sort_every = 0;
   if (scene_file.empty()) {
     r.scene_text = checkpoint.scene_toml;
     r.scene_origin = checkpoint.scene_origin;
@@ -86,6 +87,9 @@ ResumePoint resume_point(const std::filesystem::path& dir, const std::filesystem
     r.overrides = overrides;
   }
   r.scene = load_scene_from_string(r.scene_text, parse_overrides(r.overrides), r.scene_origin);
+  // A run from before grains were re-sorted (checkpoint format 3 or older) goes on as it began,
+  // in fill order.
+  if (checkpoint.format_version < 4) r.scene.run.sort_every = 0;
   const std::string changes = scene_changes(stored, r.scene);
   if (!changes.empty())
     throw SceneError("--resume " + dir.string() + ": the scene differs from the checkpoint's: " + changes +

@@ -117,7 +117,7 @@ void record_outcome(nlohmann::ordered_json& manifest, const Scene& scene, const 
   manifest["simulated_time"] = static_cast<double>(report.steps) * scene.integrator.dt;
   manifest["frames"] = report.frames;
   manifest["force_evaluations"] = report.force_evaluations;
-  manifest["grain_sorts"] = report.grain_sorts;  // this session's (run.sort_every)
+  manifest["grain_sorts_this_session"] = report.grain_sorts;  // run.sort_every
   manifest["wall_seconds"] = report.wall_seconds;
   manifest["grain_steps_per_second"] = report.grain_steps_per_second;
   const OverlapRecord& o = report.largest_overlap;

@@ -1,4 +1,5 @@
 #include "app/run_scene.hpp"
+#include "core/grain_order.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -87,10 +88,13 @@ RunResult run_scene(const RunOptions& options) {
   // deterministic, so the resumed run is the straight run, and is never shortened.
   const bool settle_first = !resuming || checkpoint->settling_pending;
   const bool continuing = resuming && !checkpoint->settling_pending;
-  const DerivedValues derived = derive(scene, grains);  // masses only: the same before and after settling
+  // Masses only: the same before and after settling; in id order, as a fresh run has them (a
+  // checkpoint holds the grains in the order the run kept them).
+  Grains id_ordered;
+  const DerivedValues derived = derive(scene, in_id_order(grains, id_ordered));
   if (derived.steps_per_collision < min_steps_per_collision && !options.allow_coarse_dt)
     refuse_coarse_dt(scene, derived);
-  if (!options.allow_coarse_dt) refuse_unstable_contact_springs(scene, grains);
+  if (!options.allow_coarse_dt) refuse_unstable_contact_springs(scene, in_id_order(grains, id_ordered));
   if (!resuming && (std::filesystem::exists(out / "run.json") || std::filesystem::exists(out / "frames"))) {
     if (!options.force)
       throw SceneError("output directory " + out.string() +

@@ -135,11 +135,13 @@ struct PointCost {
   double grains = 0;
 };
 
-// How much faster than one thread --plan takes a run on `threads` to be (a scene below
+// How much faster than one thread --plan takes a run on `threads` to be, `jobs` runs sharing the
+// machine's cores (threads beyond a run's share of them add nothing; a scene below
 // parallel_grains runs on one thread whatever is asked).
-double planned_thread_speedup(double grains, int threads) {
-  if (threads <= 1 || grains < static_cast<double>(parallel_grains)) return 1.0;
-  return 1.0 + planning_gain_per_extra_thread * (threads - 1);
+double planned_thread_speedup(double grains, int threads, int jobs) {
+  const int usable = std::min(threads, std::max(1, available_cores() / jobs));
+  if (usable <= 1 || grains < static_cast<double>(parallel_grains)) return 1.0;
+  return 1.0 + planning_gain_per_extra_thread * (usable - 1);
 }
 
 PointCost estimated_cost(const Study& study, const StudyPoint& point) {
@@ -402,7 +404,7 @@ int study_command(const StudyOptions& options) {
     for (const auto& p : study.points) {
       const PointCost cost = estimated_cost(study, p);
       total += cost.grain_steps;
-      equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point);
+      equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point, options.jobs);
       std::string settings;
       for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
       std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());

@@ -26,6 +26,9 @@ Grains settled(const Scene& scene, Grains grains) {
   settling.run.fps = 1.0 / scene.fill->settle;
   settling.run.transient = 0;
   settling.run.checkpoint_every.reset();
+  // Nor does it depend on run.sort_every: it never re-sorts (a fill is in spatial order, and a
+  // pile settling in a stopped drum barely mixes it).
+  settling.run.sort_every = 0;
   struct Discard : SimulationObserver {
     void frame(const Grains&, int, double) override {}
   } discard;

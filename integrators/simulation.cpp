@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -42,8 +43,9 @@ double specific_kinetic_energy(const Grains& g, std::size_t i) {
   return 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.inertia[i] * g.inverse_mass[i] * g.omega[i] * g.omega[i]);
 }
 
-// Index of the first grain whose state is not finite, that left the drum, or whose kinetic
-// energy passed the runaway bound, or -1.
+// Index of the grain with the smallest id among those whose state is not finite, that left the
+// drum, or whose kinetic energy passed the runaway bound, or -1 (the smallest id, so that the
+// grain named does not depend on the order the grains are kept in).
 int first_bad_grain(const Grains& g, double limit2, double energy_bound) {
   // Cheap vectorisable pass first; the scan for the culprit runs only on failure.
   const std::size_t bad = count_grains(g.size(), [&](std::size_t i) {
@@ -51,11 +53,14 @@ int first_bad_grain(const Grains& g, double limit2, double energy_bound) {
     return !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
   });
   if (!bad) return -1;
+  int found = -1;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    if (!(r2 < limit2) || !(specific_kinetic_energy(g, i) < energy_bound)) return static_cast<int>(i);
+    if ((!(r2 < limit2) || !(specific_kinetic_energy(g, i) < energy_bound)) &&
+        (found < 0 || g.id[i] < g.id[static_cast<std::size_t>(found)]))
+      found = static_cast<int>(i);
   }
-  return -1;
+  return found;
 }
 
 std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
@@ -92,6 +97,8 @@ template <class Integrator, class Kernel>
 SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator, Kernel& kernel,
                            SimulationObserver& observer, const ResumeState* resume) {
   using clock = std::chrono::steady_clock;
+  if (g.id.size() != g.size() || !ids_are_a_permutation(g.id))
+    throw std::invalid_argument("simulate: the grains' ids are not 0 to n - 1, each once (core/grains.hpp)");
   SimulationReport report;
   report.integrator = Integrator::name;
   report.velocity_feeding = Integrator::velocity_feeding;
@@ -173,7 +180,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
         s << ", at (" << g.x[bad] << ", " << g.y[bad] << ") with velocity (" << g.vx[bad] << ", " << g.vy[bad]
           << ") and spin " << g.omega[bad];
       }
-      f.what = s.str() + suggestion(scene, g, kernel.fault().has_value());
+      f.what = s.str() + suggestion(scene, in_id_order(g, frame_copy), kernel.fault().has_value());
       report.fault = f;
       report.steps = step;
       break;

@@ -139,14 +139,52 @@ BOOST_AUTO_TEST_CASE(the_checkpoint_keeps_the_grains_memory_order_and_refuses_fo
   BOOST_TEST(back.grains.id == std::vector<int>({2, 0, 3, 1}), boost::test_tools::per_element());
   BOOST_TEST(back.grains.x == c.grains.x, boost::test_tools::per_element());
 
-  Checkpoint forged = c;
-  forged.grains.id = {2, 0, 2, 1};
-  write_checkpoint(file, forged);
-  try {
-    read_checkpoint(file);
-    BOOST_ERROR("a checkpoint with a repeated id was read");
-  } catch (const CheckpointError& e) {
-    BOOST_TEST(contains(e.what(), "has grain ids that are not 0 to 3, each once"), e.what());
+  for (const std::vector<int>& ids : {std::vector<int>{2, 0, 2, 1}, std::vector<int>{0, 1, 2, 7}}) {
+    Checkpoint forged = c;
+    forged.grains.id = ids;
+    write_checkpoint(file, forged);
+    try {
+      read_checkpoint(file);
+      BOOST_ERROR("a checkpoint with the ids " << ids[0] << ids[1] << ids[2] << ids[3] << " was read");
+    } catch (const CheckpointError& e) {
+      BOOST_TEST(contains(e.what(), "has grain ids that are not 0 to 3, each once"), e.what());
+    }
+  }
+}
+
+// A fault names grains by id whatever order they are kept in, in the small drum's fill in id
+// order and shuffled: grain 123 put across the drum wall (the kernel's wall fault), grain 40 put
+// onto grain 77 (a pair fault), and grains 150, 30, 90, 12 and 177 given a NaN velocity (the time
+// loop's state check, which names the smallest id among the grains gone bad in that step: 12).
+BOOST_AUTO_TEST_CASE(a_fault_names_the_same_grains_whatever_their_memory_order) {
+  const Scene scene = load_scene_from_string(small_drum_scene("0.001", "1000"));
+  for (const int fault : {0, 1, 2}) {
+    Grains fill = initial_grains(scene);
+    if (fault == 0) {
+      fill.x[123] = 0.012;  // the drum's radius
+    } else if (fault == 1) {
+      fill.x[40] = fill.x[77] + 0.05 * fill.radius[77];
+      fill.y[40] = fill.y[77];
+    } else {
+      for (const int k : {150, 30, 90, 12, 177}) fill.vx[k] = std::nan("");
+    }
+    NoFrames none;
+    Grains in_order = fill, shuffled = fill;
+    reorder(shuffled, shuffled_order(shuffled.size(), 5));
+    const SimulationReport a = simulate(scene, in_order, none);
+    const SimulationReport b = simulate(scene, shuffled, none);
+    BOOST_TEST_REQUIRE(a.fault.has_value());
+    BOOST_TEST_REQUIRE(b.fault.has_value());
+    BOOST_TEST_CONTEXT(b.fault->what) {
+      BOOST_TEST(a.fault->grain == b.fault->grain);
+      BOOST_TEST(std::min(a.fault->grain, a.fault->partner) == std::min(b.fault->grain, b.fault->partner));
+      BOOST_TEST(std::max(a.fault->grain, a.fault->partner) == std::max(b.fault->grain, b.fault->partner));
+      if (fault == 0) BOOST_TEST(contains(b.fault->what, "grain 123 overlaps the drum wall"));
+      if (fault == 1)
+        BOOST_TEST(
+            (std::min(b.fault->grain, b.fault->partner) == 40 && std::max(b.fault->grain, b.fault->partner) == 77));
+      if (fault == 2) BOOST_TEST(contains(b.fault->what, "grain 12 has a non-finite state"));
+    }
   }
 }
 

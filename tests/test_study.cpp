@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "physics/parallel.hpp"
 #include "studies/study_file.hpp"
 
 namespace {
@@ -204,9 +205,13 @@ angle_global_deg = 2.0
     BOOST_TEST_REQUIRE(about != std::string::npos, r.output);
     return std::stod(r.output.substr(about + 6));
   };
-  BOOST_TEST(minutes("thesis-drum.toml", 1) / minutes("thesis-drum.toml", 2) == 1.46,
+  // Threads beyond the machine's cores add nothing (this VM and CI's have 2).
+  const auto expected = [](int threads) {
+    return 1.0 + 0.46 * (std::min(threads, std::max(1, drumdem::available_cores())) - 1);
+  };
+  BOOST_TEST(minutes("thesis-drum.toml", 1) / minutes("thesis-drum.toml", 2) == expected(2),
              boost::test_tools::tolerance(0.005));
-  BOOST_TEST(minutes("thesis-drum.toml", 1) / minutes("thesis-drum.toml", 3) == 1.92,
+  BOOST_TEST(minutes("thesis-drum.toml", 1) / minutes("thesis-drum.toml", 16) == expected(16),
              boost::test_tools::tolerance(0.005));
   BOOST_TEST(minutes("small-drum.toml", 1) == minutes("small-drum.toml", 2));
 }

@@ -62,6 +62,7 @@ drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<dr
   BOOST_TEST_REQUIRE(!simulate(settling, g, none).fault);
   sets.push_back({"run.duration", "0.005"});
   sets.push_back({"integrator.scheme", scheme});
+  sets.push_back({"run.sort_every", "7"});  // re-sorted 142 times between the threaded passes
   const Scene scene = load_scene_from_string(small_drum_scene("0.005", "1000"), sets);
   const std::size_t threshold = parallel_grains;
   parallel_grains = 1;

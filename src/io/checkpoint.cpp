@@ -198,6 +198,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   const std::size_t eol = bytes.find('\n', first_eol + 1);
   if (eol == std::string::npos) throw bad("has no header");
   Checkpoint c;
+  c.format_version = version;
   std::size_t n = 0, pairs = 0, walls = 0;
   try {
     const auto h = nlohmann::json::parse(bytes.substr(first_eol + 1, eol - first_eol - 1));
@@ -228,6 +229,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
       pairs = h.at("contact_pairs");
       const auto& o = h.at("largest_overlap");
       c.largest_overlap = {o.at("fraction"), o.at("grain"), o.at("partner"), o.at("time")};
+      const auto names_a_grain = [&](int k) { return k >= -1 && (k < 0 || static_cast<std::size_t>(k) < n); };
+      if (!names_a_grain(c.largest_overlap.grain) || !names_a_grain(c.largest_overlap.partner))
+        throw bad("names a largest overlap between grains it does not hold");
       walls = h.at("wall_contacts");
       if (pairs > bytes.size() / (2 * sizeof(std::uint64_t))) throw bad("has the wrong size for its contact count");
       if (walls != 0 && (walls != n || c.history.fields.empty())) throw bad("has an inconsistent wall contact count");

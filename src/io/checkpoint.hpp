@@ -53,6 +53,9 @@ struct Checkpoint {
   // settles again from the start (the settling is deterministic), so nothing is shortened.
   // The grains are then the unsettled fill; step, frames and evaluations are 0.
   bool settling_pending = false;
+  // The format the file was read in (written: always the current one). A run checkpointed in
+  // format 3 or earlier never re-sorted its grains, and is resumed without re-sorting.
+  int format_version = 4;
 };
 
 struct CheckpointError : std::runtime_error {
