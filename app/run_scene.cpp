@@ -90,11 +90,12 @@ RunResult run_scene(const RunOptions& options) {
   const bool continuing = resuming && !checkpoint->settling_pending;
   // Masses only: the same before and after settling; in id order, as a fresh run has them (a
   // checkpoint holds the grains in the order the run kept them).
-  Grains id_ordered;
-  const DerivedValues derived = derive(scene, in_id_order(grains, id_ordered));
+  Grains copy;
+  const Grains& id_ordered = in_id_order(grains, copy);
+  const DerivedValues derived = derive(scene, id_ordered);
   if (derived.steps_per_collision < min_steps_per_collision && !options.allow_coarse_dt)
     refuse_coarse_dt(scene, derived);
-  if (!options.allow_coarse_dt) refuse_unstable_contact_springs(scene, in_id_order(grains, id_ordered));
+  if (!options.allow_coarse_dt) refuse_unstable_contact_springs(scene, id_ordered);
   if (!resuming && (std::filesystem::exists(out / "run.json") || std::filesystem::exists(out / "frames"))) {
     if (!options.force)
       throw SceneError("output directory " + out.string() +

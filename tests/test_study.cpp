@@ -130,16 +130,18 @@ angle_global_deg = 1.0
   BOOST_TEST(s.points.back().configuration == 7);
 }
 
-// --plan prices a grain-step by its friction law (app/study_command.cpp, relative_step_cost):
-// the same grain-steps take 2.74/2.24 as long with static friction and 2.74/1.60 with rolling
-// resistance on top, the measured one-core throughputs. No settling, so the run is all the work;
-// 1000 s runs make the printed minutes (one decimal) precise to 0.3 %.
-BOOST_AUTO_TEST_CASE(plan_prices_each_friction_law_by_its_measured_cost, *boost::unit_test::label("unit")) {
-  auto plan = [](const std::string& law_settings) {
-    const std::string text = std::string(R"(
-name = "plan-cost"
-scene = ")") + DRUMDEM_SOURCE_DIR +
-                             R"(/scenes/small-drum.toml"
+namespace {
+// `drumdem study --plan` on a one-point study of 1000-s runs of `scene` without settling, `sets`
+// added to its [set] table: the grain-steps and the minutes it prints (and its output).
+struct Plan {
+  double grain_steps = 0, minutes = 0;
+  std::string output;
+};
+Plan plan_of(const std::string& scene, const std::string& sets, const std::string& arguments) {
+  const std::string text = R"(
+name = "plan"
+scene = ")" + std::string(DRUMDEM_SOURCE_DIR) +
+                           "/scenes/" + scene + R"("
 allow_coarse_dt = true
 seeds = [1]
 verification = "none"
@@ -147,30 +149,37 @@ verification = "none"
 [set]
 "run.duration" = 1000.0
 "fill.settle" = 0.0
-)" + law_settings + R"(
+)" + sets + R"(
 [sweep]
 "integrator.dt" = [1e-5]
 
 [tolerance]
 angle_global_deg = 2.0
 )";
-    const Result r = run_drumdem("study " + write_scene("plan-cost", text).string() + " --out " +
-                                 scratch("plan-cost").string() + " --plan");
-    BOOST_TEST_REQUIRE(r.status == 0, r.output);
-    const auto about = r.output.find("about ");
-    BOOST_TEST_REQUIRE(about != std::string::npos, r.output);
-    const auto points = r.output.find("points, ");
-    BOOST_TEST_REQUIRE(points != std::string::npos, r.output);
-    return std::pair{std::stod(r.output.substr(points + 8)), std::stod(r.output.substr(about + 6))};
-  };
-  const auto [slip_steps, slip_minutes] = plan("");
-  const auto [static_steps, static_minutes] = plan("\"contact.friction_model\" = \"cundall-strack\"\n");
-  const auto [rolling_steps, rolling_minutes] =
-      plan("\"contact.friction_model\" = \"cundall-strack\"\n\"rolling.friction\" = 0.1\n");
-  BOOST_TEST(static_steps == slip_steps);
-  BOOST_TEST(rolling_steps == slip_steps);
-  BOOST_TEST(static_minutes / slip_minutes == 2.74 / 2.24, boost::test_tools::tolerance(0.005));
-  BOOST_TEST(rolling_minutes / slip_minutes == 2.74 / 1.60, boost::test_tools::tolerance(0.005));
+  const Result r = run_drumdem("study " + write_scene("plan", text).string() + " --out " + scratch("plan").string() +
+                               " --plan " + arguments);
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  const auto about = r.output.find("about ");
+  BOOST_TEST_REQUIRE(about != std::string::npos, r.output);
+  const auto points = r.output.find("points, ");
+  BOOST_TEST_REQUIRE(points != std::string::npos, r.output);
+  return {std::stod(r.output.substr(points + 8)), std::stod(r.output.substr(about + 6)), r.output};
+}
+}  // namespace
+
+// --plan prices a grain-step by its friction law (app/study_command.cpp, relative_step_cost):
+// the same grain-steps take 2.74/2.24 as long with static friction and 2.74/1.60 with rolling
+// resistance on top, the measured one-core throughputs. No settling, so the run is all the work;
+// 1000 s runs make the printed minutes (one decimal) precise to 0.3 %.
+BOOST_AUTO_TEST_CASE(plan_prices_each_friction_law_by_its_measured_cost, *boost::unit_test::label("unit")) {
+  const std::string cundall_strack = "\"contact.friction_model\" = \"cundall-strack\"\n";
+  const Plan slip = plan_of("small-drum.toml", "", "");
+  const Plan with_static = plan_of("small-drum.toml", cundall_strack, "");
+  const Plan rolling = plan_of("small-drum.toml", cundall_strack + "\"rolling.friction\" = 0.1\n", "");
+  BOOST_TEST(with_static.grain_steps == slip.grain_steps);
+  BOOST_TEST(rolling.grain_steps == slip.grain_steps);
+  BOOST_TEST(with_static.minutes / slip.minutes == 2.74 / 2.24, boost::test_tools::tolerance(0.005));
+  BOOST_TEST(rolling.minutes / slip.minutes == 2.74 / 1.60, boost::test_tools::tolerance(0.005));
 }
 
 // --plan prices a point's threads by the measured two-thread gain (app/study_command.hpp,
@@ -178,32 +187,9 @@ angle_global_deg = 2.0
 // small drum runs on one thread whatever is asked).
 BOOST_AUTO_TEST_CASE(plan_prices_threads_from_parallel_grains_up, *boost::unit_test::label("unit")) {
   auto minutes = [](const std::string& scene, int threads) {
-    const std::string text = R"(
-name = "plan-threads"
-scene = ")" + std::string(DRUMDEM_SOURCE_DIR) +
-                             "/scenes/" + scene + R"("
-allow_coarse_dt = true
-seeds = [1]
-verification = "none"
-
-[set]
-"run.duration" = 1000.0
-"fill.settle" = 0.0
-
-[sweep]
-"integrator.dt" = [1e-5]
-
-[tolerance]
-angle_global_deg = 2.0
-)";
-    const Result r =
-        run_drumdem("study " + write_scene("plan-threads", text).string() + " --out " +
-                    scratch("plan-threads").string() + " --plan --jobs 1 --threads " + std::to_string(threads));
-    BOOST_TEST_REQUIRE(r.status == 0, r.output);
-    BOOST_TEST(contains(r.output, "of " + std::to_string(threads) + " thread(s)"), r.output);
-    const auto about = r.output.find("about ");
-    BOOST_TEST_REQUIRE(about != std::string::npos, r.output);
-    return std::stod(r.output.substr(about + 6));
+    const Plan p = plan_of(scene, "", "--jobs 1 --threads " + std::to_string(threads));
+    BOOST_TEST(contains(p.output, "of " + std::to_string(threads) + " thread(s)"), p.output);
+    return p.minutes;
   };
   // Threads beyond the machine's cores add nothing (this VM and CI's have 2).
   const auto expected = [](int threads) {
