@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <set>
 
 #include "integrators/integrators.hpp"
@@ -106,7 +107,11 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   if (!top.has("scene"))
     throw StudyError(origin + ": missing required key 'scene' (the base scene file, relative to the study file)");
   s.scene = (file.parent_path() / top.string("scene", "")).lexically_normal();
-  if (!std::filesystem::is_regular_file(s.scene)) top.fail("scene", "= '" + s.scene.string() + "': no such file");
+  std::error_code lookup;  // a path the system cannot look up (e.g. too long) is refused like a missing one
+  if (!std::filesystem::is_regular_file(s.scene, lookup))
+    top.fail("scene",
+             "= '" + s.scene.string() + "': no such file" +
+                 (lookup && lookup != std::errc::no_such_file_or_directory ? " (" + lookup.message() + ")" : ""));
   s.allow_coarse_dt = top.boolean("allow_coarse_dt", s.allow_coarse_dt);
   s.verification = top.string("verification", s.verification);
   if (s.verification != "none" && s.verification != "quick" && s.verification != "full")
@@ -325,11 +330,21 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   // Every point's scene is loaded now, so a bad value stops the study before anything runs.
   std::vector<Override> base;
   for (const auto& o : s.base_overrides()) base.push_back(parse_override(o));
+  std::optional<ParsedSceneFile> scene_file;
+  try {
+    scene_file.emplace(s.scene);
+  } catch (const SceneError& e) {
+    throw StudyError(origin + ": scene: " + e.what());
+  }
   for (const auto& p : s.points) {
+    // A seed is checked against its range alone, so each configuration is loaded with the first
+    // seed and each further seed with the first configuration: every value any point sets is
+    // checked, in every combination that a scene check could tell apart.
+    if (p.configuration != 0 && p.seed != s.seeds.front()) continue;
     std::vector<Override> overrides = base;
     for (const auto& o : p.overrides()) overrides.push_back(parse_override(o));
     try {
-      make_integrator(load_scene(s.scene, overrides).integrator.scheme);
+      make_integrator(scene_file->load(overrides).integrator.scheme);
     } catch (const SceneError& e) {
       std::string settings;
       for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;

@@ -95,7 +95,9 @@ void grains_from_frame(Reader& r, const std::string& origin, Scene& scene) {
   r.refuse_unknown_keys();
   std::filesystem::path path = from;
   const std::filesystem::path scene_file = origin;
-  if (path.is_relative() && std::filesystem::is_regular_file(scene_file)) path = scene_file.parent_path() / path;
+  std::error_code not_a_file;  // a path the system cannot look up (e.g. too long) is no file, not a crash
+  if (path.is_relative() && std::filesystem::is_regular_file(scene_file, not_a_file))
+    path = scene_file.parent_path() / path;
   Frame frame;
   try {
     frame = read_frame(path);
@@ -368,8 +370,7 @@ Override parse_override(const std::string& text) {
 }
 
 namespace {
-Scene load(const std::string& text, const std::string& origin, const std::vector<Override>& overrides) {
-  toml::value root = parse_toml<SceneError>(text, origin, scene_toml_limits);
+Scene load_parsed(toml::value root, const std::string& origin, const std::vector<Override>& overrides) {
   for (const auto& o : overrides) apply_override(root, o);
   try {
     return build(root, origin);
@@ -379,12 +380,30 @@ Scene load(const std::string& text, const std::string& origin, const std::vector
     throw SceneError(origin + ": " + e.what());
   }
 }
+
+Scene load(const std::string& text, const std::string& origin, const std::vector<Override>& overrides) {
+  return load_parsed(parse_toml<SceneError>(text, origin, scene_toml_limits), origin, overrides);
+}
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides) {
   const auto text = read_toml_file(file, scene_toml_limits.max_bytes);
   if (!text) throw SceneError("cannot open scene file '" + file.string() + "'");
   return load(*text, file.string(), overrides);
+}
+
+struct ParsedSceneFile::Document {
+  toml::value root;
+};
+
+ParsedSceneFile::ParsedSceneFile(const std::filesystem::path& file) : origin_(file.string()) {
+  const auto text = read_toml_file(file, scene_toml_limits.max_bytes);
+  if (!text) throw SceneError("cannot open scene file '" + origin_ + "'");
+  document_ = std::make_shared<const Document>(Document{parse_toml<SceneError>(*text, origin_, scene_toml_limits)});
+}
+
+Scene ParsedSceneFile::load(const std::vector<Override>& overrides) const {
+  return load_parsed(document_->root, origin_, overrides);
 }
 
 Scene load_scene_from_string(const std::string& toml_text, const std::vector<Override>& overrides,

@@ -4,6 +4,7 @@
 // key, the value and the allowed range before anything is written.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -140,5 +141,20 @@ Override parse_override(const std::string& text);
 Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
 Scene load_scene_from_string(const std::string& toml_text, const std::vector<Override>& overrides = {},
                              const std::string& origin = "scene");
+
+// A scene file read and parsed once, then loaded with many sets of overrides: a study checks
+// every point's scene before it runs any, and parsing the same file for each of hundreds of
+// points dominated that check (toml11 parses a kilobyte in about a millisecond; under the
+// sanitizers, 25 ms). Each load() gives what load_scene(file, overrides) gives.
+class ParsedSceneFile {
+ public:
+  explicit ParsedSceneFile(const std::filesystem::path& file);  // throws SceneError
+  Scene load(const std::vector<Override>& overrides = {}) const;
+
+ private:
+  struct Document;
+  std::string origin_;
+  std::shared_ptr<const Document> document_;
+};
 
 }  // namespace drumdem
