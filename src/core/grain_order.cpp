@@ -10,9 +10,7 @@ GrainOrder cell_order(const Grains& g, double cell_side, Box box) {
 
 void reorder(Grains& g, const GrainOrder& order) {
   std::vector<double> scratch;
-  for (auto* a :
-       {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.radius, &g.mass, &g.inertia, &g.inverse_mass, &g.inverse_inertia})
-    reorder(*a, order, scratch);
+  g.for_each_number_array([&](std::vector<double>& a) { reorder(a, order, scratch); });
   std::vector<int> ids;
   reorder(g.id, order, ids);
 }

@@ -22,9 +22,15 @@ struct Grains {
 
   std::size_t size() const { return x.size(); }
 
+  // Every per-grain number array, for code that treats them alike (resizing, reordering); the
+  // ids are apart because they are not numbers of the state.
+  template <class Visit>
+  void for_each_number_array(Visit&& visit) {
+    for (auto* a : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inertia, &inverse_mass, &inverse_inertia}) visit(*a);
+  }
+
   void resize(std::size_t n) {
-    for (auto* a : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inertia, &inverse_mass, &inverse_inertia})
-      a->assign(n, 0.0);
+    for_each_number_array([n](std::vector<double>& a) { a.assign(n, 0.0); });
     id.resize(n);
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<int>(i);
   }
