@@ -42,9 +42,11 @@ drumdem_test(test_threads unit test_main.cpp test_threads.cpp)
 drumdem_test(test_claims unit test_main.cpp test_claims.cpp)
 drumdem_test(test_grain_order unit test_main.cpp test_grain_order.cpp)
 # Slip-only runs (every scheme, a cohesive and a two-grain run) stay bit-identical to the stored
-# digests of their frames (recorded with the binary of commit da5a791, before static friction was
-# added; the grains kept in fill order, run.sort_every = 0), and one run with the default re-sorting
-# into cell order to its own digest (recorded when re-sorting was added): scripts/fingerprint.sh.
+# digests of their frames (the grains kept in fill order, run.sort_every = 0), and one run with the
+# default re-sorting into cell order to its own digest: scripts/fingerprint.sh. Recorded again when
+# the slip-only friction took its direction as sign(u . t) t instead of u/|u| (the same force to
+# roundoff, tests/test_effects.cpp); the two-grain run, head-on, has no slip and kept its digest,
+# which dates from commit da5a791, before static friction was added.
 add_test(NAME regression/slip_only_runs_match_their_stored_frame_digests
          COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/fingerprint.sh' '${PROJECT_BINARY_DIR}' runs | diff '${PROJECT_SOURCE_DIR}/tests/golden/slip-only-runs.txt' -"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,8 +1,10 @@
 // Each contact effect against hand-computed values, and the laws every effect must obey.
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "physics/contact_law.hpp"
 #include "physics/effects/cohesion.hpp"
@@ -95,6 +97,52 @@ BOOST_AUTO_TEST_CASE(coulomb_friction_opposes_slip_with_mu_times_normal_force) {
   friction.add_tangential(overlap_of(-1e-5), still);
   BOOST_TEST(still.tangential_x == 0.0);
   BOOST_TEST(still.tangential_y == 0.0);
+}
+
+// The law takes the slip's direction as sign(u . t) t (exact in 2D, where u lies along t),
+// not u/|u|. Over random contacts, built as the kernel builds them (the relative velocity less
+// its normal part), the force is mu |F_n| long, along t and against the slip, and it is the
+// thesis's -mu |F_n| u/|u| to within the roundoff of u/|u| itself: u keeps the velocities'
+// roundoff off the tangent, a relative error of order eps |v|/|u| that sign(u . t) t does not
+// have. Measured: along t to 1.5e-16 (u/|u|: 4.3e-12), mu |F_n| long to 2.2e-16, the difference
+// from u/|u| times |u|/|v| 6.1e-16 at most; bounds 1e-15 (about 5 eps).
+BOOST_AUTO_TEST_CASE(coulomb_friction_is_mu_fn_along_the_tangent_against_the_slip) {
+  const double mu = 0.6;
+  const CoulombSlipFriction friction{mu};
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  double off_tangent = 0.0, off_length = 0.0, off_thesis = 0.0;
+  int against_slip = 0;
+  const int contacts = 100000;
+  for (int k = 0; k < contacts; ++k) {
+    const double angle = 3.2 * uniform(random), nx = std::cos(angle), ny = std::sin(angle);
+    const double dvx = uniform(random), dvy = uniform(random), spin = uniform(random);
+    const double vn = dvx * nx + dvy * ny;
+    ContactGeometry c{.gap = -1e-5,
+                      .nx = nx,
+                      .ny = ny,
+                      .normal_velocity = vn,
+                      .slip_x = dvx + spin * ny - vn * nx,
+                      .slip_y = dvy - spin * nx - vn * ny,
+                      .effective_mass = 2e-6};
+    ContactForce f;
+    f.normal = 2e-3 * (1.0 + uniform(random));
+    friction.add_tangential(c, f);
+    const double limit = mu * std::abs(f.normal), force = std::hypot(f.tangential_x, f.tangential_y);
+    off_tangent = std::max(off_tangent, std::abs(f.tangential_x * nx + f.tangential_y * ny) / limit);
+    off_length = std::max(off_length, std::abs(force - limit) / limit);
+    against_slip += f.tangential_x * c.slip_x + f.tangential_y * c.slip_y < 0.0;
+    const double slip = std::hypot(c.slip_x, c.slip_y), velocities = std::max(std::hypot(dvx, dvy), std::abs(spin));
+    const double thesis_x = -limit * c.slip_x / slip, thesis_y = -limit * c.slip_y / slip;
+    off_thesis = std::max(off_thesis,
+                          std::hypot(f.tangential_x - thesis_x, f.tangential_y - thesis_y) / limit * slip / velocities);
+  }
+  BOOST_TEST_MESSAGE("off the tangent " << off_tangent << ", off mu |F_n| " << off_length << ", off -mu |F_n| u/|u| "
+                                        << off_thesis << " times |u|/|v|");
+  BOOST_TEST(off_tangent < 1e-15);
+  BOOST_TEST(off_length < 1e-15);
+  BOOST_TEST(against_slip == contacts);
+  BOOST_TEST(off_thesis < 1e-15);
 }
 
 BOOST_AUTO_TEST_CASE(drum_wall_geometry) {
