@@ -144,11 +144,11 @@ double planned_thread_speedup(double grains, int threads, int jobs) {
   return 1.0 + planning_gain_per_extra_thread * (usable - 1);
 }
 
-PointCost estimated_cost(const Study& study, const StudyPoint& point) {
+PointCost estimated_cost(const Study& study, const ParsedSceneFile& scene_file, const StudyPoint& point) {
   std::vector<Override> overrides;
   for (const auto& o : study.base_overrides()) overrides.push_back(parse_override(o));
   for (const auto& o : point.overrides()) overrides.push_back(parse_override(o));
-  const Scene scene = load_scene(study.scene, overrides);
+  const Scene scene = scene_file.load(overrides);
   const double grains = scene.fill ? scene.fill->count : static_cast<double>(scene.grains.size());
   const double evaluations =
       std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
@@ -399,10 +399,11 @@ int study_command(const StudyOptions& options) {
   if (options.jobs < 1 || options.jobs > 256)
     throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
   const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
+  const ParsedSceneFile scene_file(study.scene);
   if (options.plan) {
     double total = 0, equivalent = 0;
     for (const auto& p : study.points) {
-      const PointCost cost = estimated_cost(study, p);
+      const PointCost cost = estimated_cost(study, scene_file, p);
       total += cost.grain_steps;
       equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point, options.jobs);
       std::string settings;
@@ -431,7 +432,7 @@ int study_command(const StudyOptions& options) {
   install_stop_handlers();
 
   std::vector<double> cost;
-  for (const auto& p : study.points) cost.push_back(estimated_cost(study, p).slip_only_equivalent);
+  for (const auto& p : study.points) cost.push_back(estimated_cost(study, scene_file, p).slip_only_equivalent);
   const std::vector<int> owner = assign_ranks(cost, ranks.size());
   std::vector<const StudyPoint*> mine;
   for (const auto& p : study.points)

@@ -146,6 +146,9 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
       const auto where = [&] { return top.where(value) + "set."; };
       if (value.is_table())
         throw StudyError(where() + key + ": write dotted keys in quotes, e.g. \"run.duration\" = 3.0");
+      if (key.empty()) throw StudyError(where() + "\"\": an empty key; allowed: a scene key, e.g. \"run.duration\"");
+      if (key == "run.seed")
+        throw StudyError(where() + "\"run.seed\": each point sets its own seed; give the seeds as seeds = [...]");
       s.set.emplace_back(key, sweep_value(value, [&] { return where() + "\"" + key + "\""; }).text);
     }
 
@@ -179,6 +182,7 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
       const auto where = [&] { return top.where(value) + name; };
       if (value.is_table())
         throw StudyError(where() + ": write dotted keys in quotes, e.g. \"integrator.dt\" = [1e-5, 2e-5]");
+      if (key.empty()) throw StudyError(where() + ": an empty key; allowed: a scene key, e.g. \"integrator.dt\"");
       if (!value.is_array()) throw StudyError(where() + ": expected a list of values, got " + toml_type_name(value));
       if (value.as_array().empty()) throw StudyError(where() + ": empty sweep; allowed: at least one value");
       if (key == "run.seed") throw StudyError(where() + ": seeds are repeats, not a sweep: give them as seeds = [...]");
@@ -329,9 +333,9 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
 
   // Every point's scene is loaded now, so a bad value stops the study before anything runs.
   std::vector<Override> base;
-  for (const auto& o : s.base_overrides()) base.push_back(parse_override(o));
   std::optional<ParsedSceneFile> scene_file;
   try {
+    for (const auto& o : s.base_overrides()) base.push_back(parse_override(o));
     scene_file.emplace(s.scene);
   } catch (const SceneError& e) {
     throw StudyError(origin + ": scene: " + e.what());
@@ -342,8 +346,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
     // checked, in every combination that a scene check could tell apart.
     if (p.configuration != 0 && p.seed != s.seeds.front()) continue;
     std::vector<Override> overrides = base;
-    for (const auto& o : p.overrides()) overrides.push_back(parse_override(o));
     try {
+      for (const auto& o : p.overrides()) overrides.push_back(parse_override(o));
       make_integrator(scene_file->load(overrides).integrator.scheme);
     } catch (const SceneError& e) {
       std::string settings;

@@ -4,12 +4,14 @@
 #include "test_support.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "integrators/integrators.hpp"
 #include "physics/kernel_factory.hpp"
 #include "scene/initial_state.hpp"
 #include "scene/scene.hpp"
+#include "scene/scene_json.hpp"
 
 using namespace drumdem;
 
@@ -243,6 +245,23 @@ BOOST_AUTO_TEST_CASE(fill_is_overlap_free_and_seeded) {
     for (std::size_t j = i + 1; j < a.size(); ++j)
       BOOST_TEST(std::hypot(a.x[i] - a.x[j], a.y[i] - a.y[j]) >= a.radius[i] + a.radius[j]);
   }
+}
+
+// A scene file parsed once and loaded with one set of overrides after another (as a study
+// checks its points) gives what load_scene gives for each, and no set carries over to the next.
+BOOST_AUTO_TEST_CASE(a_scene_parsed_once_loads_as_load_scene_with_each_set_of_overrides) {
+  const std::filesystem::path file = DRUMDEM_SOURCE_DIR "/scenes/thesis-drum.toml";
+  const ParsedSceneFile parsed(file);
+  const std::vector<std::vector<std::string>> sets = {
+      {}, {"fill.count=50", "run.seed=3"}, {"integrator.dt=1e-6", "contact.restitution=0.5"}, {}};
+  for (const auto& set : sets) {
+    std::vector<Override> overrides;
+    for (const auto& o : set) overrides.push_back(parse_override(o));
+    BOOST_TEST(scene_to_json(parsed.load(overrides)).dump() == scene_to_json(load_scene(file, overrides)).dump());
+  }
+  BOOST_TEST(scene_to_json(parsed.load()).dump() !=
+             scene_to_json(parsed.load({parse_override("fill.count=50")})).dump());
+  BOOST_CHECK_THROW(ParsedSceneFile(DRUMDEM_SOURCE_DIR "/scenes/no-such-scene.toml"), SceneError);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -1,5 +1,5 @@
 #pragma once
-// Tangential friction, the thesis's model (§3.3.2): F_t = -mu |F_n| t with t = u/|u| the
+// Tangential friction, the thesis's model (§3.3.2): F_t = -mu |F_n| u/|u|, against the
 // direction of the tangential slip velocity u at the contact point. It acts at the contact
 // point, so it also exerts a torque. It is slip-only: with u = 0 there is no force, hence no
 // static friction (the thesis's conclusion names this the model's main weakness).
@@ -22,8 +22,9 @@ struct CoulombSlipFriction {
 
   // In 2D the slip lies along the tangent t = (-n_y, n_x): u = u_t t, so u/|u| = sign(u_t) t.
   // Taking the sign spares the square root and the division of |u|, the end of each contact's
-  // longest chain of dependent operations (the thesis drum runs 1.2x faster on one core), and
-  // puts the force exactly along t, where u/|u| carried the velocities' roundoff.
+  // longest chain of dependent operations (a median 1.16x on one core for the thesis drum), and
+  // keeps the force along t where |u| is as small as the velocities' roundoff and u/|u| points
+  // anywhere, the normal included.
   void add_tangential(const ContactGeometry& c, ContactForce& f) const {
     const double slip = c.slip_y * c.nx - c.slip_x * c.ny;  // u . t
     if (slip != 0.0) {
