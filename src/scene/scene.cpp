@@ -233,6 +233,8 @@ Scene build(const toml::value& root, const std::string& origin) {
     scene.run.duration = r.positive("duration");
     scene.run.fps = r.positive("fps");
     scene.run.transient = r.at_least("transient", r.number_or("transient", 0.0), 0.0);
+    // The seed is checked alone: a study checks each further seed with its first configuration
+    // only (studies/study_file.cpp), so a check tying the seed to other keys must change that.
     const auto seed = r.integer("seed", 1);
     if (seed < 0) r.fail("seed", "= " + std::to_string(seed) + " is out of range; allowed: >= 0");
     scene.run.seed = static_cast<std::uint64_t>(seed);
