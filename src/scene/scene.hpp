@@ -144,8 +144,9 @@ Scene load_scene_from_string(const std::string& toml_text, const std::vector<Ove
 
 // A scene file read and parsed once, then loaded with many sets of overrides: a study checks
 // every point's scene before it runs any, and parsing the same file for each of hundreds of
-// points dominated that check (toml11 parses a kilobyte in about a millisecond; under the
-// sanitizers, 25 ms). Each load() gives what load_scene(file, overrides) gives.
+// points dominated that check (measured under the fuzzer's sanitizers: 23 ms a point, 7 s for
+// the 306 points of studies/thesis-section4.toml). Each load() gives what load_scene(file,
+// overrides) gives.
 class ParsedSceneFile {
  public:
   explicit ParsedSceneFile(const std::filesystem::path& file);  // throws SceneError
