@@ -12,10 +12,4 @@ std::string read_scene_text(const std::filesystem::path& file) {
   return std::move(*text);
 }
 
-std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
-  std::vector<Override> out;
-  for (const auto& o : texts) out.push_back(parse_override(o));
-  return out;
-}
-
 }  // namespace drumdem

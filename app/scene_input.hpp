@@ -1,5 +1,6 @@
 #pragma once
-// Reading what a run is given: the scene file's text and the --set overrides.
+// Reading what a run is given: the scene file's text (the --set overrides are parsed by
+// parse_overrides, scene/scene.hpp).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,6 +12,5 @@ namespace drumdem {
 // The file's bytes (at most the scene size limit and one more, for the parser to refuse a larger
 // file by its size); throws SceneError naming the file when it cannot be opened.
 std::string read_scene_text(const std::filesystem::path& file);
-std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
 
 }  // namespace drumdem

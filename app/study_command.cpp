@@ -145,10 +145,7 @@ double planned_thread_speedup(double grains, int threads, int jobs) {
 }
 
 PointCost estimated_cost(const Study& study, const ParsedSceneFile& scene_file, const StudyPoint& point) {
-  std::vector<Override> overrides;
-  for (const auto& o : study.base_overrides()) overrides.push_back(parse_override(o));
-  for (const auto& o : point.overrides()) overrides.push_back(parse_override(o));
-  const Scene scene = scene_file.load(overrides);
+  const Scene scene = scene_file.load(parse_overrides(study.run_overrides(point)));
   const double grains = scene.fill ? scene.fill->count : static_cast<double>(scene.grains.size());
   const double evaluations =
       std::visit([](const auto& s) { return double(std::decay_t<decltype(s)>::force_evaluations_per_step); },
@@ -191,8 +188,7 @@ nlohmann::json point_identity(const Study& study, const StudyPoint& point) {
   std::ifstream in(study.scene, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
-  std::vector<std::string> overrides = study.base_overrides();
-  for (const auto& o : point.overrides()) overrides.push_back(o);
+  const std::vector<std::string> overrides = study.run_overrides(point);
   // The code is part of a result: a point made by another drumdem build is run again.
   return {{"scene_text", text.str()},
           {"overrides", overrides},

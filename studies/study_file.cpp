@@ -88,6 +88,12 @@ std::vector<std::string> Study::base_overrides() const {
   return out;
 }
 
+std::vector<std::string> Study::run_overrides(const StudyPoint& point) const {
+  std::vector<std::string> out = base_overrides();
+  for (auto& o : point.overrides()) out.push_back(std::move(o));
+  return out;
+}
+
 Study load_study_from_string(const std::string& text, const std::filesystem::path& file) {
   const std::string origin = file.string();
   const Value root = parse_toml<StudyError, Value>(text, origin, study_toml_limits);
@@ -332,10 +338,9 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   }
 
   // Every point's scene is loaded now, so a bad value stops the study before anything runs.
-  std::vector<Override> base;
   std::optional<ParsedSceneFile> scene_file;
   try {
-    for (const auto& o : s.base_overrides()) base.push_back(parse_override(o));
+    parse_overrides(s.base_overrides());
     scene_file.emplace(s.scene);
   } catch (const SceneError& e) {
     throw StudyError(origin + ": scene: " + e.what());
@@ -345,10 +350,8 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
     // seed and each further seed with the first configuration: every value any point sets is
     // checked, in every combination that a scene check could tell apart.
     if (p.configuration != 0 && p.seed != s.seeds.front()) continue;
-    std::vector<Override> overrides = base;
     try {
-      for (const auto& o : p.overrides()) overrides.push_back(parse_override(o));
-      make_integrator(scene_file->load(overrides).integrator.scheme);
+      make_integrator(scene_file->load(parse_overrides(s.run_overrides(p))).integrator.scheme);
     } catch (const SceneError& e) {
       std::string settings;
       for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;

@@ -55,6 +55,9 @@ struct Study {
 
   bool sweeps(const std::string& key) const;
   std::vector<std::string> base_overrides() const;  // "key=text" for [set]
+  // What a point's run is given: [set]'s overrides, then the point's settings and seed (the study
+  // refuses a key in both, so the order only fixes the text of the run's identity).
+  std::vector<std::string> run_overrides(const StudyPoint& point) const;
 };
 
 // Observables a study may name: the numeric keys of measurements.json, and "velocity_profile"

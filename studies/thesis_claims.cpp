@@ -731,9 +731,7 @@ std::vector<Model> models_of(const StudyAnalysis& analysis, const Scene& base) {
 }
 
 Scene base_scene(const Study& study) {
-  std::vector<Override> overrides;
-  for (const auto& o : study.base_overrides()) overrides.push_back(parse_override(o));
-  Scene scene = load_scene(study.scene, overrides);
+  Scene scene = load_scene(study.scene, parse_overrides(study.base_overrides()));
   if (!scene.drum)
     throw StudyError(study.file.string() + ": claims = \"thesis-section4\" needs a drum scene; " +
                      study.scene.string() + " has no [drum]");

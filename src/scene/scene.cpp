@@ -371,6 +371,12 @@ Override parse_override(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<Override> out;
+  for (const auto& o : texts) out.push_back(parse_override(o));
+  return out;
+}
+
 namespace {
 Scene load_parsed(toml::value root, const std::string& origin, const std::vector<Override>& overrides) {
   for (const auto& o : overrides) apply_override(root, o);

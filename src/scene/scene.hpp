@@ -136,6 +136,7 @@ struct Override {
   std::string value;
 };
 Override parse_override(const std::string& text);
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
 
 // Reads, applies the overrides, validates, resolves stiffness and dt. Throws SceneError.
 Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
