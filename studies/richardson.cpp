@@ -99,7 +99,14 @@ Fit fit_power_law(const FitData& data, double p_start, double c_start) {
   fit.var_g0 = gsl_matrix_get(covariance, 0, 0);
   fit.var_p = gsl_matrix_get(covariance, 2, 2);
   gsl_blas_ddot(w->f, w->f, &fit.chi2);
-  fit.ok = status == GSL_SUCCESS && std::isfinite(fit.g0) && std::isfinite(fit.p) && std::isfinite(fit.var_p);
+  // Started on an exact solution (a noiseless ladder whose order the start guessed exactly), the
+  // driver finds no step that lowers the residual and runs to its iteration limit: a fit whose
+  // every residual is at round-off of the scaled data (of order one) is kept all the same.
+  double worst_residual = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    worst_residual = std::max(worst_residual, std::abs(fit.g0 + fit.c * std::pow(data.x[i], fit.p) - data.g[i]));
+  fit.ok = (status == GSL_SUCCESS || worst_residual <= 1e-12) && std::isfinite(fit.g0) && std::isfinite(fit.p) &&
+           std::isfinite(fit.var_p);
   gsl_matrix_free(covariance);
   gsl_vector_free(start);
   gsl_multifit_nlinear_free(w);
@@ -115,6 +122,9 @@ std::string number(double v) {
 
 // Fits f0 + C h^p to the levels (finest first, resolved, monotone: checked by the caller) and
 // judges whether they are in the asymptotic range.
+// What the tests of resolution take as a level's noise: an unknown uncertainty counts for none.
+double known_part(double uncertainty) { return std::isnan(uncertainty) ? 0.0 : uncertainty; }
+
 ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
   ConvergenceEstimate e;
   const std::size_t n = levels.size();
@@ -122,7 +132,7 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
   std::vector<double> difference(n - 1), noise(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k) {
     difference[k] = levels[k + 1].value - levels[k].value;
-    noise[k] = std::hypot(levels[k].uncertainty, levels[k + 1].uncertainty);
+    noise[k] = std::hypot(known_part(levels[k].uncertainty), known_part(levels[k + 1].uncertainty));
   }
   // The fit, in scaled variables; started from the constant-ratio three-level order of the two
   // coarsest differences in a row of one sign.
@@ -162,7 +172,11 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
       e.uncertainties_scaled = weighted;
     }
   } else if (!weighted) {
-    variance_scale = 0.0;  // exactly determined and noiseless: no statistical uncertainty
+    // Exactly determined: a deterministic ladder has no statistical uncertainty; a noisy one
+    // without estimates has no way to tell it.
+    const bool unknown =
+        std::any_of(levels.begin(), levels.end(), [](const auto& l) { return std::isnan(l.uncertainty); });
+    variance_scale = unknown ? NAN : 0.0;
   }
   e.verdict = ConvergenceVerdict::converging;
   e.order = fit.p;
@@ -185,13 +199,18 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
     const double allowed = 2.0 * std::hypot(noise[k + 1], noise[k] * std::abs(predicted / difference[k]));
     if (std::abs(difference[k + 1] - predicted) > std::max(allowed, 0.1 * std::abs(predicted))) e.asymptotic = false;
   }
-  // An order known to no better than a quarter of itself is not an order three levels agree on.
-  if (e.order_uncertainty > 0.25 * e.order) e.asymptotic = false;
+  // An order known to no better than a quarter of itself (or not known at all) is not an order
+  // three levels agree on.
+  if (!(e.order_uncertainty <= 0.25 * e.order)) e.asymptotic = false;
   e.safety_factor = e.asymptotic ? 1.25 : 3.0;
   e.gci_fine = e.gci_between(levels[0], levels[1]);
   std::ostringstream why;
-  why << "order " << number(e.order) << " +- " << number(e.order_uncertainty) << " fitted to " << n << " levels"
-      << (e.asymptotic                           ? ", in the asymptotic range (Fs = 1.25)"
+  why << "order " << number(e.order)
+      << (std::isnan(e.order_uncertainty) ? std::string() : " +- " + number(e.order_uncertainty)) << " fitted to " << n
+      << " levels"
+      << (e.asymptotic ? ", in the asymptotic range (Fs = 1.25)"
+          : std::isnan(e.order_uncertainty)
+              ? ", exactly, by levels without uncertainties: no error bar, and no asymptotic range shown (Fs = 3)"
           : e.order_uncertainty > 0.25 * e.order ? ", the order known to no better than a quarter of itself (Fs = 3)"
                                                  : ", not shown to be in the asymptotic range (Fs = 3)");
   if (e.uncertainties_scaled) why << "; uncertainties scaled by sqrt(chi2/dof) = " << number(std::sqrt(e.chi2_per_dof));
@@ -215,7 +234,7 @@ ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
   int resolved = 0;
   for (std::size_t k = 0; k + 1 < n; ++k) {
     difference[k] = levels[k + 1].value - levels[k].value;
-    noise[k] = std::hypot(levels[k].uncertainty, levels[k + 1].uncertainty);
+    noise[k] = std::hypot(known_part(levels[k].uncertainty), known_part(levels[k + 1].uncertainty));
     resolved += std::abs(difference[k]) > 2 * noise[k];
   }
   if (resolved < 2) {

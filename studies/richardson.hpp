@@ -15,9 +15,12 @@
 namespace drumdem {
 
 struct LadderLevel {
-  double h = 0;            // the refined parameter (dt, delta_max, ...), > 0
-  double value = 0;        // the observable measured there
-  double uncertainty = 0;  // its standard uncertainty (1 sigma; 0 for a deterministic value)
+  double h = 0;      // the refined parameter (dt, delta_max, ...), > 0
+  double value = 0;  // the observable measured there
+  // Its standard uncertainty (1 sigma): 0 for a deterministic value; NaN for a value that has
+  // noise but no estimate of it (a drum's plug depth, say: one number per run), which the fit then
+  // takes from the levels' scatter, and cannot when three levels determine it exactly.
+  double uncertainty = 0;
 };
 
 enum class ConvergenceVerdict {
@@ -34,7 +37,8 @@ struct ConvergenceEstimate {
   std::string explanation;  // one sentence for a report: why this verdict
   int levels = 0;           // in the ladder
   int levels_used = 0;      // by the fit: the finest ones, those in the asymptotic range
-  // Set when converging.
+  // Set when converging. The uncertainties are NaN when nothing gives them: levels with unknown
+  // uncertainties that determine the fit exactly.
   double order = 0, order_uncertainty = 0;  // p and its standard uncertainty
   // f0 = f(h -> 0) and its standard uncertainty: the statistical one, from the levels' noise. What
   // the fitted form itself may miss (higher powers) is what the GCI bounds.

@@ -166,6 +166,10 @@ double tolerance_of(const Study& study, const std::string& observable) {
   return NAN;
 }
 
+// An uncertainty as JSON: null where none is known (NaN), the same in memory and in study.json
+// (which --report-only reads back).
+json number_or_null(double value) { return std::isnan(value) ? json(nullptr) : json(value); }
+
 // One observable along a dt family (finest first): the levels that completed with a value, the
 // configurations they come from, and what Richardson extrapolation makes of them.
 struct ObservableLadder {
@@ -190,8 +194,9 @@ std::map<std::string, ObservableLadder> ladders_of(const Study& study, const std
       if (!c->completed() || !c->observables.count(observable)) continue;
       const Measured& m = c->observables.at(observable);
       if (!m.value || !std::isfinite(*m.value)) continue;
+      // A measure with no within-run uncertainty (plug depth, say) is noisy all the same: NaN, not 0.
       ladder.levels.push_back(
-          {key == "integrator.dt" ? c->dt : axis_value(*c, key), *m.value, m.uncertainty.value_or(0.0)});
+          {key == "integrator.dt" ? c->dt : axis_value(*c, key), *m.value, m.uncertainty.value_or(NAN)});
       ladder.configs.push_back(c);
     }
     ladder.estimate = estimate_convergence(ladder.levels);
@@ -226,8 +231,9 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
                      format_significant(ladder.estimate.gci_fine, 3) + " > tolerance " + format_significant(tol);
     }
     // The finest dt whose GCI, Fs |C| dt^p, would be within the tolerance; not predicted from an
-    // order known to no better than a quarter of itself (it would be the noise's prediction).
-    if (ladder.estimate.order_uncertainty > 0.25 * ladder.estimate.order) {
+    // order known to no better than a quarter of itself, or not known at all (it would be the
+    // noise's prediction).
+    if (!(ladder.estimate.order_uncertainty <= 0.25 * ladder.estimate.order)) {
       if (ladder.estimate.gci_fine > tol) unpredictable += (unpredictable.empty() ? "" : ", ") + name;
       continue;
     }
@@ -255,11 +261,16 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
       } else {
         const ConvergenceEstimate& e = it->second.estimate;
         const Measured& m = c->observables.at(name);
-        const double error = *m.value - e.limit, u = std::hypot(m.uncertainty.value_or(0), e.limit_uncertainty);
+        // A value or limit without an error bar is taken as it is: the GCI is what bounds it then.
+        const bool unbounded = !m.uncertainty || std::isnan(e.limit_uncertainty);
+        const double error = *m.value - e.limit,
+                     u = std::hypot(m.uncertainty.value_or(0),
+                                    std::isnan(e.limit_uncertainty) ? 0.0 : e.limit_uncertainty);
         if (std::abs(error) > tol + 2 * u)
           stopped_by = "dt = " + format_significant(c->dt) + " s: " + name + " off its limit by " +
-                       format_significant(error, 3) + " +- " + format_significant(u, 2) + " (tolerance " +
-                       format_significant(tol) + ")";
+                       format_significant(error, 3) +
+                       (unbounded ? std::string(" (no error bar)") : " +- " + format_significant(u, 2)) +
+                       " (tolerance " + format_significant(tol) + ")";
       }
       if (!stopped_by.empty()) break;
     }
@@ -278,7 +289,8 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
           unpredictable.empty()
               ? std::string("no fitted coefficient to extrapolate from")
               : "the order of " + unpredictable +
-                    " is known to no better than a quarter of itself: more seeds or longer runs first";
+                    " is known to no better than a quarter of itself, or has no error bar: more seeds or longer "
+                    "runs first";
     } else {
       out["dt_to_certify"] = dt_to_certify;
       out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(*members.front(), dt_to_certify);
@@ -303,9 +315,9 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
       if (e.fitted()) {
         const double tolerance = tolerance_of(study, observable);
         entry["order"] = e.order;
-        entry["order_uncertainty"] = e.order_uncertainty;
+        entry["order_uncertainty"] = number_or_null(e.order_uncertainty);
         entry["limit"] = e.limit;
-        entry["limit_uncertainty"] = e.limit_uncertainty;
+        entry["limit_uncertainty"] = number_or_null(e.limit_uncertainty);
         entry["gci_finest"] = e.gci_fine;
         entry["safety_factor"] = e.safety_factor;
         entry["asymptotic"] = e.asymptotic;
@@ -319,9 +331,9 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
           const auto gci = ladder.gci_at(k);
           errors.push_back({{"dt", level.h},
                             {"value", level.value},
-                            {"value_uncertainty", level.uncertainty},
+                            {"value_uncertainty", number_or_null(level.uncertainty)},
                             {"error_against_limit", level.value - e.limit},
-                            {"uncertainty", std::hypot(level.uncertainty, e.limit_uncertainty)},
+                            {"uncertainty", number_or_null(std::hypot(level.uncertainty, e.limit_uncertainty))},
                             {"gci", gci ? json(*gci) : json(nullptr)},
                             {"wall_seconds", ladder.configs[k]->wall_seconds},
                             {"force_evaluations", ladder.configs[k]->force_evaluations}});

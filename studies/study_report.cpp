@@ -19,6 +19,13 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
+// An uncertainty study.json may hold as null (none known, studies/richardson.hpp): "n/a" in a
+// table, and a figure draws no error bar or band for it.
+std::string uncertainty_text(const json& u) {
+  return u.is_null() ? std::string("n/a") : format_significant(u.get<double>(), 2);
+}
+double uncertainty_or_zero(const json& u) { return u.is_null() ? 0.0 : u.get<double>(); }
+
 std::string settings_text(const Configuration& c) {
   std::string s;
   for (const auto& [key, label] : c.settings) s += (s.empty() ? "" : ", ") + key + " = " + label;
@@ -340,10 +347,11 @@ void convergence_figures(const StudyAnalysis& analysis, const std::filesystem::p
       data << "# " << c["family"].get<std::string>() << "\n";
       for (const auto& level : c["levels_against_limit"])
         data << level["dt"].get<double>() << " " << level["value"].get<double>() << " "
-             << level["value_uncertainty"].get<double>() << " " << std::abs(level["error_against_limit"].get<double>())
-             << " " << level["uncertainty"].get<double>() << "\n";
+             << uncertainty_or_zero(level["value_uncertainty"]) << " "
+             << std::abs(level["error_against_limit"].get<double>()) << " " << uncertainty_or_zero(level["uncertainty"])
+             << "\n";
       data << "\n\n";
-      const double f0 = c["limit"].get<double>(), u0 = c["limit_uncertainty"].get<double>(),
+      const double f0 = c["limit"].get<double>(), u0 = uncertainty_or_zero(c["limit_uncertainty"]),
                    p = c["order"].get<double>();
       const auto& finest = c["levels_against_limit"][0];
       const double C = (finest["value"].get<double>() - f0) / std::pow(finest["dt"].get<double>(), p);
@@ -384,7 +392,7 @@ void work_precision_limit_figure(const Study& study, const StudyAnalysis& analys
     data << "# " << c["family"].get<std::string>() << "\n";
     for (const auto& l : c["levels_against_limit"])
       data << l["wall_seconds"].get<double>() << " " << l["force_evaluations"].get<double>() << " "
-           << std::abs(l["error_against_limit"].get<double>()) << " " << l["uncertainty"].get<double>() << " "
+           << std::abs(l["error_against_limit"].get<double>()) << " " << uncertainty_or_zero(l["uncertainty"]) << " "
            << l["dt"].get<double>() << "\n";
     data << "\n\n";
     const std::string sep = plot_wall.empty() ? "" : ", ";
@@ -631,10 +639,9 @@ void glance_section(std::ostream& md, const StudyAnalysis& analysis) {
           !f["against_limit"]["recommended_dt"].is_null())
         recommended = f["against_limit"]["recommended_dt"].get<double>();
     rows << "| " << c["family"].get<std::string>() << " | " << observable << " | "
-         << format_significant(c["limit"].get<double>()) << " +- "
-         << format_significant(c["limit_uncertainty"].get<double>(), 2) << " | "
-         << format_significant(c["order"].get<double>(), 3) << " +- "
-         << format_significant(c["order_uncertainty"].get<double>(), 2) << " | " << gci_at(c, thesis_dt) << " | "
+         << format_significant(c["limit"].get<double>()) << " +- " << uncertainty_text(c["limit_uncertainty"]) << " | "
+         << format_significant(c["order"].get<double>(), 3) << " +- " << uncertainty_text(c["order_uncertainty"])
+         << " | " << gci_at(c, thesis_dt) << " | "
          << (recommended ? short_number(*recommended) + " s: " + gci_at(c, *recommended) : std::string("none")) << " | "
          << (c["certified"].get<bool>() ? "yes" : "no") << " |\n";
   }
@@ -666,12 +673,10 @@ void convergence_section(std::ostream& md, const Study& study, const StudyAnalys
        << c["verdict"].get<std::string>();
     if (c.contains("order"))
       md << " | " << format_significant(c["order"].get<double>(), 3) << " +- "
-         << format_significant(c["order_uncertainty"].get<double>(), 2) << " | "
-         << format_significant(c["limit"].get<double>()) << " +- "
-         << format_significant(c["limit_uncertainty"].get<double>(), 2) << " | "
-         << format_significant(c["gci_finest"].get<double>(), 3) << " | "
-         << (c["asymptotic"].get<bool>() ? "yes" : "no") << " | " << (c["certified"].get<bool>() ? "yes" : "**no**")
-         << " | "
+         << uncertainty_text(c["order_uncertainty"]) << " | " << format_significant(c["limit"].get<double>()) << " +- "
+         << uncertainty_text(c["limit_uncertainty"]) << " | " << format_significant(c["gci_finest"].get<double>(), 3)
+         << " | " << (c["asymptotic"].get<bool>() ? "yes" : "no") << " | "
+         << (c["certified"].get<bool>() ? "yes" : "**no**") << " | "
          << (c["dt_for_tolerance"].is_null() ? std::string("n/a") : short_number(c["dt_for_tolerance"].get<double>()))
          << " |\n";
     else

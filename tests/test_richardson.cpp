@@ -10,6 +10,7 @@
 #include "studies/richardson.hpp"
 #include "studies/study_analysis.hpp"
 #include "studies/study_file.hpp"
+#include "studies/study_report.hpp"
 #include "test_support.hpp"
 
 #include <nlohmann/json.hpp>
@@ -64,6 +65,35 @@ BOOST_AUTO_TEST_CASE(noiseless_power_laws_give_their_order_limit_and_coefficient
   BOOST_TEST_REQUIRE(e.fitted(), e.explanation);
   BOOST_TEST(std::abs(e.order - 2) < 1e-8);
   BOOST_TEST(std::abs(e.limit - 1) < 1e-8);
+}
+
+// A noisy measure with no uncertainty of its own (one plug depth per run) on three levels: the
+// fit goes through them exactly, which says nothing of their noise. Its order and limit carry no
+// error bar (NaN), and it is not taken as shown to be in the asymptotic range (Fs = 3). The same
+// values called deterministic (uncertainty 0) keep the exact fit with Fs = 1.25.
+BOOST_AUTO_TEST_CASE(three_levels_without_uncertainties_fit_exactly_with_no_error_bar_and_fs_3) {
+  // f = 1 + 2e5 h: order 1, limit 1; GCI of the finest = Fs |5 - 3| / (2 - 1).
+  const std::vector<LadderLevel> unknown = {{1e-5, 3, NAN}, {2e-5, 5, NAN}, {4e-5, 9, NAN}};
+  const auto e = estimate_convergence(unknown);
+  BOOST_TEST_REQUIRE(e.fitted(), e.explanation);
+  BOOST_TEST(std::abs(e.order - 1) < 1e-8);
+  BOOST_TEST(std::abs(e.limit - 1) < 1e-8);
+  BOOST_TEST(std::isnan(e.order_uncertainty));
+  BOOST_TEST(std::isnan(e.limit_uncertainty));
+  BOOST_TEST(!e.asymptotic);
+  BOOST_TEST(e.safety_factor == 3.0);
+  BOOST_TEST(std::abs(e.gci_fine - 3.0 * 2) < 1e-8, e.gci_fine);
+  BOOST_TEST(contains(e.explanation, "no error bar"), e.explanation);
+  BOOST_TEST(!contains(e.explanation, "nan"), e.explanation);
+
+  std::vector<LadderLevel> exact = unknown;
+  for (auto& l : exact) l.uncertainty = 0;
+  const auto d = estimate_convergence(exact);
+  BOOST_TEST_REQUIRE(d.fitted(), d.explanation);
+  BOOST_TEST(d.order_uncertainty == 0.0);
+  BOOST_TEST(d.limit_uncertainty == 0.0);
+  BOOST_TEST(d.asymptotic);
+  BOOST_TEST(d.safety_factor == 1.25);
 }
 
 // The stated uncertainties hold the truth as often as they say: over 400 ladders per order, the
@@ -194,6 +224,57 @@ BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_
   BOOST_TEST(std::abs(a["dt_to_certify"].get<double>() / std::pow(0.8 / (1.25 * C), 2.0) - 1) < 1e-6);
   BOOST_TEST(contains(a["limited_by"].get<std::string>(), "dt = 5e-06 s: angle_global_deg off its limit by -1.06"),
              a["limited_by"]);
+}
+
+// A study whose observable has no within-run uncertainty (one seed: the plug depth) on three dt
+// levels: its limit and order are null in the analysis (what study.json holds and --report-only
+// reads back), the report prints "n/a" for them, and no dt to certify is predicted from an
+// order without an error bar.
+BOOST_AUTO_TEST_CASE(a_study_reports_a_fit_of_levels_without_uncertainties_without_an_error_bar) {
+  const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+                           "[sweep]\n\"integrator.dt\" = [1e-5, 2e-5, 4e-5]\n"
+                           "[reference]\n\"integrator.dt\" = 1e-5\n[tolerance]\nplug_flow_depth_over_R = 0.01\n";
+  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points) {
+    const double dt = p.settings.front().second.number;
+    points.push_back({{"status", "completed"},
+                      {"observables", {{"plug_flow_depth_over_R", 0.3 + 0.1 * dt / 4e-5}}},
+                      {"uncertainties", nlohmann::json::object()},
+                      {"wall_seconds", 1e-4 / dt},
+                      {"force_evaluations", 1.0 / dt},
+                      {"simulated_time", 1.0},
+                      {"steps", 1.0 / dt},
+                      {"dt", dt},
+                      {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}});
+  }
+  const auto analysis = drumdem::analyse_study(study, points);
+  BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
+  const auto& c = analysis.convergence[0];
+  BOOST_TEST_REQUIRE(c["verdict"] == "converging", c.dump(1));
+  BOOST_TEST(std::abs(c["order"].get<double>() - 1.0) < 1e-6);
+  BOOST_TEST(std::abs(c["limit"].get<double>() - 0.3) < 1e-9);
+  BOOST_TEST(c["order_uncertainty"].is_null(), c.dump(1));
+  BOOST_TEST(c["limit_uncertainty"].is_null(), c.dump(1));
+  BOOST_TEST(c["levels_against_limit"][0]["uncertainty"].is_null(), c.dump(1));
+  BOOST_TEST(c["safety_factor"].get<double>() == 3.0);
+  // GCI = 3 |0.35 - 0.325| / (2 - 1) = 0.075 > 0.01: not certified, and nothing to extrapolate from.
+  BOOST_TEST(std::abs(c["gci_finest"].get<double>() - 0.075) < 1e-9);
+  BOOST_TEST_REQUIRE(analysis.selection.size() == 1u);
+  const auto& a = analysis.selection[0]["against_limit"];
+  BOOST_TEST(a["certified"] == false, a.dump(1));
+  BOOST_TEST(a["dt_to_certify"].is_null(), a.dump(1));
+  BOOST_TEST(contains(a["dt_to_certify_why"].get<std::string>(), "no error bar"), a.dump(1));
+  BOOST_TEST(contains(a["limited_by"].get<std::string>(),
+                      "dt = 1e-05 s: plug_flow_depth_over_R off its limit by 0.025 (no error bar)"),
+             a.dump(1));
+
+  const fs::path out = scratch("no-error-bar-study");
+  fs::create_directories(out);
+  drumdem::write_study_report(study, points, nullptr, out, {});
+  const std::string report = slurp(out / "report.md");
+  BOOST_TEST(contains(report, "| plug_flow_depth_over_R | converging | 1 +- n/a | 0.3 +- n/a | 0.075 |"), report);
 }
 
 // The stiffness ladder (delta_max -> 0 is the rigid limit) gets the same treatment; no dt
