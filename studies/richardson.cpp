@@ -102,11 +102,11 @@ Fit fit_power_law(const FitData& data, double p_start, double c_start) {
   // Started on an exact solution (a noiseless ladder whose order the start guessed exactly), the
   // driver finds no step that lowers the residual and runs to its iteration limit: a fit whose
   // every residual is at round-off of the scaled data (of order one) is kept all the same.
-  double worst_residual = 0;
+  bool at_round_off = true;
   for (std::size_t i = 0; i < n; ++i)
-    worst_residual = std::max(worst_residual, std::abs(fit.g0 + fit.c * std::pow(data.x[i], fit.p) - data.g[i]));
-  fit.ok = (status == GSL_SUCCESS || worst_residual <= 1e-12) && std::isfinite(fit.g0) && std::isfinite(fit.p) &&
-           std::isfinite(fit.var_p);
+    at_round_off = at_round_off && std::abs(fit.g0 + fit.c * std::pow(data.x[i], fit.p) - data.g[i]) <= 1e-12;
+  fit.ok = (status == GSL_SUCCESS || at_round_off) && std::isfinite(fit.g0) && std::isfinite(fit.c) &&
+           std::isfinite(fit.p) && std::isfinite(fit.var_p);
   gsl_matrix_free(covariance);
   gsl_vector_free(start);
   gsl_multifit_nlinear_free(w);

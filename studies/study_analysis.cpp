@@ -166,9 +166,16 @@ double tolerance_of(const Study& study, const std::string& observable) {
   return NAN;
 }
 
-// An uncertainty as JSON: null where none is known (NaN), the same in memory and in study.json
-// (which --report-only reads back).
+// An uncertainty as JSON: null where none is known (NaN), so that the report written from the
+// analysis in memory and study.json say the same.
 json number_or_null(double value) { return std::isnan(value) ? json(nullptr) : json(value); }
+
+// The uncertainty of a difference of two values, from the parts that are known; NaN (none known)
+// only when neither is.
+double combined_uncertainty(double a, double b) {
+  if (std::isnan(a) && std::isnan(b)) return NAN;
+  return std::hypot(std::isnan(a) ? 0.0 : a, std::isnan(b) ? 0.0 : b);
+}
 
 // One observable along a dt family (finest first): the levels that completed with a value, the
 // configurations they come from, and what Richardson extrapolation makes of them.
@@ -262,14 +269,12 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
         const ConvergenceEstimate& e = it->second.estimate;
         const Measured& m = c->observables.at(name);
         // A value or limit without an error bar is taken as it is: the GCI is what bounds it then.
-        const bool unbounded = !m.uncertainty || std::isnan(e.limit_uncertainty);
         const double error = *m.value - e.limit,
-                     u = std::hypot(m.uncertainty.value_or(0),
-                                    std::isnan(e.limit_uncertainty) ? 0.0 : e.limit_uncertainty);
-        if (std::abs(error) > tol + 2 * u)
+                     u = combined_uncertainty(m.uncertainty.value_or(NAN), e.limit_uncertainty);
+        if (std::abs(error) > tol + 2 * (std::isnan(u) ? 0.0 : u))
           stopped_by = "dt = " + format_significant(c->dt) + " s: " + name + " off its limit by " +
                        format_significant(error, 3) +
-                       (unbounded ? std::string(" (no error bar)") : " +- " + format_significant(u, 2)) +
+                       (std::isnan(u) ? std::string(" (no error bar)") : " +- " + format_significant(u, 2)) +
                        " (tolerance " + format_significant(tol) + ")";
       }
       if (!stopped_by.empty()) break;
@@ -329,14 +334,15 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
         for (std::size_t k = 0; k < ladder.levels.size(); ++k) {
           const LadderLevel& level = ladder.levels[k];
           const auto gci = ladder.gci_at(k);
-          errors.push_back({{"dt", level.h},
-                            {"value", level.value},
-                            {"value_uncertainty", number_or_null(level.uncertainty)},
-                            {"error_against_limit", level.value - e.limit},
-                            {"uncertainty", number_or_null(std::hypot(level.uncertainty, e.limit_uncertainty))},
-                            {"gci", gci ? json(*gci) : json(nullptr)},
-                            {"wall_seconds", ladder.configs[k]->wall_seconds},
-                            {"force_evaluations", ladder.configs[k]->force_evaluations}});
+          errors.push_back(
+              {{"dt", level.h},
+               {"value", level.value},
+               {"value_uncertainty", number_or_null(level.uncertainty)},
+               {"error_against_limit", level.value - e.limit},
+               {"uncertainty", number_or_null(combined_uncertainty(level.uncertainty, e.limit_uncertainty))},
+               {"gci", gci ? json(*gci) : json(nullptr)},
+               {"wall_seconds", ladder.configs[k]->wall_seconds},
+               {"force_evaluations", ladder.configs[k]->force_evaluations}});
         }
         entry["levels_against_limit"] = errors;
       }

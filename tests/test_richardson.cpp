@@ -86,6 +86,16 @@ BOOST_AUTO_TEST_CASE(three_levels_without_uncertainties_fit_exactly_with_no_erro
   BOOST_TEST(contains(e.explanation, "no error bar"), e.explanation);
   BOOST_TEST(!contains(e.explanation, "nan"), e.explanation);
 
+  // Four such levels (f = 1 + 2e5 h off by +-0.01): the fit has a degree of freedom, and the
+  // uncertainties come from the scatter about it.
+  const std::vector<LadderLevel> four = {{1e-5, 3.01, NAN}, {2e-5, 4.99, NAN}, {4e-5, 9.01, NAN}, {8e-5, 16.99, NAN}};
+  const auto s = estimate_convergence(four);
+  BOOST_TEST_REQUIRE(s.fitted(), s.explanation);
+  BOOST_TEST(s.levels_used == 4, s.explanation);
+  BOOST_TEST(std::abs(s.order - 1) < 0.05, s.order);
+  BOOST_TEST((std::isfinite(s.order_uncertainty) && s.order_uncertainty > 0), s.order_uncertainty);
+  BOOST_TEST((std::isfinite(s.limit_uncertainty) && s.limit_uncertainty > 0), s.limit_uncertainty);
+
   std::vector<LadderLevel> exact = unknown;
   for (auto& l : exact) l.uncertainty = 0;
   const auto d = estimate_convergence(exact);
@@ -275,6 +285,25 @@ BOOST_AUTO_TEST_CASE(a_study_reports_a_fit_of_levels_without_uncertainties_witho
   drumdem::write_study_report(study, points, nullptr, out, {});
   const std::string report = slurp(out / "report.md");
   BOOST_TEST(contains(report, "| plug_flow_depth_over_R | converging | 1 +- n/a | 0.3 +- n/a | 0.075 |"), report);
+  BOOST_TEST(c["levels_against_limit"][0]["value_uncertainty"].is_null(), c.dump(1));
+
+  // The same for the dynamic angle (analyse gives it no uncertainty when a run has too few frames
+  // to block-average): the report's opening table says n/a too.
+  const std::string angle_text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+                                 "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+                                 "[sweep]\n\"integrator.dt\" = [1e-5, 2e-5, 4e-5]\n"
+                                 "[reference]\n\"integrator.dt\" = 1e-5\n[tolerance]\nangle_global_deg = 1.0\n";
+  const drumdem::Study angle_study =
+      drumdem::load_study_from_string(angle_text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const double dt = angle_study.points[k].settings.front().second.number;
+    points[k]["observables"] = {{"angle_global_deg", 24.0 - 2e5 * dt}};
+  }
+  const fs::path angle_out = scratch("no-error-bar-angle-study");
+  fs::create_directories(angle_out);
+  drumdem::write_study_report(angle_study, points, nullptr, angle_out, {});
+  const std::string angle_report = slurp(angle_out / "report.md");
+  BOOST_TEST(contains(angle_report, "| all | angle_global_deg | 24 +- n/a | 1 +- n/a |"), angle_report);
 }
 
 // The stiffness ladder (delta_max -> 0 is the rigid limit) gets the same treatment; no dt
