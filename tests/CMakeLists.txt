@@ -51,6 +51,13 @@ add_test(NAME regression/slip_only_runs_match_their_stored_frame_digests
          COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/fingerprint.sh' '${PROJECT_BINARY_DIR}' runs | diff '${PROJECT_SOURCE_DIR}/tests/golden/slip-only-runs.txt' -"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(regression/slip_only_runs_match_their_stored_frame_digests PROPERTIES LABELS "regression;integration")
+# Every deliberate mutation still applies to the code (scripts/mutation-check.sh runs them; a
+# patch whose context has drifted would only be found there, as "PATCH DOES NOT APPLY", and eight
+# had drifted unnoticed by 2026-12-18). Skipped outside a git checkout.
+add_test(NAME regression/every_mutation_patch_still_applies
+         COMMAND sh -c "git rev-parse --is-inside-work-tree >/dev/null 2>&1 || exit 77; s=0; for p in scripts/mutations/*.patch; do git apply --check \"$p\" || { echo \"does not apply: $p\"; s=1; }; done; exit $s"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(regression/every_mutation_patch_still_applies PROPERTIES SKIP_RETURN_CODE 77 LABELS "regression")
 if(MPI_CXX_FOUND)
   target_compile_definitions(test_study PRIVATE DRUMDEM_WITH_MPI)
 else()
