@@ -328,7 +328,8 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
         entry["asymptotic"] = e.asymptotic;
         entry["chi2_per_dof"] = e.chi2_per_dof;
         entry["certified"] = e.gci_fine <= tolerance;
-        const auto h = e.h_for_error(tolerance);
+        // Not from an order without an error bar (as the dt to certify is not).
+        const auto h = std::isnan(e.order_uncertainty) ? std::nullopt : e.h_for_error(tolerance);
         entry["dt_for_tolerance"] = h ? json(*h) : json(nullptr);
         json errors = json::array();
         for (std::size_t k = 0; k < ladder.levels.size(); ++k) {

@@ -284,7 +284,10 @@ BOOST_AUTO_TEST_CASE(a_study_reports_a_fit_of_levels_without_uncertainties_witho
   fs::create_directories(out);
   drumdem::write_study_report(study, points, nullptr, out, {});
   const std::string report = slurp(out / "report.md");
-  BOOST_TEST(contains(report, "| plug_flow_depth_over_R | converging | 1 +- n/a | 0.3 +- n/a | 0.075 |"), report);
+  BOOST_TEST(c["dt_for_tolerance"].is_null(), c.dump(1));
+  BOOST_TEST(
+      contains(report, "| plug_flow_depth_over_R | converging | 1 +- n/a | 0.3 +- n/a | 0.075 | no | **no** | n/a |"),
+      report);
   BOOST_TEST(c["levels_against_limit"][0]["value_uncertainty"].is_null(), c.dump(1));
 
   // The same for the dynamic angle (analyse gives it no uncertainty when a run has too few frames
