@@ -236,12 +236,19 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
       certified = false;
       uncertified += (uncertified.empty() ? "" : "; ") + name + ": GCI " +
                      format_significant(ladder.estimate.gci_fine, 3) + " > tolerance " + format_significant(tol);
+    } else if (std::isnan(ladder.estimate.order_uncertainty)) {
+      // Three noisy levels without error bars: a small GCI may be the noise's coincidence.
+      certified = false;
+      uncertified += (uncertified.empty() ? "" : "; ") + name + ": GCI " +
+                     format_significant(ladder.estimate.gci_fine, 3) +
+                     " from a fit without an error bar (more seeds give the levels one)";
     }
     // The finest dt whose GCI, Fs |C| dt^p, would be within the tolerance; not predicted from an
     // order known to no better than a quarter of itself, or not known at all (it would be the
     // noise's prediction).
     if (!(ladder.estimate.order_uncertainty <= 0.25 * ladder.estimate.order)) {
-      if (ladder.estimate.gci_fine > tol) unpredictable += (unpredictable.empty() ? "" : ", ") + name;
+      if (ladder.estimate.gci_fine > tol || std::isnan(ladder.estimate.order_uncertainty))
+        unpredictable += (unpredictable.empty() ? "" : ", ") + name;
       continue;
     }
     const double e = ladder.estimate.safety_factor * std::abs(ladder.estimate.coefficient);
@@ -327,7 +334,7 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
         entry["safety_factor"] = e.safety_factor;
         entry["asymptotic"] = e.asymptotic;
         entry["chi2_per_dof"] = e.chi2_per_dof;
-        entry["certified"] = e.gci_fine <= tolerance;
+        entry["certified"] = e.gci_fine <= tolerance && !std::isnan(e.order_uncertainty);
         // Not from an order without an error bar (as the dt to certify is not).
         const auto h = std::isnan(e.order_uncertainty) ? std::nullopt : e.h_for_error(tolerance);
         entry["dt_for_tolerance"] = h ? json(*h) : json(nullptr);

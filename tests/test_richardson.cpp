@@ -295,7 +295,7 @@ BOOST_AUTO_TEST_CASE(a_study_reports_a_fit_of_levels_without_uncertainties_witho
   const std::string angle_text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
                                  "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
                                  "[sweep]\n\"integrator.dt\" = [1e-5, 2e-5, 4e-5]\n"
-                                 "[reference]\n\"integrator.dt\" = 1e-5\n[tolerance]\nangle_global_deg = 1.0\n";
+                                 "[reference]\n\"integrator.dt\" = 1e-5\n[tolerance]\nangle_global_deg = 10.0\n";
   const drumdem::Study angle_study =
       drumdem::load_study_from_string(angle_text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -307,6 +307,18 @@ BOOST_AUTO_TEST_CASE(a_study_reports_a_fit_of_levels_without_uncertainties_witho
   drumdem::write_study_report(angle_study, points, nullptr, angle_out, {});
   const std::string angle_report = slurp(angle_out / "report.md");
   BOOST_TEST(contains(angle_report, "| all | angle_global_deg | 24 +- n/a | 1 +- n/a |"), angle_report);
+  // Its GCI, 3 |22 - 20| / (2 - 1) = 6, is within the tolerance of 10, yet three noisy levels
+  // without error bars certify nothing.
+  const auto angle_analysis = drumdem::analyse_study(angle_study, points);
+  BOOST_TEST_REQUIRE(angle_analysis.convergence.size() == 1u);
+  BOOST_TEST(std::abs(angle_analysis.convergence[0]["gci_finest"].get<double>() - 6.0) < 1e-9);
+  BOOST_TEST(angle_analysis.convergence[0]["certified"] == false);
+  const auto& angle_selection = angle_analysis.selection[0]["against_limit"];
+  BOOST_TEST(angle_selection["certified"] == false, angle_selection.dump(1));
+  BOOST_TEST(contains(angle_selection["not_certified_by"].get<std::string>(), "from a fit without an error bar"),
+             angle_selection.dump(1));
+  BOOST_TEST(contains(angle_selection["dt_to_certify_why"].get<std::string>(), "has no error bar"),
+             angle_selection.dump(1));
 }
 
 // The stiffness ladder (delta_max -> 0 is the rigid limit) gets the same treatment; no dt
