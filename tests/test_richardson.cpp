@@ -39,6 +39,21 @@ std::vector<LadderLevel> ladder(double f0, double C, double p, double sigma, std
   return out;
 }
 
+// A completed study point as run_point records it, with what the analysis reads (one force
+// evaluation a step).
+nlohmann::json completed_point(double dt, nlohmann::json observables, nlohmann::json uncertainties, double wall_seconds,
+                               double steps) {
+  return {{"status", "completed"},
+          {"observables", std::move(observables)},
+          {"uncertainties", std::move(uncertainties)},
+          {"wall_seconds", wall_seconds},
+          {"force_evaluations", steps},
+          {"simulated_time", 1.0},
+          {"steps", steps},
+          {"dt", dt},
+          {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}};
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(richardson)
@@ -206,14 +221,8 @@ BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_
   std::vector<nlohmann::json> points;
   for (const auto& p : study.points) {
     const double dt = p.settings.front().second.number;
-    points.push_back({{"status", "completed"},
-                      {"observables", {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}}},
-                      {"uncertainties", {{"angle_global_deg", 0.0}}},
-                      {"wall_seconds", 1.0},
-                      {"simulated_time", 1.0},
-                      {"steps", 1.0 / dt},
-                      {"dt", dt},
-                      {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}});
+    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}},
+                                     {{"angle_global_deg", 0.0}}, 1.0, 1.0 / dt));
   }
   const auto analysis = drumdem::analyse_study(study, points);
   BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
@@ -249,15 +258,8 @@ BOOST_AUTO_TEST_CASE(a_study_reports_a_fit_of_levels_without_uncertainties_witho
   std::vector<nlohmann::json> points;
   for (const auto& p : study.points) {
     const double dt = p.settings.front().second.number;
-    points.push_back({{"status", "completed"},
-                      {"observables", {{"plug_flow_depth_over_R", 0.3 + 0.1 * dt / 4e-5}}},
-                      {"uncertainties", nlohmann::json::object()},
-                      {"wall_seconds", 1e-4 / dt},
-                      {"force_evaluations", 1.0 / dt},
-                      {"simulated_time", 1.0},
-                      {"steps", 1.0 / dt},
-                      {"dt", dt},
-                      {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}});
+    points.push_back(completed_point(dt, {{"plug_flow_depth_over_R", 0.3 + 0.1 * dt / 4e-5}}, nlohmann::json::object(),
+                                     1e-4 / dt, 1.0 / dt));
   }
   const auto analysis = drumdem::analyse_study(study, points);
   BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
@@ -333,14 +335,8 @@ BOOST_AUTO_TEST_CASE(a_stiffness_study_extrapolates_to_the_rigid_limit) {
   std::vector<nlohmann::json> points;
   for (const auto& p : study.points) {
     const double delta = p.settings.front().second.number;
-    points.push_back({{"status", "completed"},
-                      {"observables", {{"angle_mid_deg", 30.0 + 2e4 * delta}}},
-                      {"uncertainties", {{"angle_mid_deg", 0.01}}},
-                      {"wall_seconds", 1.0},
-                      {"simulated_time", 1.0},
-                      {"steps", 1000.0},
-                      {"dt", 5e-6},
-                      {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}});
+    points.push_back(
+        completed_point(5e-6, {{"angle_mid_deg", 30.0 + 2e4 * delta}}, {{"angle_mid_deg", 0.01}}, 1.0, 1000.0));
   }
   const auto analysis = drumdem::analyse_study(study, points);
   BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
