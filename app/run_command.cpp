@@ -47,10 +47,13 @@ int run_command(const RunOptions& options) {
 void print_run_end(const RunResult& run, bool quiet) {
   const SimulationReport& report = run.report;
   const std::filesystem::path& out = run.directory;
-  if (run.write_error && !std::filesystem::exists(out)) {
+  // `rm -rf` empties frames/ and removes it before the directory itself, so a write can fail while
+  // the directory still stands: a missing frames/ (always made at the start) means removed too.
+  const bool output_removed = !std::filesystem::exists(out) || !std::filesystem::exists(out / "frames");
+  if (run.write_error && output_removed) {
     std::fprintf(stderr,
-                 "drumdem run: stopped: %s\n  the output directory %s was removed during the run: nothing is left to "
-                 "resume; run it again\n",
+                 "drumdem run: stopped: %s\n  the output directory %s was removed during the run (its frames "
+                 "folder at least): nothing is left to resume; run it again\n",
                  run.write_error->c_str(), out.c_str());
   } else if (run.write_error && !std::filesystem::exists(checkpoint_path(out))) {
     std::fprintf(stderr,
