@@ -37,6 +37,11 @@ std::optional<double> ConvergenceEstimate::h_for_error(double tolerance) const {
   return std::pow(tolerance / std::abs(coefficient), 1.0 / order);
 }
 
+double combined_uncertainty(double a, double b) {
+  if (std::isnan(a) && std::isnan(b)) return NAN;
+  return std::hypot(std::isnan(a) ? 0.0 : a, std::isnan(b) ? 0.0 : b);
+}
+
 namespace {
 
 // The fit works in x = h / h_finest and g = (f - f_finest) / scale, so that its three
@@ -120,11 +125,15 @@ std::string number(double v) {
   return s.str();
 }
 
+// What the tests of resolution take as the noise of the difference of levels k and k+1: an
+// unknown uncertainty counts for none.
+double difference_noise(const std::vector<LadderLevel>& levels, std::size_t k) {
+  const double u = combined_uncertainty(levels[k].uncertainty, levels[k + 1].uncertainty);
+  return std::isnan(u) ? 0.0 : u;
+}
+
 // Fits f0 + C h^p to the levels (finest first, resolved, monotone: checked by the caller) and
 // judges whether they are in the asymptotic range.
-// What the tests of resolution take as a level's noise: an unknown uncertainty counts for none.
-double known_part(double uncertainty) { return std::isnan(uncertainty) ? 0.0 : uncertainty; }
-
 ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
   ConvergenceEstimate e;
   const std::size_t n = levels.size();
@@ -132,7 +141,7 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
   std::vector<double> difference(n - 1), noise(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k) {
     difference[k] = levels[k + 1].value - levels[k].value;
-    noise[k] = std::hypot(known_part(levels[k].uncertainty), known_part(levels[k + 1].uncertainty));
+    noise[k] = difference_noise(levels, k);
   }
   // The fit, in scaled variables; started from the constant-ratio three-level order of the two
   // coarsest differences in a row of one sign.
@@ -199,9 +208,7 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
     const double allowed = 2.0 * std::hypot(noise[k + 1], noise[k] * std::abs(predicted / difference[k]));
     if (std::abs(difference[k + 1] - predicted) > std::max(allowed, 0.1 * std::abs(predicted))) e.asymptotic = false;
   }
-  // An order known to no better than a quarter of itself (or not known at all) is not an order
-  // three levels agree on.
-  if (!(e.order_uncertainty <= 0.25 * e.order)) e.asymptotic = false;
+  if (!e.order_resolved()) e.asymptotic = false;
   e.safety_factor = e.asymptotic ? 1.25 : 3.0;
   e.gci_fine = e.gci_between(levels[0], levels[1]);
   std::ostringstream why;
@@ -211,8 +218,8 @@ ConvergenceEstimate fit_finest(const std::vector<LadderLevel>& levels) {
       << (e.asymptotic ? ", in the asymptotic range (Fs = 1.25)"
           : std::isnan(e.order_uncertainty)
               ? ", exactly, by levels without uncertainties: no error bar, and no asymptotic range shown (Fs = 3)"
-          : e.order_uncertainty > 0.25 * e.order ? ", the order known to no better than a quarter of itself (Fs = 3)"
-                                                 : ", not shown to be in the asymptotic range (Fs = 3)");
+          : !e.order_resolved() ? ", the order known to no better than a quarter of itself (Fs = 3)"
+                                : ", not shown to be in the asymptotic range (Fs = 3)");
   if (e.uncertainties_scaled) why << "; uncertainties scaled by sqrt(chi2/dof) = " << number(std::sqrt(e.chi2_per_dof));
   e.explanation = why.str();
   return e;
@@ -234,7 +241,7 @@ ConvergenceEstimate estimate_convergence(std::vector<LadderLevel> levels) {
   int resolved = 0;
   for (std::size_t k = 0; k + 1 < n; ++k) {
     difference[k] = levels[k + 1].value - levels[k].value;
-    noise[k] = std::hypot(known_part(levels[k].uncertainty), known_part(levels[k + 1].uncertainty));
+    noise[k] = difference_noise(levels, k);
     resolved += std::abs(difference[k]) > 2 * noise[k];
   }
   if (resolved < 2) {

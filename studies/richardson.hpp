@@ -23,6 +23,10 @@ struct LadderLevel {
   double uncertainty = 0;
 };
 
+// The uncertainty of a difference of two values, from the parts that are known (a NaN is one not
+// known); NaN only when neither is.
+double combined_uncertainty(double a, double b);
+
 enum class ConvergenceVerdict {
   converging,       // monotone, resolved above the noise, fitted
   oscillatory,      // successive differences change sign: no order can be fitted
@@ -55,6 +59,9 @@ struct ConvergenceEstimate {
   bool asymptotic = false;
 
   bool fitted() const { return verdict == ConvergenceVerdict::converging; }
+  // The order is known to a quarter of itself or better (false when it has no error bar): below
+  // that, three levels do not agree on an order, and nothing is extrapolated from it.
+  bool order_resolved() const { return order_uncertainty <= 0.25 * order; }
   // The GCI of `fine` as the finest level of a ladder whose next level is `coarse`:
   // Fs |f(coarse) - f(fine)| / (r^p - 1), r = h(coarse) / h(fine). gci_fine is that for the two
   // finest levels.

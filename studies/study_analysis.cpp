@@ -170,13 +170,6 @@ double tolerance_of(const Study& study, const std::string& observable) {
 // analysis in memory and study.json say the same.
 json number_or_null(double value) { return std::isnan(value) ? json(nullptr) : json(value); }
 
-// The uncertainty of a difference of two values, from the parts that are known; NaN (none known)
-// only when neither is.
-double combined_uncertainty(double a, double b) {
-  if (std::isnan(a) && std::isnan(b)) return NAN;
-  return std::hypot(std::isnan(a) ? 0.0 : a, std::isnan(b) ? 0.0 : b);
-}
-
 // One observable along a dt family (finest first): the levels that completed with a value, the
 // configurations they come from, and what Richardson extrapolation makes of them.
 struct ObservableLadder {
@@ -244,9 +237,8 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
                      " from a fit without an error bar (more seeds give the levels one)";
     }
     // The finest dt whose GCI, Fs |C| dt^p, would be within the tolerance; not predicted from an
-    // order known to no better than a quarter of itself, or not known at all (it would be the
-    // noise's prediction).
-    if (!(ladder.estimate.order_uncertainty <= 0.25 * ladder.estimate.order)) {
+    // unresolved order (it would be the noise's prediction).
+    if (!ladder.estimate.order_resolved()) {
       if (ladder.estimate.gci_fine > tol || std::isnan(ladder.estimate.order_uncertainty))
         unpredictable += (unpredictable.empty() ? "" : ", ") + name;
       continue;
@@ -335,8 +327,8 @@ json convergence_of(const Study& study, const std::vector<Configuration>& config
         entry["asymptotic"] = e.asymptotic;
         entry["chi2_per_dof"] = e.chi2_per_dof;
         entry["certified"] = e.gci_fine <= tolerance && !std::isnan(e.order_uncertainty);
-        // Not from an order without an error bar (as the dt to certify is not).
-        const auto h = std::isnan(e.order_uncertainty) ? std::nullopt : e.h_for_error(tolerance);
+        // Not from an unresolved order (as the dt to certify is not).
+        const auto h = e.order_resolved() ? e.h_for_error(tolerance) : std::nullopt;
         entry["dt_for_tolerance"] = h ? json(*h) : json(nullptr);
         json errors = json::array();
         for (std::size_t k = 0; k < ladder.levels.size(); ++k) {

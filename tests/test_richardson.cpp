@@ -241,8 +241,47 @@ BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_
   BOOST_TEST(a["certified"] == false);
   const double C = 3.0 / std::sqrt(4e-5);
   BOOST_TEST(std::abs(a["dt_to_certify"].get<double>() / std::pow(0.8 / (1.25 * C), 2.0) - 1) < 1e-6);
+  // The fitted error |C| dt^p is the tolerance at (0.8 / |C|)^2.
+  BOOST_TEST(std::abs(c["dt_for_tolerance"].get<double>() / std::pow(0.8 / C, 2.0) - 1) < 1e-6, c.dump(1));
   BOOST_TEST(contains(a["limited_by"].get<std::string>(), "dt = 5e-06 s: angle_global_deg off its limit by -1.06"),
              a["limited_by"]);
+}
+
+// The same ladder with 0.1 deg of noise on every level: its differences still stand above twice
+// their noise (converging), but the order is known to no better than a quarter of itself. Neither
+// the dt that would certify it nor the dt for the tolerance is predicted from such an order (the
+// second was, before 2026-12-18: 2.8e-6 s from p = 0.50 +- 0.15).
+BOOST_AUTO_TEST_CASE(an_unresolved_order_predicts_no_dt) {
+  const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+                           "[sweep]\n\"integrator.dt\" = [2.5e-6, 5e-6, 1e-5, 2e-5, 4e-5]\n"
+                           "[reference]\n\"integrator.dt\" = 2.5e-6\n[tolerance]\nangle_global_deg = 0.8\n";
+  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points) {
+    const double dt = p.settings.front().second.number;
+    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}},
+                                     {{"angle_global_deg", 0.1}}, 1.0, 1.0 / dt));
+  }
+  const auto analysis = drumdem::analyse_study(study, points);
+  BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
+  const auto& c = analysis.convergence[0];
+  BOOST_TEST_MESSAGE(c.dump(1));
+  BOOST_TEST_REQUIRE(c["verdict"] == "converging", c.dump(1));
+  BOOST_TEST_REQUIRE(c["order_uncertainty"].get<double>() > 0.25 * c["order"].get<double>(), c.dump(1));
+  BOOST_TEST(c["asymptotic"] == false);
+  BOOST_TEST(c["dt_for_tolerance"].is_null(), c.dump(1));
+  const auto& a = analysis.selection[0]["against_limit"];
+  BOOST_TEST(a["certified"] == false, a.dump(1));
+  BOOST_TEST(a["dt_to_certify"].is_null(), a.dump(1));
+  BOOST_TEST(contains(a["dt_to_certify_why"].get<std::string>(), "known to no better than a quarter of itself"),
+             a.dump(1));
+  const fs::path out = scratch("unresolved-order-study");
+  fs::create_directories(out);
+  drumdem::write_study_report(study, points, nullptr, out, {});
+  const std::string report = slurp(out / "report.md");
+  BOOST_TEST(contains(report, "| angle_global_deg | converging |"), report);
+  BOOST_TEST(contains(report, "| no | **no** | n/a |"), report);
 }
 
 // A study whose observable has no within-run uncertainty (one seed: the plug depth) on three dt
