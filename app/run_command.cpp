@@ -47,14 +47,19 @@ int run_command(const RunOptions& options) {
 void print_run_end(const RunResult& run, bool quiet) {
   const SimulationReport& report = run.report;
   const std::filesystem::path& out = run.directory;
-  // `rm -rf` empties frames/ and removes it before the directory itself, so a write can fail while
-  // the directory still stands: a missing frames/ (always made at the start) means removed too.
-  const bool output_removed = !std::filesystem::exists(out) || !std::filesystem::exists(out / "frames");
-  if (run.write_error && output_removed) {
+  // frames/ is made at the start. `rm -rf` of the directory removes frames/ first, so a write can
+  // fail while the directory still stands: then, as when frames/ alone is removed, the frames
+  // written so far are gone and a resume would leave a run with a hole.
+  if (run.write_error && !std::filesystem::exists(out)) {
     std::fprintf(stderr,
-                 "drumdem run: stopped: %s\n  the output directory %s was removed during the run (its frames "
-                 "folder at least): nothing is left to resume; run it again\n",
+                 "drumdem run: stopped: %s\n  the output directory %s was removed during the run: nothing is left to "
+                 "resume; run it again\n",
                  run.write_error->c_str(), out.c_str());
+  } else if (run.write_error && !std::filesystem::exists(out / "frames")) {
+    std::fprintf(stderr,
+                 "drumdem run: stopped: %s\n  the frames folder %s was removed during the run: the frames written so "
+                 "far are gone; run it again (with --force)\n",
+                 run.write_error->c_str(), (out / "frames").c_str());
   } else if (run.write_error && !std::filesystem::exists(checkpoint_path(out))) {
     std::fprintf(stderr,
                  "drumdem run: stopped: %s\n  no checkpoint had been written yet: run it again (with --force)\n",

@@ -59,8 +59,9 @@ struct ConvergenceEstimate {
   bool asymptotic = false;
 
   bool fitted() const { return verdict == ConvergenceVerdict::converging; }
-  // The order is known to a quarter of itself or better (false when it has no error bar): below
-  // that, three levels do not agree on an order, and nothing is extrapolated from it.
+  // For a fitted estimate: the order is known to a quarter of itself or better (false when it has
+  // no error bar, NaN). Below that the levels do not agree on an order: the fit is not called
+  // asymptotic (Fs = 3), and no dt is predicted from it; its limit and GCI are still given.
   bool order_resolved() const { return order_uncertainty <= 0.25 * order; }
   // The GCI of `fine` as the finest level of a ladder whose next level is `coarse`:
   // Fs |f(coarse) - f(fine)| / (r^p - 1), r = h(coarse) / h(fine). gci_fine is that for the two

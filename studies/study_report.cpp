@@ -665,7 +665,9 @@ void convergence_section(std::ostream& md, const Study& study, const StudyAnalys
         "uncertainties; the GCI (grid convergence index, Roache; Celik et al. 2008) of the finest level is "
         "Fs |f1 - f2| / (r^p - 1), Fs = 1.25 in the asymptotic range, 3 otherwise. *certified*: the finest "
         "level's GCI is within the tolerance. *"
-     << h << " for tolerance*: where the fitted |C| h^p equals the tolerance.\n\n"
+     << h
+     << " for tolerance*: where the fitted |C| h^p equals the tolerance (n/a where p is known to no better than a "
+        "quarter of itself, or has no error bar).\n\n"
      << "| family | observable | verdict | p | limit f0 | GCI of finest " << h << " | asymptotic | certified | " << h
      << " for tolerance |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : analysis.convergence) {

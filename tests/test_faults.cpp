@@ -155,7 +155,25 @@ BOOST_AUTO_TEST_CASE(a_removed_output_directory_stops_the_run_with_a_message, *b
                          dir.string() + " 2> /dev/null; done; wait $pid; echo \"exit $?\"");
   BOOST_TEST(contains(r.output, "exit 3"), r.output);
   BOOST_TEST(contains(r.output, "No such file or directory"), r.output);
-  BOOST_TEST(contains(r.output, "the output directory " + dir.string() + " was removed during the run"), r.output);
+  // rm -rf takes frames/ before the directory: the write may fail in between (CI met it).
+  BOOST_TEST((contains(r.output, "the output directory " + dir.string() + " was removed during the run") ||
+              contains(r.output, "the frames folder " + (dir / "frames").string() + " was removed during the run")),
+             r.output);
+}
+
+BOOST_AUTO_TEST_CASE(a_removed_frames_folder_stops_the_run_with_a_message, *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("removed-frames-drum", small_drum_scene("5.0", "50"));
+  const fs::path dir = scratch("removed-frames");
+  const Result r = shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() +
+                         " --quiet --no-snapshot & pid=$!; for k in $(seq 200); do [ -f " + dir.string() +
+                         "/checkpoint.bin ] && break; sleep 0.05; done; rm -rf " + dir.string() +
+                         "/frames; wait $pid; echo \"exit $?\"");
+  BOOST_TEST(contains(r.output, "exit 3"), r.output);
+  BOOST_TEST(contains(r.output, "the frames folder " + (dir / "frames").string() +
+                                    " was removed during the run: the frames written so far are gone; run it again "
+                                    "(with --force)"),
+             r.output);
+  BOOST_TEST(fs::exists(dir / "run.json"));
 }
 
 BOOST_AUTO_TEST_CASE(a_file_size_limit_is_a_write_error_not_a_killed_process, *boost::unit_test::label("integration")) {

@@ -247,6 +247,19 @@ BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_
              a["limited_by"]);
 }
 
+// The rule behind every prediction of a dt: p known to a quarter of itself, the quarter included.
+BOOST_AUTO_TEST_CASE(an_order_is_resolved_to_a_quarter_of_itself_and_not_without_an_error_bar) {
+  drumdem::ConvergenceEstimate e;
+  e.verdict = drumdem::ConvergenceVerdict::converging;
+  e.order = 0.5;
+  e.order_uncertainty = 0.125;
+  BOOST_TEST(e.order_resolved());
+  e.order_uncertainty = 0.1251;
+  BOOST_TEST(!e.order_resolved());
+  e.order_uncertainty = NAN;
+  BOOST_TEST(!e.order_resolved());
+}
+
 // The same ladder with 0.1 deg of noise on every level: its differences still stand above twice
 // their noise (converging), but the order is known to no better than a quarter of itself. Neither
 // the dt that would certify it nor the dt for the tolerance is predicted from such an order (the
@@ -270,6 +283,8 @@ BOOST_AUTO_TEST_CASE(an_unresolved_order_predicts_no_dt) {
   BOOST_TEST_REQUIRE(c["verdict"] == "converging", c.dump(1));
   BOOST_TEST_REQUIRE(c["order_uncertainty"].get<double>() > 0.25 * c["order"].get<double>(), c.dump(1));
   BOOST_TEST(c["asymptotic"] == false);
+  BOOST_TEST(contains(c["explanation"].get<std::string>(), "the order known to no better than a quarter of itself"),
+             c.dump(1));
   BOOST_TEST(c["dt_for_tolerance"].is_null(), c.dump(1));
   const auto& a = analysis.selection[0]["against_limit"];
   BOOST_TEST(a["certified"] == false, a.dump(1));
