@@ -173,7 +173,9 @@ BOOST_AUTO_TEST_CASE(a_removed_frames_folder_stops_the_run_with_a_message, *boos
                                     " was removed during the run: the frames written so far are gone; run it again "
                                     "(with --force)"),
              r.output);
-  BOOST_TEST(fs::exists(dir / "run.json"));
+  const auto m = manifest(dir);
+  BOOST_TEST(m["status"] == "failed");
+  BOOST_TEST(m.contains("write_failure"), m.dump(1));
 }
 
 BOOST_AUTO_TEST_CASE(a_file_size_limit_is_a_write_error_not_a_killed_process, *boost::unit_test::label("integration")) {
