@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ostream>
 #include <random>
+#include <utility>
 
 #include "studies/richardson.hpp"
 #include "studies/study_analysis.hpp"
@@ -52,6 +53,23 @@ nlohmann::json completed_point(double dt, nlohmann::json observables, nlohmann::
           {"steps", steps},
           {"dt", dt},
           {"profile", {{"depth_over_R", nlohmann::json::array()}, {"velocity", nlohmann::json::array()}}}};
+}
+
+// The dt ladder 24 - 3 (dt / 4e-5)^0.5 deg on five levels (2.5e-6 ... 4e-5 s), each with
+// `noise` deg of uncertainty; tolerance 0.8 deg.
+std::pair<drumdem::Study, std::vector<nlohmann::json>> half_order_ladder(double noise) {
+  const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+                           "[sweep]\n\"integrator.dt\" = [2.5e-6, 5e-6, 1e-5, 2e-5, 4e-5]\n"
+                           "[reference]\n\"integrator.dt\" = 2.5e-6\n[tolerance]\nangle_global_deg = 0.8\n";
+  drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points) {
+    const double dt = p.settings.front().second.number;
+    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}},
+                                     {{"angle_global_deg", noise}}, 1.0, 1.0 / dt));
+  }
+  return {std::move(study), std::move(points)};
 }
 
 }  // namespace
@@ -213,17 +231,7 @@ BOOST_AUTO_TEST_CASE(the_two_grain_collision_extrapolates_to_the_analytic_restit
 // says it cannot certify, and predicts the dt that would: (0.8 / (1.25 |C|))^2 with
 // |C| = 3 / sqrt(4e-5), 1.82e-6 s.
 BOOST_AUTO_TEST_CASE(a_study_measures_its_dt_selection_against_the_extrapolated_limit) {
-  const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
-                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
-                           "[sweep]\n\"integrator.dt\" = [2.5e-6, 5e-6, 1e-5, 2e-5, 4e-5]\n"
-                           "[reference]\n\"integrator.dt\" = 2.5e-6\n[tolerance]\nangle_global_deg = 0.8\n";
-  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
-  std::vector<nlohmann::json> points;
-  for (const auto& p : study.points) {
-    const double dt = p.settings.front().second.number;
-    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}},
-                                     {{"angle_global_deg", 0.0}}, 1.0, 1.0 / dt));
-  }
+  const auto [study, points] = half_order_ladder(0.0);
   const auto analysis = drumdem::analyse_study(study, points);
   BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
   const auto& c = analysis.convergence[0];
@@ -265,17 +273,7 @@ BOOST_AUTO_TEST_CASE(an_order_is_resolved_to_a_quarter_of_itself_and_not_without
 // the dt that would certify it nor the dt for the tolerance is predicted from such an order (the
 // second was, before 2026-12-18: 2.8e-6 s from p = 0.50 +- 0.15).
 BOOST_AUTO_TEST_CASE(an_unresolved_order_predicts_no_dt) {
-  const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
-                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
-                           "[sweep]\n\"integrator.dt\" = [2.5e-6, 5e-6, 1e-5, 2e-5, 4e-5]\n"
-                           "[reference]\n\"integrator.dt\" = 2.5e-6\n[tolerance]\nangle_global_deg = 0.8\n";
-  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
-  std::vector<nlohmann::json> points;
-  for (const auto& p : study.points) {
-    const double dt = p.settings.front().second.number;
-    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}},
-                                     {{"angle_global_deg", 0.1}}, 1.0, 1.0 / dt));
-  }
+  const auto [study, points] = half_order_ladder(0.1);
   const auto analysis = drumdem::analyse_study(study, points);
   BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
   const auto& c = analysis.convergence[0];
