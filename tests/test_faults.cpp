@@ -45,6 +45,15 @@ struct StraightRun {
   }
 };
 
+// Shell words that make a directory vanish from under a running drumdem at one instant: a rename
+// out of the way, then the removal. A plain `rm -rf` races with the run: it empties the directory
+// entry by entry, a frame written meanwhile makes its last rmdir fail, and a write can fail
+// half-way through it (frames/ gone, the directory not yet); CI met both.
+std::string vanish(const fs::path& dir) {
+  const std::string gone = dir.string() + ".vanished";
+  return "mv " + dir.string() + " " + gone + " && rm -rf " + gone;
+}
+
 int temporaries_in(const fs::path& dir) {
   int count = 0;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) count += entry.path().extension() == ".tmp";
@@ -149,16 +158,13 @@ BOOST_AUTO_TEST_CASE(a_directory_that_stops_taking_files_is_recorded_in_run_json
 BOOST_AUTO_TEST_CASE(a_removed_output_directory_stops_the_run_with_a_message, *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("removed-drum", small_drum_scene("5.0", "50"));
   const fs::path dir = scratch("removed");
-  const Result r = shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() +
-                         " --quiet --no-snapshot & pid=$!; for k in $(seq 200); do [ -f " + dir.string() +
-                         "/checkpoint.bin ] && break; sleep 0.05; done; while [ -e " + dir.string() + " ]; do rm -rf " +
-                         dir.string() + " 2> /dev/null; done; wait $pid; echo \"exit $?\"");
+  const Result r =
+      shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() +
+            " --quiet --no-snapshot & pid=$!; for k in $(seq 200); do [ -f " + dir.string() +
+            "/checkpoint.bin ] && break; sleep 0.05; done; " + vanish(dir) + "; wait $pid; echo \"exit $?\"");
   BOOST_TEST(contains(r.output, "exit 3"), r.output);
   BOOST_TEST(contains(r.output, "No such file or directory"), r.output);
-  // rm -rf takes frames/ before the directory: the write may fail in between (CI met it).
-  BOOST_TEST((contains(r.output, "the output directory " + dir.string() + " was removed during the run") ||
-              contains(r.output, "the frames folder " + (dir / "frames").string() + " was removed during the run")),
-             r.output);
+  BOOST_TEST(contains(r.output, "the output directory " + dir.string() + " was removed during the run"), r.output);
 }
 
 BOOST_AUTO_TEST_CASE(a_removed_frames_folder_stops_the_run_with_a_message, *boost::unit_test::label("integration")) {
@@ -166,8 +172,8 @@ BOOST_AUTO_TEST_CASE(a_removed_frames_folder_stops_the_run_with_a_message, *boos
   const fs::path dir = scratch("removed-frames");
   const Result r = shell("\"$DRUMDEM\" run " + scene.string() + " --out " + dir.string() +
                          " --quiet --no-snapshot & pid=$!; for k in $(seq 200); do [ -f " + dir.string() +
-                         "/checkpoint.bin ] && break; sleep 0.05; done; rm -rf " + dir.string() +
-                         "/frames; wait $pid; echo \"exit $?\"");
+                         "/checkpoint.bin ] && break; sleep 0.05; done; " + vanish(dir / "frames") +
+                         "; wait $pid; echo \"exit $?\"");
   BOOST_TEST(contains(r.output, "exit 3"), r.output);
   BOOST_TEST(contains(r.output, "the frames folder " + (dir / "frames").string() +
                                     " was removed during the run: the frames written so far are gone; run it again "
