@@ -3,6 +3,8 @@
 // ladders that must be flagged rather than fitted, and the analytic two-grain collision.
 #include <boost/test/unit_test.hpp>
 
+#include <array>
+
 #include <cmath>
 #include <ostream>
 #include <random>
@@ -57,16 +59,17 @@ nlohmann::json completed_point(double dt, nlohmann::json observables, nlohmann::
 
 // The dt ladder 24 - 3 (dt / 4e-5)^0.5 deg on five levels (2.5e-6 ... 4e-5 s), each with
 // `noise` deg of uncertainty; tolerance 0.8 deg.
-std::pair<drumdem::Study, std::vector<nlohmann::json>> half_order_ladder(double noise) {
+std::pair<drumdem::Study, std::vector<nlohmann::json>> half_order_ladder(double noise,
+                                                                         std::array<double, 5> offsets = {}) {
   const std::string text = std::string("name = \"ladder\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
                            "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
                            "[sweep]\n\"integrator.dt\" = [2.5e-6, 5e-6, 1e-5, 2e-5, 4e-5]\n"
                            "[reference]\n\"integrator.dt\" = 2.5e-6\n[tolerance]\nangle_global_deg = 0.8\n";
   drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
   std::vector<nlohmann::json> points;
-  for (const auto& p : study.points) {
-    const double dt = p.settings.front().second.number;
-    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5)}},
+  for (std::size_t k = 0; k < study.points.size(); ++k) {
+    const double dt = study.points[k].settings.front().second.number;
+    points.push_back(completed_point(dt, {{"angle_global_deg", 24.0 - 3.0 * std::sqrt(dt / 4e-5) + offsets.at(k)}},
                                      {{"angle_global_deg", noise}}, 1.0, 1.0 / dt));
   }
   return {std::move(study), std::move(points)};
@@ -295,6 +298,28 @@ BOOST_AUTO_TEST_CASE(an_unresolved_order_predicts_no_dt) {
   const std::string report = slurp(out / "report.md");
   BOOST_TEST(contains(report, "| angle_global_deg | converging |"), report);
   BOOST_TEST(contains(report, "| no | **no** | n/a |"), report);
+}
+
+// The same ladder, 0.02 deg of noise on each level, the second finest 0.03 deg up and the third
+// 0.03 deg down: one power law still fits (p = 0.48 +- 0.04, resolved), but the differences do
+// not follow r^p (not asymptotic: Fs = 3). An error that the fit resolves still gives the dt where
+// |C| dt^p is the tolerance; only the GCI's safety factor is what the asymptotic range sets.
+BOOST_AUTO_TEST_CASE(a_resolved_order_outside_the_asymptotic_range_still_predicts_a_dt_for_tolerance) {
+  const auto [study, points] = half_order_ladder(0.02, {0.0, 0.03, -0.03, 0.0, 0.0});
+  const auto analysis = drumdem::analyse_study(study, points);
+  BOOST_TEST_REQUIRE(analysis.convergence.size() == 1u);
+  const auto& c = analysis.convergence[0];
+  BOOST_TEST_MESSAGE(c.dump(1));
+  BOOST_TEST_REQUIRE(c["verdict"] == "converging", c.dump(1));
+  BOOST_TEST_REQUIRE(c["order_uncertainty"].get<double>() <= 0.25 * c["order"].get<double>(), c.dump(1));
+  BOOST_TEST(c["asymptotic"] == false);
+  BOOST_TEST(c["safety_factor"] == 3.0);
+  BOOST_TEST_REQUIRE(c["dt_for_tolerance"].is_number(), c.dump(1));
+  // Within a factor of 1.5 of the noiseless ladder's (0.8 / |C|)^2 = 2.84e-6 s.
+  const double exact = std::pow(0.8 / (3.0 / std::sqrt(4e-5)), 2.0);
+  const double ratio = c["dt_for_tolerance"].get<double>() / exact;
+  BOOST_TEST_MESSAGE("dt for tolerance " << c["dt_for_tolerance"] << " s, " << ratio << " of the noiseless ladder's");
+  BOOST_TEST((ratio > 1 / 1.5 && ratio < 1.5), ratio);
 }
 
 // A study whose observable has no within-run uncertainty (one seed: the plug depth) on three dt
