@@ -415,6 +415,32 @@ BOOST_AUTO_TEST_CASE(isoperimetric_ratio_of_curved_piles_matches_the_exact_value
   }
 }
 
+// A clump on the wall beyond the convex pile's foot, in one frame of 16, up to 6 mm above the
+// wall (a cohesive run at Bo 20 has such, carried by the wall: 2.5e-6 s, 30 rpm in
+// docs/thesis-section4-slip-dt-trends). Its columns are in the kept span but empty in the other
+// frames: their mean height is the clump's, not the pile's, and the ends' parabola, fitted
+// through that hump, met the wall 2.5 cm above the surface (that run measured 0.53, the same
+// run at 5e-6 s 0.88). The pile ends where it is more often than not: the clump changes nothing.
+BOOST_AUTO_TEST_CASE(a_clump_in_one_frame_beyond_the_foot_of_the_pile_leaves_the_isoperimetric_ratio) {
+  std::vector<Grains> frames = lattice_phases(convex_surface.height, 16);
+  const double exact = exact_isoperimetric_ratio(convex_surface);
+  const SurfaceAnalysis clean = analyse_surface(read_run(write_run("clump-free", frames), 0));
+  const int foot = clean.points.front().column;  // the points are sorted by x
+  BOOST_TEST_MESSAGE("kept columns from " << clean.first_column << ", the pile's first at " << foot);
+  BOOST_TEST_REQUIRE(foot - clean.first_column >= 3);
+  const double d = 2 * r;
+  for (int c = clean.first_column; c < foot; ++c) {
+    const double x = -R + (c + 0.5) * d, wall = -std::sqrt((R - r) * (R - r) - x * x);
+    for (double y = wall + r; y < wall + 0.006; y += d) frames[5].add(x, y, 0, 0, 0, r, 4e-6, 0.5);
+  }
+  const SurfaceAnalysis clumped = analyse_surface(read_run(write_run("clump", frames), 0));
+  BOOST_TEST_REQUIRE(clumped.points.front().column < foot);  // the clump is among the surface points
+  const double measured = isoperimetric_ratio(clumped, R);
+  BOOST_TEST_MESSAGE("with the clump: " << measured << ", without " << isoperimetric_ratio(clean, R) << ", exact "
+                                        << exact);
+  BOOST_TEST(std::abs(measured - exact) < 0.01, measured << " against " << exact);  // the bound of the clean pile
+}
+
 // The fluctuations of curved piles, over 16 frames k in which something swings as
 // sin(2 pi k / 8), whose sample standard deviation is sqrt(8 / 15) (its squares sum to 8):
 //  - a convex pile whose tilt swings by 10% and an S whose curvature swings by 50%: each

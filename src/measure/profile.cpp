@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <numbers>
 #include <stdexcept>
 
@@ -152,14 +153,26 @@ Point surface_meets_wall(const std::vector<Point>& end_columns, int direction, d
 double isoperimetric_ratio(const SurfaceAnalysis& surface, double R) {
   std::map<int, std::pair<double, double>> columns;  // column -> (sum x, sum y)
   std::map<int, int> counts;
+  std::set<int> frames;
   for (const auto& pt : surface.points) {
     auto& c = columns[pt.column];
     c.first += pt.x;
     c.second += pt.y;
     ++counts[pt.column];
+    frames.insert(pt.frame);
   }
+  // The pile ends where it is in at least half of the frames. A kept column beyond the pile's
+  // foot is empty in most frames; its mean height is then that of what sat there now and then
+  // (a cohesive clump carried by the wall), and the end's parabola, fitted through such a hump,
+  // can meet the wall centimetres above the surface (a Bo 20 run measured 0.53 for 0.88).
+  auto sparse = [&](const auto& column) { return 2 * counts[column.first] < static_cast<int>(frames.size()); };
+  auto first = columns.begin();
+  auto last = columns.end();
+  while (first != last && sparse(*first)) ++first;
+  while (last != first && sparse(*std::prev(last))) --last;
   std::vector<Point> heights;  // mean surface point of each kept column, by x
-  for (const auto& [column, s] : columns) heights.push_back({s.first / counts[column], s.second / counts[column]});
+  for (auto c = first; c != last; ++c)
+    heights.push_back({c->second.first / counts[c->first], c->second.second / counts[c->first]});
   if (heights.empty()) throw std::runtime_error("no surface points: no isoperimetric ratio");
   // Each end is closed where the pile's own surface meets the wall, not where the global line
   // does: on a curved surface the two are centimetres apart. The surface stops a diameter or
