@@ -90,6 +90,12 @@ int main(int argc, char** argv) {
       ->add_flag("--report-only", study.report_only,
                  "Write the report again from DIR/study.json (a finished study); run no point")
       ->excludes("--plan");
+  study_cmd
+      ->add_flag("--remeasure", study.remeasure,
+                 "Measure every finished run in DIR/points again with this build, then write the report; run no "
+                 "point")
+      ->excludes("--plan")
+      ->excludes("--report-only");
 
   CLI11_PARSE(app, argc, argv);
   try {

@@ -208,6 +208,27 @@ nlohmann::json profile_json(const RunMeasurements& m) {
   return {{"depth_over_R", depth}, {"velocity", velocity}, {"velocity_uncertainty", uncertainty}};
 }
 
+// Measures a point's completed run into its result: status, observables, uncertainties and
+// profile. False when the study was stopped meanwhile (gnuplot interrupted with us: not a failure).
+bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result) {
+  try {
+    const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
+    result["status"] = std::string(to_string(PointStatus::completed));
+    result.erase("diagnostic");
+    for (const auto& name : study_observables()) {
+      if (name == "velocity_profile") continue;
+      result["observables"][name] = m.measurements.value(name, nlohmann::ordered_json(nullptr));
+      result["uncertainties"][name] = m.measurements.value(name + "_uncertainty", nlohmann::ordered_json(nullptr));
+    }
+    result["profile"] = profile_json(m);
+  } catch (const std::exception& e) {
+    if (stop_requested()) return false;
+    result["status"] = std::string(to_string(PointStatus::analysis_failed));
+    result["diagnostic"] = e.what();
+  }
+  return true;
+}
+
 // Runs (or resumes, or reuses) one point. Returns its result, or nothing when interrupted.
 std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& point, const std::filesystem::path& out,
                                         int threads, std::string& line) {
@@ -304,20 +325,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
                            : ran->report.fault ? ran->report.fault->what
                                                : std::string("numerical fault");
   } else if (ran && ran->status == RunStatus::completed) {
-    try {
-      const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
-      result["status"] = std::string(to_string(PointStatus::completed));
-      for (const auto& name : study_observables()) {
-        if (name == "velocity_profile") continue;
-        result["observables"][name] = m.measurements.value(name, nlohmann::ordered_json(nullptr));
-        result["uncertainties"][name] = m.measurements.value(name + "_uncertainty", nlohmann::ordered_json(nullptr));
-      }
-      result["profile"] = profile_json(m);
-    } catch (const std::exception& e) {
-      if (stop_requested()) return std::nullopt;  // gnuplot was interrupted with us: not a failure
-      result["status"] = std::string(to_string(PointStatus::analysis_failed));
-      result["diagnostic"] = e.what();
-    }
+    if (!measure_point(run_dir, result)) return std::nullopt;
   } else if (!result.contains("status")) {
     result["status"] = std::string(to_string(PointStatus::failed));
     result["diagnostic"] =
@@ -366,6 +374,47 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
   }
   settings.ranks = made.value("ranks", 1);
   settings.jobs = made.value("jobs", 1);
+  return all;
+}
+
+// --remeasure: every point of a finished study measured again by this build from the frames its
+// run left in DIR/points (after a measurement was mended, say); the runs themselves are kept as
+// they are, made by whichever build made them. A point is taken only if its run had the settings
+// this study file gives it now; one that did not complete keeps its result.
+std::vector<nlohmann::json> remeasured_points(const Study& study, const StudyOptions& options) {
+  std::vector<nlohmann::json> all;
+  for (const auto& point : study.points) {
+    const std::filesystem::path dir = options.out / "points" / point.id;
+    auto done = read_json(dir / "point.json");
+    if (!done)
+      throw StudyError((dir / "point.json").string() +
+                       ": no such file (or not JSON); --remeasure measures again the runs of a finished study: run "
+                       "it first without --remeasure");
+    nlohmann::json now = point_identity(study, point), then = done->value("identity", nlohmann::json::object());
+    now.erase("drumdem_version");
+    then.erase("drumdem_version");
+    if (now != then)
+      throw StudyError((dir / "point.json").string() + ": this point ran with other settings than " +
+                       options.study.string() + " gives it now (" +
+                       (now["scene_text"] != then.value("scene_text", nlohmann::json()) ? "its scene file's text"
+                                                                                        : "its overrides") +
+                       " differ): was the study or its scene changed since the study ran?");
+    const std::filesystem::path run_dir = dir / "run";
+    const auto run = recorded_run(run_dir);
+    if (run && run->status == RunStatus::completed) {
+      if (!measure_point(run_dir, *done)) throw StudyError("interrupted while measuring " + point.id);
+      (*done)["measured_by"] = version;
+      write_file_atomically(dir / "point.json", done->dump(1) + "\n");
+      if (!options.quiet)
+        std::fprintf(stderr, "  %s: measured again: %s\n", point.id.c_str(),
+                     (*done)["status"].get<std::string>().c_str());
+    } else if (!options.quiet) {
+      std::fprintf(stderr, "  %s: kept (%s: its run did not complete)\n", point.id.c_str(),
+                   done->value("status", "unknown").c_str());
+    }
+    done->erase("identity");
+    all.push_back(std::move(*done));
+  }
   return all;
 }
 
@@ -423,6 +472,17 @@ int study_command(const StudyOptions& options) {
     const auto all = points_from_study_json(study, options, settings);
     return write_reports(study, all, options, settings,
                          " (from " + (options.out / "study.json").string() + "; no point run)");
+  }
+  if (options.remeasure) {
+    if (ranks.rank() != 0) return exit_ok;
+    install_stop_handlers();
+    const auto all = remeasured_points(study, options);
+    StudyReportSettings settings;
+    if (const auto written = read_json(options.out / "study.json")) {  // the run that made the points
+      settings.ranks = (*written)["study"].value("ranks", 1);
+      settings.jobs = (*written)["study"].value("jobs", 1);
+    }
+    return write_reports(study, all, options, settings, " (every finished run measured again; no point run)");
   }
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();

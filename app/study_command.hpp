@@ -13,6 +13,7 @@ struct StudyOptions {
   bool quiet = false;
   bool plan = false;         // validate, print the points and the estimated cost, run nothing
   bool report_only = false;  // rewrite the report from DIR/study.json, run nothing
+  bool remeasure = false;    // measure the finished runs in DIR/points again, then the report
 };
 
 // Throughput assumed by --plan, per concurrent run: the thesis drum's rate measured with two runs

@@ -351,4 +351,47 @@ BOOST_AUTO_TEST_CASE(ctrl_c_during_gnuplot_interrupts_the_study, *boost::unit_te
   BOOST_TEST(contains(rerun.output, "run already done; completed"), rerun.output);
 }
 
+// --remeasure measures the finished runs again (after a measurement was mended) and writes the
+// report from them, running no point: a point.json whose observables were spoiled by hand gets
+// the measured ones back, bit for bit, and the runs are not touched. A study file that would give
+// a point other settings, or a point that never ran, is refused.
+BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_point,
+                     *boost::unit_test::label("integration")) {
+  UninterruptedStudy s;
+  const auto before = outcomes(s.dir);
+  fs::path point;
+  for (const auto& e : fs::directory_iterator(s.dir / "points")) point = e.path();  // any one
+  const auto measured = nlohmann::json::parse(slurp(point / "point.json"));
+  const std::string run_json = slurp(point / "run" / "run.json");
+  auto spoiled = measured;
+  spoiled["observables"]["angle_global_deg"] = 999.0;
+  std::ofstream(point / "point.json") << spoiled.dump(1);
+
+  const Result r = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  BOOST_TEST(contains(r.output, "every finished run measured again; no point run"), r.output);
+  BOOST_TEST(contains(r.output, ": measured again: completed"), r.output);
+  const auto again = nlohmann::json::parse(slurp(point / "point.json"));
+  BOOST_TEST(again["observables"] == measured["observables"], again["observables"].dump());
+  BOOST_TEST(again["uncertainties"] == measured["uncertainties"]);
+  BOOST_TEST(again["identity"] == measured["identity"]);  // the run's, not this command's
+  BOOST_TEST(again.contains("measured_by"));
+  BOOST_TEST(slurp(point / "run" / "run.json") == run_json);  // not run again
+  BOOST_TEST(outcomes(s.dir) == before);
+
+  std::string longer = small_study();
+  longer.replace(longer.find("\"run.duration\" = 0.6"), 20, "\"run.duration\" = 0.7");
+  const Result changed = run_drumdem("study " + write_scene("changed-study", longer).string() + " --out " +
+                                     s.dir.string() + " --remeasure");
+  BOOST_TEST(changed.status != 0);
+  BOOST_TEST(contains(changed.output, "this point ran with other settings than"), changed.output);
+  BOOST_TEST(contains(changed.output, "its overrides differ"), changed.output);
+
+  fs::remove_all(point);
+  const Result missing = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
+  BOOST_TEST(missing.status != 0);
+  BOOST_TEST(contains(missing.output, (point / "point.json").string() + ": no such file"), missing.output);
+  BOOST_TEST(contains(missing.output, "run it first without --remeasure"), missing.output);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
