@@ -4,8 +4,8 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <set>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 
 #include <gsl/gsl_multifit.h>
