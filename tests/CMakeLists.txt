@@ -1,3 +1,25 @@
+# The threaded kernel under ThreadSanitizer (label tsan; scripts/tsan.sh), only in a DRUMDEM_TSAN
+# build with clang++: its OpenMP runtime, libomp, tells TSan about its barriers and tasks through
+# the Archer tool (libarcher, OMP_TOOL_LIBRARIES); libgomp (g++) tells it nothing, and every
+# barrier would be reported as a race. Linked against drumdem_core only (tests/tsan_kernel.cpp).
+# A TSan build is this check alone: the other tests are the release and ASan builds'.
+if(DRUMDEM_TSAN)
+  find_library(DRUMDEM_ARCHER archer HINTS /usr/lib/llvm-14/lib /usr/lib/llvm-15/lib /usr/lib/llvm-16/lib)
+  if(NOT DRUMDEM_ARCHER OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DRUMDEM_TSAN needs clang++ and libarcher (libomp-dev): found compiler "
+                        "${CMAKE_CXX_COMPILER_ID}, archer '${DRUMDEM_ARCHER}'; use the tsan preset (scripts/tsan.sh)")
+  endif()
+  add_executable(tsan_kernel tsan_kernel.cpp)
+  target_link_libraries(tsan_kernel PRIVATE drumdem_core)
+  target_include_directories(tsan_kernel PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(tsan_kernel PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(tsan_test tsan/the_threaded_kernel_with_contact_history_has_no_data_race_and_the_same_bits_on_1_2_and_3_threads)
+  add_test(NAME ${tsan_test} COMMAND tsan_kernel)
+  set_tests_properties(${tsan_test} PROPERTIES LABELS tsan ENVIRONMENT
+    "TSAN_OPTIONS=halt_on_error=1:ignore_noninstrumented_modules=1:second_deadlock_stack=1;OMP_TOOL_LIBRARIES=${DRUMDEM_ARCHER};ARCHER_OPTIONS=verbose=1")
+  return()
+endif()
+
 # Tests by tier (ctest labels): unit (fast), verification (analytic references, seconds),
 # regression (the golden file), study; and, on each case that starts the drumdem binary (a
 # boost::unit_test::label("integration") decorator), integration. Every Boost.Test case is
