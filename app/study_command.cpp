@@ -396,9 +396,10 @@ std::vector<nlohmann::json> remeasured_points(const Study& study, const StudyOpt
     if (now != then)
       throw StudyError((dir / "point.json").string() + ": this point ran with other settings than " +
                        options.study.string() + " gives it now (" +
-                       (now["scene_text"] != then.value("scene_text", nlohmann::json()) ? "its scene file's text"
-                                                                                        : "its overrides") +
-                       " differ): was the study or its scene changed since the study ran?");
+                       (now["scene_text"] != then.value("scene_text", nlohmann::json())
+                            ? "its scene file's text differs"
+                            : "its overrides differ") +
+                       "): was the study or its scene changed since the study ran?");
     const std::filesystem::path run_dir = dir / "run";
     const auto run = recorded_run(run_dir);
     if (run && run->status == RunStatus::completed) {

@@ -40,9 +40,9 @@ std::vector<Outcome> run(const Scene& scene, int settle_steps, int steps, const 
   using WallLaw = ContactLaw<Damping, decltype(tangential.friction), NoCohesion, decltype(tangential.rolling)>;
   using Kernel = ForceKernel<GrainLaw, WallLaw>;
   const Damping damping = std::get<Damping>(choice.damping);
-  Kernel settled(GrainLaw{spring, damping, tangential.friction, std::get<Cohesion>(choice.cohesion), tangential.rolling},
-                 WallLaw{spring, damping, tangential.friction, NoCohesion{}, tangential.rolling},
-                 kernel_settings(scene));
+  Kernel settled(
+      GrainLaw{spring, damping, tangential.friction, std::get<Cohesion>(choice.cohesion), tangential.rolling},
+      WallLaw{spring, damping, tangential.friction, NoCohesion{}, tangential.rolling}, kernel_settings(scene));
   Grains pile = initial_grains(scene);
   PositionLeapfrog settling;
   const double dt = scene.integrator.dt;
@@ -90,8 +90,7 @@ int check(const std::string& name, const std::vector<Override>& law) {
   const std::vector<Outcome> runs = run<Damping, Tangential, Cohesion>(scene, 20000, 600, {1, 2, 3});
   const Outcome& one = runs[0];
   if (one.keeps_history && one.history.pairs() == 0) {
-    std::printf("tsan_kernel: %s: no contact with history after settling: the check would see nothing\n",
-                name.c_str());
+    std::printf("tsan_kernel: %s: no contact with history after settling: the check would see nothing\n", name.c_str());
     return 1;
   }
   int failures = 0;
@@ -108,12 +107,12 @@ int check(const std::string& name, const std::vector<Override>& law) {
 
 int main() {
   int failures = 0;
-  failures += check<LinearDashpot, TangentialEffects<CundallStrackFriction, EpsdRollingResistance>,
-                    QuadraticWellCohesion>("cundall-strack + rolling + cohesion",
-                                           {{"contact.friction_model", "cundall-strack"},
-                                            {"rolling.friction", "0.1"},
-                                            {"cohesion.bond", "10"},
-                                            {"cohesion.range", "5e-4"}});
+  failures +=
+      check<LinearDashpot, TangentialEffects<CundallStrackFriction, EpsdRollingResistance>, QuadraticWellCohesion>(
+          "cundall-strack + rolling + cohesion", {{"contact.friction_model", "cundall-strack"},
+                                                  {"rolling.friction", "0.1"},
+                                                  {"cohesion.bond", "10"},
+                                                  {"cohesion.range", "5e-4"}});
   failures += check<LinearDashpot, TangentialEffects<CoulombSlipFriction>, QuadraticWellCohesion>(
       "slip-only + cohesion", {{"cohesion.bond", "10"}, {"cohesion.range", "5e-4"}});
   return failures == 0 ? 0 : 1;
