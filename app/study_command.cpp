@@ -214,7 +214,8 @@ bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result)
   try {
     const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
     result["status"] = std::string(to_string(PointStatus::completed));
-    result.erase("diagnostic");
+    result.erase("diagnostic");  // what an earlier measurement of the same run (--remeasure) said
+    result.erase("retry");
     for (const auto& name : study_observables()) {
       if (name == "velocity_profile") continue;
       result["observables"][name] = m.measurements.value(name, nlohmann::ordered_json(nullptr));
@@ -225,6 +226,7 @@ bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result)
     if (stop_requested()) return false;
     result["status"] = std::string(to_string(PointStatus::analysis_failed));
     result["diagnostic"] = e.what();
+    for (const char* stale : {"observables", "uncertainties", "profile"}) result.erase(stale);
   }
   return true;
 }
@@ -294,6 +296,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
     while (!why.empty() && why.back() == '\n') why.pop_back();
     result["status"] = std::string(to_string(PointStatus::refused));
     result["diagnostic"] = why;
+    ran.reset();  // a refused run leaves the run.json of earlier settings, if any: not this point's
   } else if (process && process->signal) {
     result["status"] = std::string(to_string(PointStatus::failed));
     result["diagnostic"] = "its run was killed by " + process->ended_by() +
@@ -380,10 +383,12 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
 // --remeasure: every point of a finished study measured again by this build from the frames its
 // run left in DIR/points (after a measurement was mended, say); the runs themselves are kept as
 // they are, made by whichever build made them. A point is taken only if its run had the settings
-// this study file gives it now; one that did not complete keeps its result.
-std::vector<nlohmann::json> remeasured_points(const Study& study, const StudyOptions& options) {
+// this study file gives it now; one that did not complete keeps its result. Nothing when
+// interrupted (the points measured so far keep their new point.json, each written whole).
+std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study, const StudyOptions& options) {
   std::vector<nlohmann::json> all;
   for (const auto& point : study.points) {
+    if (stop_requested()) return std::nullopt;
     const std::filesystem::path dir = options.out / "points" / point.id;
     auto done = read_json(dir / "point.json");
     if (!done)
@@ -393,25 +398,31 @@ std::vector<nlohmann::json> remeasured_points(const Study& study, const StudyOpt
     nlohmann::json now = point_identity(study, point), then = done->value("identity", nlohmann::json::object());
     now.erase("drumdem_version");
     then.erase("drumdem_version");
+    const auto differs = [&](const char* key) { return now[key] != then.value(key, nlohmann::json()); };
     if (now != then)
       throw StudyError((dir / "point.json").string() + ": this point ran with other settings than " +
                        options.study.string() + " gives it now (" +
-                       (now["scene_text"] != then.value("scene_text", nlohmann::json())
-                            ? "its scene file's text differs"
-                            : "its overrides differ") +
+                       (differs("scene_text")  ? "its scene file's text differs"
+                        : differs("overrides") ? "its overrides differ"
+                                               : "allow_coarse_dt differs") +
                        "): was the study or its scene changed since the study ran?");
     const std::filesystem::path run_dir = dir / "run";
-    const auto run = recorded_run(run_dir);
-    if (run && run->status == RunStatus::completed) {
-      if (!measure_point(run_dir, *done)) throw StudyError("interrupted while measuring " + point.id);
+    // The run in the folder must be the one point.json describes (a refused rerun leaves an
+    // earlier run's run.json in place).
+    const auto manifest = read_json(run_dir / "run.json");
+    const bool its_run =
+        manifest && (*manifest)["overrides"] == now["overrides"] && (*manifest)["scene_file"] == study.scene.string();
+    const auto run = its_run ? recorded_run(run_dir) : std::nullopt;
+    if (run && run->status == RunStatus::completed && done->value("status", "") != to_string(PointStatus::refused)) {
+      if (!measure_point(run_dir, *done)) return std::nullopt;
       (*done)["measured_by"] = version;
       write_file_atomically(dir / "point.json", done->dump(1) + "\n");
       if (!options.quiet)
         std::fprintf(stderr, "  %s: measured again: %s\n", point.id.c_str(),
                      (*done)["status"].get<std::string>().c_str());
     } else if (!options.quiet) {
-      std::fprintf(stderr, "  %s: kept (%s: its run did not complete)\n", point.id.c_str(),
-                   done->value("status", "unknown").c_str());
+      std::fprintf(stderr, "  %s: kept (%s: no completed run of its settings in %s)\n", point.id.c_str(),
+                   done->value("status", "unknown").c_str(), run_dir.c_str());
     }
     done->erase("identity");
     all.push_back(std::move(*done));
@@ -478,12 +489,18 @@ int study_command(const StudyOptions& options) {
     if (ranks.rank() != 0) return exit_ok;
     install_stop_handlers();
     const auto all = remeasured_points(study, options);
+    if (!all) {
+      std::fprintf(stderr,
+                   "drumdem study: interrupted; the points measured again so far keep their new point.json; run "
+                   "the same command again to measure them all\n");
+      return exit_interrupted;
+    }
     StudyReportSettings settings;
     if (const auto written = read_json(options.out / "study.json")) {  // the run that made the points
       settings.ranks = (*written)["study"].value("ranks", 1);
       settings.jobs = (*written)["study"].value("jobs", 1);
     }
-    return write_reports(study, all, options, settings, " (every finished run measured again; no point run)");
+    return write_reports(study, *all, options, settings, " (every finished run measured again; no point run)");
   }
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();

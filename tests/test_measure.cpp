@@ -439,6 +439,14 @@ BOOST_AUTO_TEST_CASE(a_clump_in_one_frame_beyond_the_foot_of_the_pile_leaves_the
   BOOST_TEST_MESSAGE("with the clump: " << measured << ", without " << isoperimetric_ratio(clean, R) << ", exact "
                                         << exact);
   BOOST_TEST(std::abs(measured - exact) < 0.01, measured << " against " << exact);  // the bound of the clean pile
+  // The same, mirrored (x -> -x): the clump at the right end, trimmed there as on the left.
+  for (Grains& frame : frames)
+    for (std::size_t i = 0; i < frame.size(); ++i) frame.x[i] = -frame.x[i];
+  const SurfaceAnalysis mirrored = analyse_surface(read_run(write_run("clump-mirrored", frames), 0));
+  BOOST_TEST_REQUIRE(mirrored.points.back().x > -clean.points.front().x);  // the clump is kept in the span
+  const double measured_mirrored = isoperimetric_ratio(mirrored, R);
+  BOOST_TEST_MESSAGE("mirrored: " << measured_mirrored);
+  BOOST_TEST(std::abs(measured_mirrored - exact) < 0.01, measured_mirrored << " against " << exact);
 }
 
 // The fluctuations of curved piles, over 16 frames k in which something swings as

@@ -303,7 +303,8 @@ BOOST_AUTO_TEST_CASE(an_unresolved_order_predicts_no_dt) {
 // The same ladder, 0.02 deg of noise on each level, the second finest 0.03 deg up and the third
 // 0.03 deg down: one power law still fits (p = 0.48 +- 0.04, resolved), but the differences do
 // not follow r^p (not asymptotic: Fs = 3). An error that the fit resolves still gives the dt where
-// |C| dt^p is the tolerance; only the GCI's safety factor is what the asymptotic range sets.
+// |C| dt^p is the tolerance, and the dt that would certify it; the asymptotic range sets only the
+// GCI's safety factor.
 BOOST_AUTO_TEST_CASE(a_resolved_order_outside_the_asymptotic_range_still_predicts_a_dt_for_tolerance) {
   const auto [study, points] = half_order_ladder(0.02, {0.0, 0.03, -0.03, 0.0, 0.0});
   const auto analysis = drumdem::analyse_study(study, points);
@@ -320,6 +321,14 @@ BOOST_AUTO_TEST_CASE(a_resolved_order_outside_the_asymptotic_range_still_predict
   const double ratio = c["dt_for_tolerance"].get<double>() / exact;
   BOOST_TEST_MESSAGE("dt for tolerance " << c["dt_for_tolerance"] << " s, " << ratio << " of the noiseless ladder's");
   BOOST_TEST((ratio > 1 / 1.5 && ratio < 1.5), ratio);
+  // The dt that would certify it, Fs |C| dt^p = 0.8 with this ladder's Fs = 3, is the dt for
+  // tolerance times 3^(-1/p).
+  const auto& a = analysis.selection[0]["against_limit"];
+  BOOST_TEST_REQUIRE(a["dt_to_certify"].is_number(), a.dump(1));
+  const double p = c["order"].get<double>();
+  BOOST_TEST(std::abs(a["dt_to_certify"].get<double>() / c["dt_for_tolerance"].get<double>() / std::pow(3.0, -1 / p) -
+                      1) < 1e-9,
+             a.dump(1));
 }
 
 // A study whose observable has no within-run uncertainty (one seed: the plug depth) on three dt

@@ -365,6 +365,7 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   const std::string run_json = slurp(point / "run" / "run.json");
   auto spoiled = measured;
   spoiled["observables"]["angle_global_deg"] = 999.0;
+  spoiled["identity"]["drumdem_version"] = "an older build";  // the use: a mended measurement
   std::ofstream(point / "point.json") << spoiled.dump(1);
 
   const Result r = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
@@ -374,7 +375,7 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   const auto again = nlohmann::json::parse(slurp(point / "point.json"));
   BOOST_TEST(again["observables"] == measured["observables"], again["observables"].dump());
   BOOST_TEST(again["uncertainties"] == measured["uncertainties"]);
-  BOOST_TEST(again["identity"] == measured["identity"]);  // the run's, not this command's
+  BOOST_TEST(again["identity"] == spoiled["identity"]);  // the run's, not this command's
   BOOST_TEST(again.contains("measured_by"));
   BOOST_TEST(slurp(point / "run" / "run.json") == run_json);  // not run again
   BOOST_TEST(outcomes(s.dir) == before);
@@ -386,6 +387,16 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   BOOST_TEST(changed.status != 0);
   BOOST_TEST(contains(changed.output, "this point ran with other settings than"), changed.output);
   BOOST_TEST(contains(changed.output, "its overrides differ"), changed.output);
+  // The scene's text changed since (a comment is enough: the identity is the text).
+  const fs::path other_scene =
+      write_scene("small-drum", slurp(fs::path(DRUMDEM_SOURCE_DIR) / "scenes/small-drum.toml") + "# changed since\n");
+  std::string moved = small_study();
+  moved.replace(moved.find(std::string(DRUMDEM_SOURCE_DIR) + "/scenes/small-drum.toml"),
+                std::string(DRUMDEM_SOURCE_DIR).size() + 23, other_scene.string());
+  const Result rescened = run_drumdem("study " + write_scene("rescened-study", moved).string() + " --out " +
+                                      s.dir.string() + " --remeasure");
+  BOOST_TEST(rescened.status != 0);
+  BOOST_TEST(contains(rescened.output, "its scene file's text differs"), rescened.output);
 
   fs::remove_all(point);
   const Result missing = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");

@@ -1,12 +1,15 @@
 // The threaded force kernel under ThreadSanitizer (scripts/tsan.sh; built only with DRUMDEM_TSAN):
 // the laws that keep state with a contact (Cundall-Strack static friction with rolling resistance
 // and cohesion; slip-only friction with cohesion) step the 400-grain small drum with every loop
-// sent through the threaded passes, re-sorted into cell order every 7 steps, on 1, 2 and 3 threads;
+// sent through the threaded passes, after a trial evaluation, re-sorted into cell order every 7
+// steps, on 1, 2 and 3 threads (checked: OpenMP gave that many, and the re-sorts moved grains);
 // the grains and the contact history must come out bit for bit the same. Any race TSan sees is
 // fatal (halt_on_error). Its own small program, linked against drumdem_core only and with one
 // kernel type per law instantiated here, so the TSan build takes a few minutes instead of the whole
 // project's (integrators/simulation.cpp compiles every scheme x law); the same passes run through
 // simulate() in tests/test_threads.cpp.
+#include <omp.h>
+
 #include <cstdio>
 #include <string>
 #include <variant>
@@ -27,6 +30,8 @@ struct Outcome {
   Grains grains;
   ContactHistory history;
   bool keeps_history;  // the law has state with a contact
+  int team;            // the threads OpenMP gave the run
+  int sorts;           // re-sorts that moved grains
 };
 
 // The small drum's grains dropped into a pile for settle_steps on one thread (they touch: contacts
@@ -56,6 +61,16 @@ std::vector<Outcome> run(const Scene& scene, int settle_steps, int steps, const 
     Grains g = pile;
     PositionLeapfrog scheme = settling;
     use_threads(threads);
+    int team = 0, sorts = 0;
+#pragma omp parallel
+    {
+#pragma omp single
+      team = omp_get_num_threads();
+    }
+    // A trial evaluation (the predicted schemes' start) on the threads: it must leave the
+    // contacts' state as it found it.
+    Accelerations trial;
+    kernel.compute(g, Evaluation::trial(settle_steps * dt), trial);
     for (int step = settle_steps; step < settle_steps + steps; ++step) {
       scheme.step(g, kernel, step * dt, dt);
       if (step % 7 == 0) {
@@ -64,11 +79,12 @@ std::vector<Outcome> run(const Scene& scene, int settle_steps, int steps, const 
           reorder(g, order);
           reorder(scheme.acc, order);
           kernel.grains_reordered(order);
+          ++sorts;
         }
       }
     }
     Grains in_ids;
-    outcomes.push_back({in_id_order(g, in_ids), kernel.history(), Kernel::has_history});
+    outcomes.push_back({in_id_order(g, in_ids), kernel.history(), Kernel::has_history, team, sorts});
   }
   parallel_grains = threshold;
   use_threads(1);
@@ -94,6 +110,12 @@ int check(const std::string& name, const std::vector<Override>& law) {
     return 1;
   }
   int failures = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    if (runs[k].team != static_cast<int>(k) + 1 || runs[k].sorts == 0) {
+      std::printf("tsan_kernel: %s: asked for %zu threads, OpenMP gave %d, %d re-sorts: the check would see nothing\n",
+                  name.c_str(), k + 1, runs[k].team, runs[k].sorts);
+      ++failures;
+    }
   for (std::size_t k = 1; k < runs.size(); ++k) {
     const bool ok = same(one, runs[k]);
     std::printf("tsan_kernel: %s, %zu contacts with history: %zu threads %s 1 thread\n", name.c_str(),
