@@ -398,6 +398,15 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   BOOST_TEST(rescened.status != 0);
   BOOST_TEST(contains(rescened.output, "its scene file's text differs"), rescened.output);
 
+  // A run whose frames are gone fails its measurement: analysis_failed, with no stale numbers.
+  fs::remove_all(point / "run" / "frames");
+  const Result unmeasurable = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
+  BOOST_TEST(unmeasurable.status == 0, unmeasurable.output);
+  const auto failed = nlohmann::json::parse(slurp(point / "point.json"));
+  BOOST_TEST(failed["status"] == "analysis_failed", failed.dump(1));
+  BOOST_TEST(failed.contains("diagnostic"));
+  BOOST_TEST(!failed.contains("observables"), failed.dump(1));
+
   fs::remove_all(point);
   const Result missing = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
   BOOST_TEST(missing.status != 0);
