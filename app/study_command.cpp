@@ -208,6 +208,11 @@ nlohmann::json profile_json(const RunMeasurements& m) {
   return {{"depth_over_R", depth}, {"velocity", velocity}, {"velocity_uncertainty", uncertainty}};
 }
 
+// Whether a run folder's run.json is a run of this study's scene with these overrides.
+bool ran_with(const std::optional<nlohmann::json>& manifest, const Study& study, const nlohmann::json& overrides) {
+  return manifest && (*manifest)["overrides"] == overrides && (*manifest)["scene_file"] == study.scene.string();
+}
+
 // Measures a point's completed run into its result: status, observables, uncertainties and
 // profile. False when the study was stopped meanwhile (gnuplot interrupted with us: not a failure).
 bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result) {
@@ -258,8 +263,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   run.paraview = false;
   run.threads = threads;
   const auto manifest = read_json(run_dir / "run.json");
-  const bool same_run = manifest && (*manifest)["overrides"] == identity["overrides"] &&
-                        (*manifest)["scene_file"] == study.scene.string() && (*manifest)["drumdem_version"] == version;
+  const bool same_run = ran_with(manifest, study, identity["overrides"]) && (*manifest)["drumdem_version"] == version;
   const std::optional<RunResult> earlier = same_run ? recorded_run(run_dir) : std::nullopt;
   const bool completed = earlier && earlier->status == RunStatus::completed;
   const bool resumable = earlier && !completed && earlier->status != RunStatus::failed &&
@@ -410,9 +414,7 @@ std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study,
     // The run in the folder must be the one point.json describes (a refused rerun leaves an
     // earlier run's run.json in place).
     const auto manifest = read_json(run_dir / "run.json");
-    const bool its_run =
-        manifest && (*manifest)["overrides"] == now["overrides"] && (*manifest)["scene_file"] == study.scene.string();
-    const auto run = its_run ? recorded_run(run_dir) : std::nullopt;
+    const auto run = ran_with(manifest, study, now["overrides"]) ? recorded_run(run_dir) : std::nullopt;
     if (run && run->status == RunStatus::completed && done->value("status", "") != to_string(PointStatus::refused)) {
       if (!measure_point(run_dir, *done)) return std::nullopt;
       (*done)["measured_by"] = version;
