@@ -1,8 +1,9 @@
 # Run after a Boost.Test executable is built: lists its test cases (--list_content) and writes
 # one add_test() per case, so ctest shows and counts every case on its own.
 # Inputs: TEST_EXECUTABLE, TEST_PREFIX, TEST_LABELS (the executable's labels, comma-separated),
-# OUTPUT_FILE, WORKING_DIRECTORY. A case's own label decorators (boost::unit_test::label, listed by
-# `TEST -- --list-labels`, see tests/test_main.cpp) are added to the executable's labels.
+# OUTPUT_FILE, WORKING_DIRECTORY, TEST_ENVIRONMENT (one NAME=VALUE, set for every case). A case's
+# own label decorators (boost::unit_test::label, listed by `TEST -- --list-labels`, see
+# tests/test_main.cpp) are added to the executable's labels.
 execute_process(COMMAND "${TEST_EXECUTABLE}" --list_content
                 ERROR_VARIABLE listing OUTPUT_VARIABLE listing_out RESULT_VARIABLE status)
 if(NOT status EQUAL 0)
@@ -62,7 +63,7 @@ foreach(index RANGE ${last})
     endforeach()
     list(REMOVE_DUPLICATES labels)
     string(APPEND content "add_test([=[${TEST_PREFIX}${path}]=] \"${TEST_EXECUTABLE}\" --run_test=${path} --log_level=test_suite --report_level=short)\n")
-    string(APPEND content "set_tests_properties([=[${TEST_PREFIX}${path}]=] PROPERTIES LABELS \"${labels}\" WORKING_DIRECTORY \"${WORKING_DIRECTORY}\")\n")
+    string(APPEND content "set_tests_properties([=[${TEST_PREFIX}${path}]=] PROPERTIES LABELS \"${labels}\" WORKING_DIRECTORY \"${WORKING_DIRECTORY}\" ENVIRONMENT \"${TEST_ENVIRONMENT}\")\n")
   endif()
 endforeach()
 file(WRITE "${OUTPUT_FILE}" "${content}")

@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake --preset release -DDRUMDEM_WERROR="${DRUMDEM_WERROR:-OFF}" > /dev/null
+bash scripts/configure.sh release -DDRUMDEM_WERROR="${DRUMDEM_WERROR:-OFF}"
 if [ $# -gt 0 ]; then
   for target in "$@"; do cmake --build --preset release -j"$(nproc)" --target "$target"; done
 else

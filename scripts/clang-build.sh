@@ -6,6 +6,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake --preset clang > /dev/null
+bash scripts/configure.sh clang
 cmake --build --preset clang -j"$(nproc)"
 ctest --preset clang -j"$(nproc)"

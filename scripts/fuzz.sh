@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 bash scripts/install-deps.sh
-cmake --preset fuzz > /dev/null  # CMakePresets.json: clang++, -O1 -g1, DRUMDEM_FUZZ=ON
+bash scripts/configure.sh fuzz  # CMakePresets.json: clang++, -O1 -g1, DRUMDEM_FUZZ=ON
 cmake --build --preset fuzz -j"$(nproc)"  # the fuzz_scene, fuzz_study and fuzz_frame targets
 mkdir -p build-fuzz/artifacts
 for target in scene study frame; do

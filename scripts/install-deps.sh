@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake git
+  ninja-build          # the generator of every preset (scripts/configure.sh)
   libsundials-dev      # CVODE / ARKODE references (6.4)
   libgsl-dev           # least-squares fits
   libeigen3-dev        # small dense linear algebra

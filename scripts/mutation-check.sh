@@ -45,7 +45,7 @@ done
 done
 
 build() {
-  (cd "$src" && { [ -f build/CMakeCache.txt ] || cmake --preset release -DDRUMDEM_WERROR=ON; } &&
+  (cd "$src" && bash scripts/configure.sh release -DDRUMDEM_WERROR=ON &&
     cmake --build --preset release -j"$jobs")
 }
 

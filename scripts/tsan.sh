@@ -6,6 +6,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake --preset tsan > /dev/null
+bash scripts/configure.sh tsan
 cmake --build --preset tsan -j"$(nproc)"
 ctest --preset tsan

@@ -16,7 +16,7 @@ if(DRUMDEM_TSAN)
   set(tsan_test tsan/the_threaded_kernel_with_contact_history_has_no_data_race_and_the_same_bits_on_1_2_and_3_threads)
   add_test(NAME ${tsan_test} COMMAND tsan_kernel)
   set_tests_properties(${tsan_test} PROPERTIES LABELS tsan ENVIRONMENT
-    "TSAN_OPTIONS=halt_on_error=1:ignore_noninstrumented_modules=1:second_deadlock_stack=1;OMP_TOOL_LIBRARIES=${DRUMDEM_ARCHER};ARCHER_OPTIONS=verbose=1")
+    "TSAN_OPTIONS=halt_on_error=1:ignore_noninstrumented_modules=1:second_deadlock_stack=1;OMP_TOOL_LIBRARIES=${DRUMDEM_ARCHER};ARCHER_OPTIONS=verbose=1;OMP_WAIT_POLICY=PASSIVE")
   return()
 endif()
 
@@ -25,6 +25,11 @@ endif()
 # boost::unit_test::label("integration") decorator), integration. Every Boost.Test case is
 # registered as its own ctest test; `ctest -L integration` runs the command-line tests alone.
 # The Boost.Test module (main, the label lister) is compiled once for every test executable.
+# ctest runs two tests at once (-j2 on two cores) and most of them start drumdem, which threads
+# on every core: OpenMP threads that spin at each barrier while another process holds the core
+# (libgomp's default wait policy) made the thread tests 3x slower when two ran together (118 s
+# for three of them, 37 s with PASSIVE, measured 2026-12-18). Threads sleep at a barrier in tests.
+set(drumdem_test_environment OMP_WAIT_POLICY=PASSIVE)
 add_library(drumdem_test_main OBJECT test_main.cpp)
 target_link_libraries(drumdem_test_main PRIVATE Boost::unit_test_framework)
 target_compile_definitions(drumdem_test_main PRIVATE BOOST_TEST_DYN_LINK)
@@ -40,6 +45,7 @@ function(drumdem_test name labels)
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_COMMAND} -DTEST_EXECUTABLE=$<TARGET_FILE:${name}> -DTEST_PREFIX=${name}/
             -DTEST_LABELS=${labels} -DOUTPUT_FILE=${listing} -DWORKING_DIRECTORY=${CMAKE_CURRENT_BINARY_DIR}
+            -DTEST_ENVIRONMENT=${drumdem_test_environment}
             -P ${PROJECT_SOURCE_DIR}/cmake/BoostTestDiscover.cmake
     BYPRODUCTS ${listing} VERBATIM)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${listing})
@@ -72,7 +78,8 @@ drumdem_test(test_grain_order unit test_main.cpp test_grain_order.cpp)
 add_test(NAME regression/slip_only_runs_match_their_stored_frame_digests
          COMMAND sh -c "bash '${PROJECT_SOURCE_DIR}/scripts/fingerprint.sh' '${PROJECT_BINARY_DIR}' runs | diff '${PROJECT_SOURCE_DIR}/tests/golden/slip-only-runs.txt' -"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(regression/slip_only_runs_match_their_stored_frame_digests PROPERTIES LABELS "regression;integration")
+set_tests_properties(regression/slip_only_runs_match_their_stored_frame_digests PROPERTIES LABELS "regression;integration"
+                     ENVIRONMENT ${drumdem_test_environment})
 # Every deliberate mutation still applies to the code (scripts/mutation-check.sh runs them; a
 # patch whose context has drifted would only be found there, as "PATCH DOES NOT APPLY", and eight
 # had drifted unnoticed by 2026-12-18). Skipped outside a git checkout.

@@ -12,6 +12,11 @@
 #include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
+
 namespace {
 
 // The 4000-grain thesis drum from its fill: 0.04 s of settling, then 0.05 s of rotation with a
@@ -111,6 +116,47 @@ BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_throu
         BOOST_TEST(same_bits(one, small_drum_after(scheme, law, threads)),
                    scheme << ", " << law[0].key << ", " << threads << " threads");
     }
+}
+
+// The bit-identity tests above would pass as well if the helpers never threaded at all: these
+// check that each one runs on the threads it is given, and in_block_passes's barrier: every
+// block's second pass sees every block's first (TSan checks the same barrier for races).
+BOOST_AUTO_TEST_CASE(the_parallel_helpers_spread_their_work_over_the_threads_they_are_given) {
+  using namespace drumdem;
+  const std::size_t n = 4 * parallel_grains;
+  use_threads(2);
+  std::vector<int> ran_on(n, -1);
+  for_each_grain(n, [&](std::size_t i) { ran_on[i] = omp_get_thread_num(); });
+  BOOST_TEST(std::count(ran_on.begin(), ran_on.end(), 0) > 0);
+  BOOST_TEST(std::count(ran_on.begin(), ran_on.end(), 1) > 0);
+  BOOST_TEST(std::count(ran_on.begin(), ran_on.end(), -1) == 0);
+  std::vector<int> counted_on(n, -1);
+  BOOST_TEST(count_grains(n, [&](std::size_t i) {
+               counted_on[i] = omp_get_thread_num();
+               return i % 3 == 0;
+             }) == (n + 2) / 3);
+  BOOST_TEST(std::count(counted_on.begin(), counted_on.end(), 1) > 0);
+  BOOST_TEST(team_size(n) == 2);
+  BOOST_TEST(team_size(parallel_grains - 1) == 1);  // too few grains to repay a team
+
+  const std::vector<Block> blocks = {{0, 10}, {10, 20}, {20, 30}, {30, 40}};
+  std::vector<int> first_on(blocks.size(), -1), firsts_seen(blocks.size(), 0);
+  std::vector<std::atomic<int>> first_done(blocks.size());
+  in_block_passes(
+      2, blocks,
+      [&](const Block&, std::size_t k) {
+        // Long enough that a thread without the barrier would reach its second pass first.
+        std::this_thread::sleep_for(std::chrono::milliseconds(20 * static_cast<int>(k % 2 == 0)));
+        first_on[k] = omp_get_thread_num();
+        first_done[k].store(1, std::memory_order_relaxed);
+      },
+      [&](const Block&, std::size_t k) {
+        for (const auto& done : first_done) firsts_seen[k] += done.load(std::memory_order_relaxed);
+      });
+  use_threads(1);
+  BOOST_TEST(std::count(first_on.begin(), first_on.end(), 0) == 2);
+  BOOST_TEST(std::count(first_on.begin(), first_on.end(), 1) == 2);
+  for (std::size_t k = 0; k < blocks.size(); ++k) BOOST_TEST(firsts_seen[k] == 4, "block " << k);
 }
 
 // OpenMP may give the kernel fewer threads than it asks for; the blocks it planned for the
