@@ -74,6 +74,36 @@ if(NOT DRUMDEM_GIT_VERSION)
 endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/drumdem/version.hpp @ONLY)
 
+# The engine's fingerprint (cmake/EngineFingerprint.cmake): the files that decide a run's frames,
+# from the scene's text to the frame files and checkpoints, and the compiler with the flags that
+# change code (-Werror does not). Everything else (the measurement in src/measure, the studies,
+# verification, reports, the other commands) is left out: a study's finished runs stay valid
+# across builds that change only those. Recomputed at every build; only a changed fingerprint
+# recompiles what includes it.
+file(GLOB_RECURSE DRUMDEM_ENGINE_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
+  src/core/* src/physics/* src/scene/* src/io/* integrators/*.hpp integrators/*.cpp
+  app/main.cpp app/run_*.hpp app/run_*.cpp app/resume.* app/scene_input.* app/point_process.*)
+list(APPEND DRUMDEM_ENGINE_SOURCES CMakeLists.txt src/CMakeLists.txt integrators/CMakeLists.txt)
+string(REPLACE ";" "\n" engine_list "${DRUMDEM_ENGINE_SOURCES}")
+file(WRITE ${CMAKE_BINARY_DIR}/generated/engine_sources.txt.new "${engine_list}\n")
+file(COPY_FILE ${CMAKE_BINARY_DIR}/generated/engine_sources.txt.new ${CMAKE_BINARY_DIR}/generated/engine_sources.txt
+     ONLY_IF_DIFFERENT)
+get_directory_property(engine_options COMPILE_OPTIONS)
+list(REMOVE_ITEM engine_options -Werror)
+string(REPLACE ";" " " engine_options "${engine_options}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+string(CONCAT engine_build "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} "
+              "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}")
+list(TRANSFORM DRUMDEM_ENGINE_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE engine_paths)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DLIST_FILE=${CMAKE_BINARY_DIR}/generated/engine_sources.txt
+          "-DBUILD=${engine_build}" -DOUTPUT=${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+  DEPENDS ${engine_paths} ${CMAKE_BINARY_DIR}/generated/engine_sources.txt ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+  COMMENT "Engine fingerprint" VERBATIM)
+add_custom_target(drumdem_engine_fingerprint DEPENDS ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp)
+
 # One-way dependencies: src <- integrators <- verification, studies <- app, tests.
 add_subdirectory(src)
 add_subdirectory(integrators)

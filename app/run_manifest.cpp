@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "drumdem/engine_fingerprint.hpp"
 #include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"
 #include "integrators/stability.hpp"
@@ -59,6 +60,7 @@ nlohmann::ordered_json base_manifest(const Scene& scene, const Grains& grains, c
                                      const std::string& scene_file, const std::vector<std::string>& overrides) {
   nlohmann::ordered_json manifest;
   manifest["drumdem_version"] = version;
+  manifest["engine"] = engine_fingerprint;  // what a study compares to reuse the run
   manifest["status"] = to_string(RunStatus::running);
   manifest["scene_file"] = scene_file;
   manifest["overrides"] = overrides;

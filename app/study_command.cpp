@@ -18,6 +18,7 @@
 #include "app/point_process.hpp"
 #include "app/run_command.hpp"
 #include "app/run_scene.hpp"
+#include "drumdem/engine_fingerprint.hpp"
 #include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
@@ -183,17 +184,19 @@ std::optional<nlohmann::json> read_json(const std::filesystem::path& file) {
   }
 }
 
-// What makes a finished point reusable: the same scene file text, overrides and drumdem build.
+// What makes a finished point's run reusable: the same scene file text, overrides and engine.
 nlohmann::json point_identity(const Study& study, const StudyPoint& point) {
   std::ifstream in(study.scene, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
   const std::vector<std::string> overrides = study.run_overrides(point);
-  // The code is part of a result: a point made by another drumdem build is run again.
+  // The code is part of a result: a point run by another engine (its sources or the compiler's
+  // flags: cmake/EngineFingerprint.cmake) is run again. A build that changed only the measurement
+  // or the reports has the same engine: its runs are reused, and measured again (run_point).
   return {{"scene_text", text.str()},
           {"overrides", overrides},
           {"allow_coarse_dt", study.allow_coarse_dt},
-          {"drumdem_version", version}};
+          {"engine", engine_fingerprint}};
 }
 
 nlohmann::json profile_json(const RunMeasurements& m) {
@@ -219,7 +222,8 @@ bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result)
   try {
     const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
     result["status"] = std::string(to_string(PointStatus::completed));
-    result.erase("diagnostic");  // what an earlier measurement of the same run (--remeasure) said
+    result["measured_by"] = version;  // a later build of the same engine measures it again (run_point)
+    result.erase("diagnostic");       // what an earlier measurement of the same run (--remeasure) said
     result.erase("retry");
     for (const auto& name : study_observables()) {
       if (name == "velocity_profile") continue;
@@ -230,10 +234,20 @@ bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result)
   } catch (const std::exception& e) {
     if (stop_requested()) return false;
     result["status"] = std::string(to_string(PointStatus::analysis_failed));
+    result["measured_by"] = version;
     result["diagnostic"] = e.what();
     for (const char* stale : {"observables", "uncertainties", "profile"}) result.erase(stale);
   }
   return true;
+}
+
+// Whether a point's result holds this build's measurement, or none is due (its run failed or was
+// refused: nothing was measured).
+bool measured_by_this_build(const nlohmann::json& done) {
+  const std::string status = done.value("status", "");
+  const bool measured =
+      status == to_string(PointStatus::completed) || status == to_string(PointStatus::analysis_failed);
+  return !measured || done.value("measured_by", "") == version;
 }
 
 // Runs (or resumes, or reuses) one point. Returns its result, or nothing when interrupted.
@@ -242,9 +256,10 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   const std::filesystem::path dir = out / "points" / point.id;
   const std::filesystem::path run_dir = dir / "run";
   const nlohmann::json identity = point_identity(study, point);
-  // A point that failed for a cause outside it (killed, a full disk) is tried again.
+  // A point that failed for a cause outside it (killed, a full disk) is tried again; one measured
+  // by another build of the same engine is measured again from its run (below: "run already done").
   if (auto done = read_json(dir / "point.json");
-      done && (*done)["identity"] == identity && !done->value("retry", false)) {
+      done && (*done)["identity"] == identity && !done->value("retry", false) && measured_by_this_build(*done)) {
     line = "already done";
     return done;
   }
@@ -263,7 +278,8 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   run.paraview = false;
   run.threads = threads;
   const auto manifest = read_json(run_dir / "run.json");
-  const bool same_run = ran_with(manifest, study, identity["overrides"]) && (*manifest)["drumdem_version"] == version;
+  const bool same_run =
+      ran_with(manifest, study, identity["overrides"]) && manifest->value("engine", "") == engine_fingerprint;
   const std::optional<RunResult> earlier = same_run ? recorded_run(run_dir) : std::nullopt;
   const bool completed = earlier && earlier->status == RunStatus::completed;
   const bool resumable = earlier && !completed && earlier->status != RunStatus::failed &&
@@ -400,8 +416,10 @@ std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study,
                        ": no such file (or not JSON); --remeasure measures again the runs of a finished study: run "
                        "it first without --remeasure");
     nlohmann::json now = point_identity(study, point), then = done->value("identity", nlohmann::json::object());
-    now.erase("drumdem_version");
-    then.erase("drumdem_version");
+    for (const char* build : {"engine", "drumdem_version"}) {  // drumdem_version: identities before 2026-12-18
+      now.erase(build);
+      then.erase(build);
+    }
     const auto differs = [&](const char* key) { return now[key] != then.value(key, nlohmann::json()); };
     if (now != then)
       throw StudyError((dir / "point.json").string() + ": this point ran with other settings than " +
@@ -417,7 +435,6 @@ std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study,
     const auto run = ran_with(manifest, study, now["overrides"]) ? recorded_run(run_dir) : std::nullopt;
     if (run && run->status == RunStatus::completed && done->value("status", "") != to_string(PointStatus::refused)) {
       if (!measure_point(run_dir, *done)) return std::nullopt;
-      (*done)["measured_by"] = version;
       write_file_atomically(dir / "point.json", done->dump(1) + "\n");
       if (!options.quiet)
         std::fprintf(stderr, "  %s: measured again: %s\n", point.id.c_str(),

@@ -80,6 +80,11 @@ add_test(NAME regression/slip_only_runs_match_their_stored_frame_digests
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(regression/slip_only_runs_match_their_stored_frame_digests PROPERTIES LABELS "regression;integration"
                      ENVIRONMENT ${drumdem_test_environment})
+# The engine's fingerprint, by which a study reuses runs across builds (cmake/EngineFingerprint.cmake).
+add_test(NAME regression/the_engine_fingerprint_follows_the_engine_sources_only
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/engine-fingerprint-test -P ${CMAKE_CURRENT_SOURCE_DIR}/engine_fingerprint.cmake)
+set_tests_properties(regression/the_engine_fingerprint_follows_the_engine_sources_only PROPERTIES LABELS "unit")
 # Every deliberate mutation still applies to the code (scripts/mutation-check.sh runs them; a
 # patch whose context has drifted would only be found there, as "PATCH DOES NOT APPLY", and eight
 # had drifted unnoticed by 2026-12-18). Skipped outside a git checkout.

@@ -4,6 +4,7 @@
 
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -365,7 +366,7 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   const std::string run_json = slurp(point / "run" / "run.json");
   auto spoiled = measured;
   spoiled["observables"]["angle_global_deg"] = 999.0;
-  spoiled["identity"]["drumdem_version"] = "an older build";  // the use: a mended measurement
+  spoiled["identity"]["engine"] = "an older engine";  // the use: a mended measurement of old runs
   std::ofstream(point / "point.json") << spoiled.dump(1);
 
   const Result r = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
@@ -412,6 +413,47 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   BOOST_TEST(missing.status != 0);
   BOOST_TEST(contains(missing.output, (point / "point.json").string() + ": no such file"), missing.output);
   BOOST_TEST(contains(missing.output, "run it first without --remeasure"), missing.output);
+}
+
+// A later build whose engine is this one's (cmake/EngineFingerprint.cmake: it changed only the
+// measurement, say) reuses a finished run and measures it again with its own measurement, so a
+// long study accumulates across builds; a run made by another engine is run again.
+BOOST_AUTO_TEST_CASE(a_build_of_the_same_engine_reuses_the_runs_and_measures_them_again,
+                     *boost::unit_test::label("integration")) {
+  UninterruptedStudy s;
+  std::vector<fs::path> points;
+  for (const auto& e : fs::directory_iterator(s.dir / "points")) points.push_back(e.path());
+  std::sort(points.begin(), points.end());
+  BOOST_TEST_REQUIRE(points.size() >= 3);
+  const fs::path elsewhere = points[0], foreign = points[1], untouched = points[2];
+  const auto measured = nlohmann::json::parse(slurp(elsewhere / "point.json"));
+  const auto ran = nlohmann::json::parse(slurp(elsewhere / "run" / "run.json"));
+  BOOST_TEST(measured["identity"]["engine"] == ran["engine"]);
+  BOOST_TEST(measured["measured_by"] == ran["drumdem_version"]);
+  auto spoiled = measured;
+  spoiled["observables"]["angle_global_deg"] = 999.0;
+  spoiled["measured_by"] = "an older build of the same engine";
+  std::ofstream(elsewhere / "point.json") << spoiled.dump(1);
+  const std::string run_json = slurp(elsewhere / "run" / "run.json");
+  for (const fs::path& file : {foreign / "point.json", foreign / "run" / "run.json"}) {
+    auto j = nlohmann::json::parse(slurp(file));
+    (j.contains("identity") ? j["identity"]["engine"] : j["engine"]) = "another engine";
+    std::ofstream(file) << j.dump(1);
+  }
+
+  const Result again = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --jobs 2");
+  BOOST_TEST_REQUIRE(again.status == 0, again.output);
+  BOOST_TEST(contains(again.output, elsewhere.filename().string() + ": run already done; completed"), again.output);
+  BOOST_TEST(contains(again.output, untouched.filename().string() + ": already done"), again.output);
+  BOOST_TEST(!contains(again.output, foreign.filename().string() + ": run already done"), again.output);
+  BOOST_TEST(!contains(again.output, foreign.filename().string() + ": already done"), again.output);
+  const auto remeasured = nlohmann::json::parse(slurp(elsewhere / "point.json"));
+  BOOST_TEST(remeasured["observables"] == measured["observables"], remeasured["observables"].dump());
+  BOOST_TEST(remeasured["measured_by"] == measured["measured_by"]);
+  BOOST_TEST(slurp(elsewhere / "run" / "run.json") == run_json);  // not run again
+  const auto rerun = nlohmann::json::parse(slurp(foreign / "run" / "run.json"));
+  BOOST_TEST(rerun["engine"] == ran["engine"]);
+  BOOST_TEST(nlohmann::json::parse(slurp(foreign / "point.json"))["identity"]["engine"] == ran["engine"]);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
