@@ -383,7 +383,7 @@ void static_friction_checks(Verification& v, const VerificationOptions& /*option
         double held = 0;
         drive(
             s, g, steps, [](long, const Grains&) { return true; }, 0.0,
-            [&](const auto& kernel) { held = kernel.history().wall_values.at(0); });
+            [&](const ContactHistory& history) { held = history.wall_values.at(0); });
         const double t = static_cast<double>(steps) * s.integrator.dt;
         l.record(per_period, s.integrator.dt, std::abs(contact_slip(g) - sticking_slip(mode, u0, t)) / u0);
         const double at = t + spring_instant(scheme) * s.integrator.dt;
