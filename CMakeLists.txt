@@ -85,9 +85,7 @@ file(GLOB_RECURSE DRUMDEM_ENGINE_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOUR
   app/main.cpp app/run_*.hpp app/run_*.cpp app/resume.* app/scene_input.* app/point_process.*)
 list(APPEND DRUMDEM_ENGINE_SOURCES CMakeLists.txt src/CMakeLists.txt integrators/CMakeLists.txt)
 string(REPLACE ";" "\n" engine_list "${DRUMDEM_ENGINE_SOURCES}")
-file(WRITE ${CMAKE_BINARY_DIR}/generated/engine_sources.txt.new "${engine_list}\n")
-file(COPY_FILE ${CMAKE_BINARY_DIR}/generated/engine_sources.txt.new ${CMAKE_BINARY_DIR}/generated/engine_sources.txt
-     ONLY_IF_DIFFERENT)
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/engine_sources.txt CONTENT "${engine_list}\n" @ONLY)
 get_directory_property(engine_options COMPILE_OPTIONS)
 list(REMOVE_ITEM engine_options -Werror)
 string(REPLACE ";" " " engine_options "${engine_options}")

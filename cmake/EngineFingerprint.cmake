@@ -22,9 +22,4 @@ namespace drumdem {
 inline constexpr const char* engine_fingerprint = \"${fingerprint}\";
 }
 ")
-if(EXISTS "${OUTPUT}")
-  file(READ "${OUTPUT}" old)
-endif()
-if(NOT old STREQUAL header)
-  file(WRITE "${OUTPUT}" "${header}")
-endif()
+file(CONFIGURE OUTPUT "${OUTPUT}" CONTENT "${header}" @ONLY)  # written only when it differs
