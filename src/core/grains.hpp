@@ -59,6 +59,13 @@ struct Accelerations {
     ay.assign(n, 0.0);
     alpha.assign(n, 0.0);
   }
+  // n entries, their values left as they were: the kernel zeroes each block of grains on the
+  // thread that then sums into it, so the lines stay in that core's cache.
+  void size_to(std::size_t n) {
+    ax.resize(n);
+    ay.resize(n);
+    alpha.resize(n);
+  }
 };
 
 }  // namespace drumdem

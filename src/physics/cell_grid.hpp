@@ -42,6 +42,24 @@ class CellGrid {
     }
   }
 
+  // How many pairs for_each_candidate_pair visits.
+  std::size_t candidate_pairs() const {
+    std::size_t pairs = 0;
+    const auto in = [&](int c) { return static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]); };
+    for (int cy = 0; cy < cells_y_; ++cy)
+      for (int cx = 0; cx < cells_x_; ++cx) {
+        const int c = cy * cells_x_ + cx;
+        const std::size_t here = in(c);
+        if (here == 0) continue;
+        std::size_t around = cx + 1 < cells_x_ ? in(c + 1) : 0;
+        if (cy + 1 < cells_y_) {
+          const int above = c + cells_x_;
+          around += (cx > 0 ? in(above - 1) : 0) + in(above) + (cx + 1 < cells_x_ ? in(above + 1) : 0);
+        }
+        pairs += here * (here - 1) / 2 + here * around;
+      }
+    return pairs;
+  }
   // The grains of the last build, cell by cell (row-major), each cell's in index order.
   const std::vector<int>& grains_in_cell_order() const { return sorted_; }
 

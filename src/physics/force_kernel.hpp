@@ -105,7 +105,7 @@ class ForceKernel {
   // contacts' state advances (see the top of this file).
   void compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc) {
     const std::size_t n = g.size();
-    acc.resize(n);
+    acc.size_to(n);
     ++evaluations_;
     fault_.reset();
     double* fx = acc.ax.data();
@@ -240,11 +240,9 @@ class ForceKernel {
       }
     };
     // The pairs from the block's rows to later blocks, into their slots.
-    const auto crossing_pairs = [&](Block block, ContactEvents& events) {
+    const auto crossing_pairs = [&](Block block, std::size_t k, ContactEvents& events) {
       PairForce p;
-      for (std::size_t row = block.begin; row < block.end; ++row) {
-        const int i = static_cast<int>(row);
-        if (neighbours_.last_partner(i) < static_cast<int>(block.end)) continue;  // most rows: none crosses
+      for (const int i : crossing_rows_[k]) {
         neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
           if (static_cast<std::size_t>(j) < block.end) return;
           const bool touches = pair_force(i, j, slot, events, p);
@@ -257,12 +255,16 @@ class ForceKernel {
         });
       }
     };
+    const auto zero_sums = [&](Block block) {
+      std::fill(fx + block.begin, fx + block.end, 0.0);
+      std::fill(fy + block.begin, fy + block.end, 0.0);
+      std::fill(torque + block.begin, torque + block.end, 0.0);
+    };
     // Each grain's crossing pairs as the second grain: the slots before the block's own.
-    const auto from_earlier_blocks = [&](Block block) {
+    const auto from_earlier_blocks = [&](Block block, std::size_t k) {
       const std::size_t own_slots = neighbours_.first_slot(static_cast<int>(block.begin));
-      for (std::size_t i = block.begin; i < block.end; ++i) {
-        if (neighbours_.first_slot_as_second(static_cast<int>(i)) >= own_slots) continue;  // most grains
-        neighbours_.for_each_slot_as_second(static_cast<int>(i), [&](std::size_t slot) {
+      for (const int i : crossed_grains_[k]) {
+        neighbours_.for_each_slot_as_second(i, [&](std::size_t slot) {
           if (slot >= own_slots || !touching[slot]) return;
           fx[i] -= pair_force_x[slot];
           fy[i] -= pair_force_y[slot];
@@ -286,22 +288,19 @@ class ForceKernel {
       }
     };
     if (team > 1) {
-      // The blocks hold equal numbers of listed pairs: a pile and the grains still falling onto
-      // it have very different numbers, and grains keep their fill order.
-      pair_blocks_.resize(static_cast<std::size_t>(team));
-      const std::size_t pairs = neighbours_.pairs(), blocks = pair_blocks_.size();
-      for (std::size_t t = 0; t < blocks; ++t)
-        pair_blocks_[t] = {t == 0 ? 0 : neighbours_.first_grain_from_slot(pairs * t / blocks),
-                           t + 1 == blocks ? n : neighbours_.first_grain_from_slot(pairs * (t + 1) / blocks)};
+      split_into_blocks(static_cast<std::size_t>(team), n);
+      const std::size_t blocks = pair_blocks_.size();
       in_block_passes(
-          team, pair_blocks_, [&](Block block, std::size_t k) { crossing_pairs(block, pair_events_[k]); },
+          team, pair_blocks_, [&](Block block, std::size_t k) { crossing_pairs(block, k, pair_events_[k]); },
           [&](Block block, std::size_t k) {
-            from_earlier_blocks(block);
+            zero_sums(block);
+            from_earlier_blocks(block, k);
             walk(block, walk_events_[k], true);
             finish(block, wall_events_[k]);
           });
       for (std::size_t k = 0; k < blocks; ++k) pair_events_[k].merge_canonically(walk_events_[k]);
     } else {
+      zero_sums(Block{0, n});
       walk(Block{0, n}, pair_events_[0], false);
       finish(Block{0, n}, wall_events_[0]);
     }
@@ -537,6 +536,34 @@ class ForceKernel {
     if constexpr (WallLaw::has_couple) sum_torque += f.couple;
   }
 
+  // The grains cut into `team` blocks holding equal numbers of listed pairs (a pile and the grains
+  // still falling onto it have very different numbers), and per block the rows with a pair
+  // reaching a later block and the grains that are the second grain of a pair from an earlier
+  // one. All of it follows from the list alone, so it is redone only when the list is rebuilt:
+  // each evaluation then visits the few crossing rows and grains instead of testing every grain.
+  void split_into_blocks(std::size_t team, std::size_t n) {
+    if (blocks_of_build_ == neighbours_.builds() && pair_blocks_.size() == team) return;
+    blocks_of_build_ = neighbours_.builds();
+    pair_blocks_.resize(team);
+    crossing_rows_.resize(team);
+    crossed_grains_.resize(team);
+    const std::size_t pairs = neighbours_.pairs();
+    for (std::size_t t = 0; t < team; ++t) {
+      const Block block{t == 0 ? 0 : neighbours_.first_grain_from_slot(pairs * t / team),
+                        t + 1 == team ? n : neighbours_.first_grain_from_slot(pairs * (t + 1) / team)};
+      pair_blocks_[t] = block;
+      crossing_rows_[t].clear();
+      crossed_grains_[t].clear();
+      const std::size_t own_slots = neighbours_.first_slot(static_cast<int>(block.begin));
+      for (std::size_t i = block.begin; i < block.end; ++i) {
+        if (neighbours_.last_partner(static_cast<int>(i)) >= static_cast<int>(block.end))
+          crossing_rows_[t].push_back(static_cast<int>(i));
+        if (neighbours_.first_slot_as_second(static_cast<int>(i)) < own_slots)
+          crossed_grains_[t].push_back(static_cast<int>(i));
+      }
+    }
+  }
+
   GrainLaw grain_law_;
   WallLaw wall_law_;
   KernelSettings settings_;
@@ -549,8 +576,10 @@ class ForceKernel {
   std::vector<unsigned char> pair_touching_;
   // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
   std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
-  std::vector<Block> pair_blocks_;  // the blocks of grains, each walked by one thread
-  bool committed_before_ = false;   // a committed evaluation has been made
+  std::vector<Block> pair_blocks_;                                // the blocks of grains, each walked by one thread
+  std::vector<std::vector<int>> crossing_rows_, crossed_grains_;  // per block (split_into_blocks)
+  std::uint64_t blocks_of_build_ = std::numeric_limits<std::uint64_t>::max();  // the list build they follow
+  bool committed_before_ = false;                                              // a committed evaluation has been made
   std::uint64_t evaluations_ = 0;
   std::optional<ContactFault> fault_;
   OverlapRecord largest_overlap_;

@@ -38,15 +38,22 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
   previous_start_.swap(start_);
   previous_partner_.swap(partner_);
   std::vector<int> count(n + 1, 0);
-  pending_.clear();
+  // About half of the candidates are listed, in no pattern a branch predictor could learn, so
+  // each candidate is written to the next free place and the place advances only when it is
+  // listed: no branch (room for every candidate is made first).
+  pending_.resize(grid_.candidate_pairs() + 1);
+  std::size_t found = 0;
+  std::int64_t* pending = pending_.data();
   grid_.for_each_candidate_pair([&](int i, int j) {
     const double dx = x[i] - x[j], dy = y[i] - y[j];
     const double listed = r[i] + r[j] + reach + skin;
-    if (!(dx * dx + dy * dy < listed * listed)) return;
+    const int is_listed = dx * dx + dy * dy < listed * listed ? 1 : 0;
     const int a = std::min(i, j), b = std::max(i, j);
-    pending_.push_back((static_cast<std::int64_t>(a) << 32) | b);
-    ++count[a + 1];
+    pending[found] = (static_cast<std::int64_t>(a) << 32) | b;
+    found += static_cast<std::size_t>(is_listed);
+    count[a + 1] += is_listed;
   });
+  pending_.resize(found);
   start_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i + 1];
   partner_.resize(pending_.size());
@@ -56,8 +63,18 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
     const int a = static_cast<int>(p >> 32), b = static_cast<int>(p & 0xffffffff);
     partner_[cursor[a]++] = b;
   }
-  // Each grain has a handful of partners: sorting each short run puts them in canonical order.
-  for (std::size_t i = 0; i < n; ++i) std::sort(partner_.begin() + start_[i], partner_.begin() + start_[i + 1]);
+  // Each grain has a handful of partners: sorting each short run (by insertion: a call to
+  // std::sort per row cost more than the sorting) puts them in canonical order.
+  for (std::size_t i = 0; i < n; ++i) {
+    int* row = partner_.data() + start_[i];
+    const int length = start_[i + 1] - start_[i];
+    for (int k = 1; k < length; ++k) {
+      const int partner = row[k];
+      int at = k;
+      for (; at > 0 && row[at - 1] > partner; --at) row[at] = row[at - 1];
+      row[at] = partner;
+    }
+  }
 
   // The transpose: for each grain, the slots where it is the second grain. Slots are visited in
   // ascending order, so each grain's are in canonical order.
