@@ -18,6 +18,7 @@
 #include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
+#include "physics/neighbour_list.hpp"
 #include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
 
@@ -170,6 +171,29 @@ BENCHMARK(drum_size)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMillisecond);
+// The neighbour list's build alone, on the settled 4000-grain pile: a build is part serial (the
+// scatter into rows, the transpose) and part on the threads (the candidate search, the rows' sort).
+void neighbour_build(benchmark::State& state) {
+  use_threads(static_cast<int>(state.range(0)));
+  const Scene& scene = thesis_scene(false);
+  const Grains& grains = settled_pile(false);
+  const double max_radius = scene.max_radius(), drum = scene.drum->radius;
+  NeighbourList list;
+  for (auto _ : state) {
+    list.forget();
+    list.update(grains, 0.0, max_radius, 0.2 * max_radius, Box{-drum, -drum, drum, drum});
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
+  state.SetLabel(std::to_string(state.range(0)) + " thread(s), " + std::to_string(list.pairs()) + " listed pairs");
+}
+
+BENCHMARK(neighbour_build)
+    ->Arg(1)
+    ->Arg(2)
+    ->MinTime(0.5)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(friction_laws)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})
     ->MinTime(1.0)

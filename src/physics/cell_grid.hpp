@@ -22,7 +22,13 @@ class CellGrid {
   // Calls visit(i, j) once for every pair of grains in the same or adjacent cells.
   template <class Visit>
   void for_each_candidate_pair(Visit&& visit) const {
-    for (int cy = 0; cy < cells_y_; ++cy) {
+    for_each_candidate_pair_from_rows(0, cells_y_, visit);
+  }
+  // The same for the pairs whose lower cell row lies in [row_begin, row_end): the bands of rows
+  // of a partition of [0, cells_y()) visit every candidate pair once between them.
+  template <class Visit>
+  void for_each_candidate_pair_from_rows(int row_begin, int row_end, Visit&& visit) const {
+    for (int cy = row_begin; cy < row_end; ++cy) {
       for (int cx = 0; cx < cells_x_; ++cx) {
         const int c = cy * cells_x_ + cx;
         const int begin = cell_start_[c], end = cell_start_[c + 1];
@@ -42,11 +48,11 @@ class CellGrid {
     }
   }
 
-  // How many pairs for_each_candidate_pair visits.
-  std::size_t candidate_pairs() const {
+  // How many pairs for_each_candidate_pair_from_rows visits.
+  std::size_t candidate_pairs(int row_begin, int row_end) const {
     std::size_t pairs = 0;
     const auto in = [&](int c) { return static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]); };
-    for (int cy = 0; cy < cells_y_; ++cy)
+    for (int cy = row_begin; cy < row_end; ++cy)
       for (int cx = 0; cx < cells_x_; ++cx) {
         const int c = cy * cells_x_ + cx;
         const std::size_t here = in(c);
@@ -60,6 +66,8 @@ class CellGrid {
       }
     return pairs;
   }
+  // How many grains lie in the cell rows before `row`.
+  std::size_t grains_below_row(int row) const { return static_cast<std::size_t>(cell_start_[row * cells_x_]); }
   // The grains of the last build, cell by cell (row-major), each cell's in index order.
   const std::vector<int>& grains_in_cell_order() const { return sorted_; }
 

@@ -37,35 +37,53 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
   // The old list is kept for carry_over() (per-contact state follows its pair).
   previous_start_.swap(start_);
   previous_partner_.swap(partner_);
-  std::vector<int> count(n + 1, 0);
-  // About half of the candidates are listed, in no pattern a branch predictor could learn, so
-  // each candidate is written to the next free place and the place advances only when it is
-  // listed: no branch (room for every candidate is made first).
-  pending_.resize(grid_.candidate_pairs() + 1);
-  std::size_t found = 0;
-  std::int64_t* pending = pending_.data();
-  grid_.for_each_candidate_pair([&](int i, int j) {
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
-    const double listed = r[i] + r[j] + reach + skin;
-    const int is_listed = dx * dx + dy * dy < listed * listed ? 1 : 0;
-    const int a = std::min(i, j), b = std::max(i, j);
-    pending[found] = (static_cast<std::int64_t>(a) << 32) | b;
-    found += static_cast<std::size_t>(is_listed);
-    count[a + 1] += is_listed;
+  // The candidates are searched on the threads, each over a band of cell rows holding about as
+  // many grains, into its own buffer. Rows are then sorted, so the list (and every sum made from
+  // it) does not depend on the bands or on the number of threads.
+  const int team = team_size(n);
+  const int rows = grid_.cells_y();
+  bands_.clear();
+  for (int band = 0, row = 0; band < team; ++band) {
+    const int first = row;
+    const std::size_t grains_up_to = n * static_cast<std::size_t>(band + 1) / static_cast<std::size_t>(team);
+    while (row < rows && (band + 1 == team || grid_.grains_below_row(row) < grains_up_to)) ++row;
+    bands_.push_back({static_cast<std::size_t>(first), static_cast<std::size_t>(row)});
+  }
+  found_.resize(bands_.size());
+  in_blocks(team, bands_, [&](Block band, std::size_t k) {
+    const int row_begin = static_cast<int>(band.begin), row_end = static_cast<int>(band.end);
+    // About half of the candidates are listed, in no pattern a branch predictor could learn, so
+    // each candidate is written to the next free place and the place advances only when it is
+    // listed: no branch (room for every candidate is made first).
+    std::vector<std::int64_t>& pending = found_[k];
+    pending.resize(grid_.candidate_pairs(row_begin, row_end) + 1);
+    std::size_t found = 0;
+    std::int64_t* next = pending.data();
+    grid_.for_each_candidate_pair_from_rows(row_begin, row_end, [&](int i, int j) {
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double listed = r[i] + r[j] + reach + skin;
+      const int a = std::min(i, j), b = std::max(i, j);
+      next[found] = (static_cast<std::int64_t>(a) << 32) | b;
+      found += dx * dx + dy * dy < listed * listed ? 1 : 0;
+    });
+    pending.resize(found);
   });
-  pending_.resize(found);
+  std::vector<int> count(n + 1, 0);
+  for (const auto& pending : found_)
+    for (const std::int64_t p : pending) ++count[static_cast<std::size_t>(p >> 32) + 1];
   start_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i + 1];
-  partner_.resize(pending_.size());
+  partner_.resize(static_cast<std::size_t>(start_[n]));
   std::vector<int>& cursor = count;  // reuse as fill cursors
   std::copy(start_.begin(), start_.end() - 1, cursor.begin());
-  for (const std::int64_t p : pending_) {
-    const int a = static_cast<int>(p >> 32), b = static_cast<int>(p & 0xffffffff);
-    partner_[cursor[a]++] = b;
-  }
+  for (const auto& pending : found_)
+    for (const std::int64_t p : pending) {
+      const int a = static_cast<int>(p >> 32), b = static_cast<int>(p & 0xffffffff);
+      partner_[cursor[a]++] = b;
+    }
   // Each grain has a handful of partners: sorting each short run (by insertion: a call to
   // std::sort per row cost more than the sorting) puts them in canonical order.
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_grain(n, [&](std::size_t i) {
     int* row = partner_.data() + start_[i];
     const int length = start_[i + 1] - start_[i];
     for (int k = 1; k < length; ++k) {
@@ -74,7 +92,7 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
       for (; at > 0 && row[at - 1] > partner; --at) row[at] = row[at - 1];
       row[at] = partner;
     }
-  }
+  });
 
   // The transpose: for each grain, the slots where it is the second grain. Slots are visited in
   // ascending order, so each grain's are in canonical order.

@@ -14,6 +14,7 @@
 
 #include "core/grains.hpp"
 #include "physics/cell_grid.hpp"
+#include "physics/parallel.hpp"
 
 namespace drumdem {
 
@@ -103,7 +104,8 @@ class NeighbourList {
   std::vector<int> previous_start_, previous_partner_;  // the list before the last build
   std::vector<int> second_start_, second_slot_;         // slots of (a, i), a < i: second_slot_[second_start_[i] ..]
   std::vector<double> x_at_build_, y_at_build_;
-  std::vector<std::int64_t> pending_;  // (i << 32 | j) pairs found during a build
+  std::vector<Block> bands_;                      // bands of cell rows, one per thread of a build
+  std::vector<std::vector<std::int64_t>> found_;  // per band: (i << 32 | j) pairs found during a build
   double reach_ = -1, skin_ = -1;
   std::uint64_t builds_ = 0;
 };

@@ -69,6 +69,18 @@ void in_block_passes(int team, const std::vector<Block>& blocks, First&& first, 
   }
 }
 
+// Runs each(blocks[k], k) for every k on up to `team` threads (each thread every threads-th block,
+// as in in_block_passes).
+template <class Each>
+void in_blocks(int team, const std::vector<Block>& blocks, Each&& each) {
+#pragma omp parallel num_threads(team)
+  {
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t k = thread; k < blocks.size(); k += threads) each(blocks[k], k);
+  }
+}
+
 // The threads every later parallel region of this process uses (drumdem run --threads).
 inline void use_threads(int threads) { omp_set_num_threads(threads); }
 // The cores this process may run on: the default thread count.
