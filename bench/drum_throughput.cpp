@@ -172,7 +172,8 @@ BENCHMARK(drum_size)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMillisecond);
 // The neighbour list's build alone, on the settled 4000-grain pile: a build is part serial (the
-// scatter into rows, the transpose) and part on the threads (the candidate search, the rows' sort).
+// position copies, the cell binning, the count, the scatter into rows, the transpose) and part on
+// the threads (the candidate search, the rows' sort).
 void neighbour_build(benchmark::State& state) {
   use_threads(static_cast<int>(state.range(0)));
   const Scene& scene = thesis_scene(false);

@@ -10,6 +10,7 @@
 #include "integrators/integrators.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
+#include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
 #include "test_support.hpp"
 
@@ -104,6 +105,97 @@ BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
     moved.x[7] += 0.02 * skin;
     BOOST_TEST(list.update(moved, reach, max_radius(g), skin, {0, 0, 0.02, 0.02}));
   }
+}
+
+// The list's build splits the cell rows into bands, one per thread: the room made for each
+// band's candidates must be what the band visits (a short count would overrun its buffer), and
+// bands that partition the rows must visit every candidate once between them.
+BOOST_AUTO_TEST_CASE(candidate_pairs_counts_what_each_band_of_rows_visits) {
+  const Grains g = random_grains(600, 0.02, 3);
+  CellGrid grid;
+  grid.build(g.x.data(), g.y.data(), g.size(), 2 * max_radius(g) + 5e-4, {0, 0, 0.02, 0.02});
+  const int rows = grid.cells_y();
+  BOOST_TEST_REQUIRE(rows > 4);
+  const auto visits = [&](int from, int to) {
+    std::size_t count = 0;
+    grid.for_each_candidate_pair_from_rows(from, to, [&](int, int) { ++count; });
+    return count;
+  };
+  const std::size_t all = visits(0, rows);
+  std::size_t every = 0;
+  grid.for_each_candidate_pair([&](int, int) { ++every; });
+  BOOST_TEST(all == every);
+  for (int from = 0; from <= rows; ++from)
+    for (int to = from; to <= rows; ++to) {
+      BOOST_TEST(grid.candidate_pairs(from, to) == visits(from, to), "rows " << from << " to " << to);
+      if (from == 0) BOOST_TEST(visits(0, to) + visits(to, rows) == all, "split at row " << to);
+    }
+}
+
+// On threads the candidate search runs band by band: the list must still be the one-thread list,
+// pair for pair and slot for slot, and hold exactly the brute-force pairs, for more threads than
+// cores and for a grid of one cell row (every band but one empty).
+BOOST_AUTO_TEST_CASE(the_list_built_on_threads_is_the_one_thread_list) {
+  Grains square = random_grains(500, 0.02, 5);
+  Grains strip = random_grains(500, 0.02, 6);
+  for (double& y : strip.y) y *= 0.05;  // 0 .. 1 mm: one row of cells
+  const double reach = 5e-4, skin = 1e-4;
+  const std::size_t threshold = parallel_grains;
+  for (const auto& [g, box] : {std::pair{square, Box{0, 0, 0.02, 0.02}}, std::pair{strip, Box{0, 0, 0.02, 1e-3}}}) {
+    const auto pairs_of = [&](int threads, int& rows) {
+      use_threads(threads);
+      parallel_grains = threads > 1 ? 1 : threshold;
+      NeighbourList list;
+      list.update(g, reach, max_radius(g), skin, box);
+      parallel_grains = threshold;
+      use_threads(1);
+      rows = list.grid().cells_y();
+      std::vector<std::pair<int, int>> out;
+      list.for_each_pair([&](int i, int j, std::size_t slot) {
+        BOOST_TEST(slot == out.size());
+        out.emplace_back(i, j);
+      });
+      return out;
+    };
+    int rows = 0;
+    const auto one = pairs_of(1, rows);
+    const bool is_strip = box.y_max < 0.01;
+    BOOST_TEST((is_strip ? rows == 1 : rows > 4), rows << " rows");
+    const auto expected = brute_force_pairs(g, reach + skin);
+    BOOST_TEST((std::set<std::pair<int, int>>(one.begin(), one.end()) == expected));
+    BOOST_TEST(one.size() == expected.size());
+    for (const int threads : {2, 3, 8}) BOOST_TEST((pairs_of(threads, rows) == one), threads << " threads");
+  }
+}
+
+// A kernel keeps its blocks of grains between list builds, and rebuilds them when the thread
+// count changes: the same kernel on 3, then 2, then 3 threads without a rebuild between them
+// gives the one-thread accelerations each time.
+BOOST_AUTO_TEST_CASE(one_kernel_on_another_thread_count_between_builds_gives_the_same_bits) {
+  const Grains g = random_grains(300, 0.01, 11);
+  Scene s = pair_scene(0.5, 0.6, 10.0);
+  s.grains.resize(1);
+  s.grains[0].radius = max_radius(g);
+  s.grains[0].mass = 4e-6;
+  const std::size_t threshold = parallel_grains;
+  const auto same = [](const Accelerations& a, const Accelerations& b) {
+    return a.ax == b.ax && a.ay == b.ay && a.alpha == b.alpha;
+  };
+  with_force_kernel(s, [&](auto& kernel) {
+    Accelerations one, many;
+    auto serial = kernel;
+    serial.compute(g, Evaluation::trial(0.0), one);
+    parallel_grains = 1;
+    for (const int threads : {3, 2, 3, 2}) {
+      use_threads(threads);
+      kernel.compute(g, Evaluation::trial(0.0), many);
+      BOOST_TEST(same(one, many), threads << " threads");
+    }
+    parallel_grains = threshold;
+    use_threads(1);
+    BOOST_TEST(kernel.neighbours().builds() == 1u);  // one build: the thread count alone changed
+    return 0;
+  });
 }
 
 BOOST_AUTO_TEST_CASE(cells_grow_with_the_cohesion_range_only_when_cohesion_is_on) {
