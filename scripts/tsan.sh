@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The ThreadSanitizer job: the force kernel's threaded passes (contact history, re-sorting) on 1,
-# 2 and 3 threads under TSan, any report fatal (tests/tsan_kernel.cpp). Built with clang++ into
-# build-tsan/ (the `tsan` presets: only the kernel's library and the check, a few minutes), run with
-# libomp's Archer tool, through which TSan sees OpenMP's barriers.
+# The ThreadSanitizer job, any report fatal: the force kernel's threaded passes (contact history,
+# re-sorting) on 1, 2 and 3 threads (tests/tsan_kernel.cpp), and a two-point study on two jobs,
+# whose workers are std::threads (tests/tsan/two-points-at-once.toml). Built with clang++ into
+# build-tsan/ (the `tsan` presets: the kernel's check and the drumdem binary, no other test), run
+# with libomp's Archer tool, through which TSan sees OpenMP's barriers. A race planted on purpose
+# in the study's workers: scripts/mutations/tsan/ (git apply it, run this, see it fail).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

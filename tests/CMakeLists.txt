@@ -1,8 +1,9 @@
 # The threaded kernel under ThreadSanitizer (label tsan; scripts/tsan.sh), only in a DRUMDEM_TSAN
 # build with clang++: its OpenMP runtime, libomp, tells TSan about its barriers and tasks through
 # the Archer tool (libarcher, OMP_TOOL_LIBRARIES); libgomp (g++) tells it nothing, and every
-# barrier would be reported as a race. Linked against drumdem_core only (tests/tsan_kernel.cpp).
-# A TSan build is this check alone: the other tests are the release and ASan builds'.
+# barrier would be reported as a race. The kernel's check is linked against drumdem_core only
+# (tests/tsan_kernel.cpp); the study's check runs the drumdem binary. A TSan build is these two
+# checks alone: the other tests are the release and ASan builds'.
 if(DRUMDEM_TSAN)
   find_library(DRUMDEM_ARCHER archer HINTS /usr/lib/llvm-14/lib /usr/lib/llvm-15/lib /usr/lib/llvm-16/lib)
   if(NOT DRUMDEM_ARCHER OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -15,8 +16,18 @@ if(DRUMDEM_TSAN)
   target_compile_definitions(tsan_kernel PRIVATE DRUMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set(tsan_test tsan/the_threaded_kernel_with_contact_history_has_no_data_race_and_the_same_bits_on_1_2_and_3_threads)
   add_test(NAME ${tsan_test} COMMAND tsan_kernel)
-  set_tests_properties(${tsan_test} PROPERTIES LABELS tsan ENVIRONMENT
+  set(tsan_environment
     "TSAN_OPTIONS=halt_on_error=1:ignore_noninstrumented_modules=1:second_deadlock_stack=1;OMP_TOOL_LIBRARIES=${DRUMDEM_ARCHER};ARCHER_OPTIONS=verbose=1;OMP_WAIT_POLICY=PASSIVE")
+  set_tests_properties(${tsan_test} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment}")
+  # The study's own threads (one worker per --jobs point, app/study_command.cpp), hand-written
+  # with std::thread: a two-point study on two jobs, run by the TSan build of drumdem, whose
+  # points' `drumdem run` processes are TSan builds too (a report in one fails its point, so both
+  # points must be completed). Broken on purpose (scripts/mutations/tsan/): caught.
+  set(tsan_study tsan/two_study_points_at_once_have_no_data_race_in_the_study_or_its_runs)
+  set(tsan_study_dir ${CMAKE_CURRENT_BINARY_DIR}/tsan-study)
+  add_test(NAME ${tsan_study} COMMAND sh -c
+    "rm -rf '${tsan_study_dir}' && '$<TARGET_FILE:drumdem>' study '${CMAKE_CURRENT_SOURCE_DIR}/tsan/two-points-at-once.toml' --out '${tsan_study_dir}' --jobs 2 --quiet && test $(grep -c ',completed,' '${tsan_study_dir}/points.csv') -eq 2")
+  set_tests_properties(${tsan_study} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment}")
   return()
 endif()
 
