@@ -381,6 +381,34 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   BOOST_TEST(slurp(point / "run" / "run.json") == run_json);  // not run again
   BOOST_TEST(outcomes(s.dir) == before);
 
+  // A point with no completed run of its settings keeps its point.json as it is, byte for byte:
+  // one whose run stopped at a fault, and one refused on a rerun (a refused run leaves the earlier
+  // run's completed run.json in place), are not measured into completed points.
+  std::vector<fs::path> others;
+  for (const auto& e : fs::directory_iterator(s.dir / "points"))
+    if (e.path() != point) others.push_back(e.path());
+  std::sort(others.begin(), others.end());
+  BOOST_TEST_REQUIRE(others.size() >= 2);
+  const fs::path faulted = others[0], refused = others[1];
+  auto run_of_faulted = nlohmann::json::parse(slurp(faulted / "run" / "run.json"));
+  run_of_faulted["status"] = "failed";
+  std::ofstream(faulted / "run" / "run.json") << run_of_faulted.dump(1);
+  for (const auto& [where, status] : {std::pair{faulted, "failed"}, std::pair{refused, "refused"}}) {
+    auto j = nlohmann::json::parse(slurp(where / "point.json"));
+    j["status"] = status;
+    for (const char* key : {"observables", "uncertainties", "profile"}) j.erase(key);
+    j["diagnostic"] = std::string("written by the test: ") + status;
+    std::ofstream(where / "point.json") << j.dump(1);
+  }
+  const std::string faulted_text = slurp(faulted / "point.json"), refused_text = slurp(refused / "point.json");
+  const Result kept = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
+  BOOST_TEST_REQUIRE(kept.status == 0, kept.output);
+  BOOST_TEST(contains(kept.output, faulted.filename().string() + ": kept (failed: no completed run"), kept.output);
+  BOOST_TEST(contains(kept.output, refused.filename().string() + ": kept (refused: no completed run"), kept.output);
+  BOOST_TEST(contains(kept.output, point.filename().string() + ": measured again: completed"), kept.output);
+  BOOST_TEST(slurp(faulted / "point.json") == faulted_text);
+  BOOST_TEST(slurp(refused / "point.json") == refused_text);
+
   std::string longer = small_study();
   longer.replace(longer.find("\"run.duration\" = 0.6"), 20, "\"run.duration\" = 0.7");
   const Result changed = run_drumdem("study " + write_scene("changed-study", longer).string() + " --out " +
