@@ -449,6 +449,31 @@ BOOST_AUTO_TEST_CASE(a_clump_in_one_frame_beyond_the_foot_of_the_pile_leaves_the
   BOOST_TEST(std::abs(measured_mirrored - exact) < 0.01, measured_mirrored << " against " << exact);
 }
 
+// Where the pile ends, exactly: the last column found in at least half of the frames. A tilted
+// straight pile of 16 frames gets, beyond its left end, a column 5 mm above the line in k of
+// them: in 8 it is the pile's (the ratio is the one with it in all 16), in 7 it is not (the ratio
+// is the one without it); and it moves the ratio, or this would prove nothing.
+BOOST_AUTO_TEST_CASE(the_pile_ends_at_the_last_column_found_in_at_least_half_of_the_frames) {
+  const double d = 2 * r;
+  const auto line = [](double x) { return 0.3 * x - 0.1 * R; };
+  const int columns = 80;  // x from -0.8 R to +0.8 R
+  const auto x_of = [&](int c) { return -0.8 * R + (c + 0.5) * d; };
+  const auto ratio_with_end_column_in = [&](int frames_with_it) {
+    SurfaceAnalysis s;
+    s.column_width = d;
+    for (int frame = 0; frame < 16; ++frame) {
+      if (frame < frames_with_it) s.points.push_back({x_of(0), line(x_of(0)) + 0.005, frame, 0});
+      for (int c = 1; c < columns; ++c) s.points.push_back({x_of(c), line(x_of(c)), frame, c});
+    }
+    return isoperimetric_ratio(s, R);
+  };
+  const double with_it = ratio_with_end_column_in(16), without_it = ratio_with_end_column_in(0);
+  BOOST_TEST_MESSAGE("with the end column " << with_it << ", without " << without_it);
+  BOOST_TEST(std::abs(with_it - without_it) > 1e-3);
+  BOOST_TEST(std::abs(ratio_with_end_column_in(8) - with_it) < 1e-12);
+  BOOST_TEST(std::abs(ratio_with_end_column_in(7) - without_it) < 1e-12);
+}
+
 // The fluctuations of curved piles, over 16 frames k in which something swings as
 // sin(2 pi k / 8), whose sample standard deviation is sqrt(8 / 15) (its squares sum to 8):
 //  - a convex pile whose tilt swings by 10% and an S whose curvature swings by 50%: each
