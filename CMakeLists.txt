@@ -102,6 +102,26 @@ add_custom_command(
   COMMENT "Engine fingerprint" VERBATIM)
 add_custom_target(drumdem_engine_fingerprint DEPENDS ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp)
 
+# The build's fingerprint: the same over every source of the drumdem binary (the engine, the
+# measurement, the studies and their reports, the commands) and the same flags. A study point's
+# measurement records it (measured_by), so a build that measures otherwise, committed or not,
+# measures the finished runs again; the version string alone is the same for two dirty trees.
+file(GLOB_RECURSE DRUMDEM_BUILD_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
+  src/* integrators/* verification/* studies/*.hpp studies/*.cpp studies/CMakeLists.txt app/*)
+list(APPEND DRUMDEM_BUILD_SOURCES CMakeLists.txt)
+string(REPLACE ";" "\n" build_list "${DRUMDEM_BUILD_SOURCES}")
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/build_sources.txt CONTENT "${build_list}\n" @ONLY)
+list(TRANSFORM DRUMDEM_BUILD_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE build_paths)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/generated/drumdem/build_fingerprint.hpp
+  COMMAND ${CMAKE_COMMAND} -DNAME=build_fingerprint -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DLIST_FILE=${CMAKE_BINARY_DIR}/generated/build_sources.txt "-DBUILD=${engine_build}"
+          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/drumdem/build_fingerprint.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+  DEPENDS ${build_paths} ${CMAKE_BINARY_DIR}/generated/build_sources.txt ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+  COMMENT "Build fingerprint" VERBATIM)
+add_custom_target(drumdem_build_fingerprint DEPENDS ${CMAKE_BINARY_DIR}/generated/drumdem/build_fingerprint.hpp)
+
 # One-way dependencies: src <- integrators <- verification, studies <- app, tests.
 add_subdirectory(src)
 add_subdirectory(integrators)

@@ -5,7 +5,7 @@ add_library(drumdem_app
 find_package(Threads REQUIRED)
 target_include_directories(drumdem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drumdem_app PUBLIC drumdem_studies drumdem_verification Threads::Threads)
-add_dependencies(drumdem_app drumdem_engine_fingerprint)  # drumdem/engine_fingerprint.hpp
+add_dependencies(drumdem_app drumdem_engine_fingerprint drumdem_build_fingerprint)  # drumdem/*_fingerprint.hpp
 # Distributed studies: with Open MPI (Debian: libopenmpi-dev) the study command spreads its
 # points over the ranks of mpirun; without it, everything builds and studies run serially.
 if(MPI_CXX_FOUND)

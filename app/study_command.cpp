@@ -18,6 +18,7 @@
 #include "app/point_process.hpp"
 #include "app/run_command.hpp"
 #include "app/run_scene.hpp"
+#include "drumdem/build_fingerprint.hpp"
 #include "drumdem/engine_fingerprint.hpp"
 #include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"
@@ -216,14 +217,19 @@ bool ran_with(const std::optional<nlohmann::json>& manifest, const Study& study,
   return manifest && (*manifest)["overrides"] == overrides && (*manifest)["scene_file"] == study.scene.string();
 }
 
+// What a point's measurement records as made by: the version and the fingerprint of every
+// source of this binary (cmake/EngineFingerprint.cmake), so that another build of the same commit
+// with other uncommitted changes measures again.
+std::string this_build() { return std::string(version) + " sources " + build_fingerprint; }
+
 // Measures a point's completed run into its result: status, observables, uncertainties and
 // profile. False when the study was stopped meanwhile (gnuplot interrupted with us: not a failure).
 bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result) {
   try {
     const RunMeasurements m = measure_run(run_dir, -1, run_dir / "analysis", true);
     result["status"] = std::string(to_string(PointStatus::completed));
-    result["measured_by"] = version;  // a later build of the same engine measures it again (run_point)
-    result.erase("diagnostic");       // what an earlier measurement of the same run (--remeasure) said
+    result["measured_by"] = this_build();  // a later build of the same engine measures it again (run_point)
+    result.erase("diagnostic");            // what an earlier measurement of the same run (--remeasure) said
     result.erase("retry");
     for (const auto& name : study_observables()) {
       if (name == "velocity_profile") continue;
@@ -234,7 +240,7 @@ bool measure_point(const std::filesystem::path& run_dir, nlohmann::json& result)
   } catch (const std::exception& e) {
     if (stop_requested()) return false;
     result["status"] = std::string(to_string(PointStatus::analysis_failed));
-    result["measured_by"] = version;
+    result["measured_by"] = this_build();
     result["diagnostic"] = e.what();
     for (const char* stale : {"observables", "uncertainties", "profile"}) result.erase(stale);
   }
@@ -247,7 +253,7 @@ bool measured_by_this_build(const nlohmann::json& done) {
   const std::string status = done.value("status", "");
   const bool measured =
       status == to_string(PointStatus::completed) || status == to_string(PointStatus::analysis_failed);
-  return !measured || done.value("measured_by", "") == version;
+  return !measured || done.value("measured_by", "") == this_build();
 }
 
 // Runs (or resumes, or reuses) one point. Returns its result, or nothing when interrupted.

@@ -457,7 +457,10 @@ BOOST_AUTO_TEST_CASE(a_build_of_the_same_engine_reuses_the_runs_and_measures_the
   const auto measured = nlohmann::json::parse(slurp(elsewhere / "point.json"));
   const auto ran = nlohmann::json::parse(slurp(elsewhere / "run" / "run.json"));
   BOOST_TEST(measured["identity"]["engine"] == ran["engine"]);
-  BOOST_TEST(measured["measured_by"] == ran["drumdem_version"]);
+  // Made by this build: its version and its sources' fingerprint (two dirty trees of one commit differ).
+  const std::string made_by = measured["measured_by"];
+  BOOST_TEST(made_by.starts_with(ran["drumdem_version"].get<std::string>() + " sources "), made_by);
+  BOOST_TEST(made_by.size() == ran["drumdem_version"].get<std::string>().size() + 9 + 16, made_by);
   auto spoiled = measured;
   spoiled["observables"]["angle_global_deg"] = 999.0;
   spoiled["measured_by"] = "an older build of the same engine";
