@@ -103,11 +103,15 @@ add_custom_command(
 add_custom_target(drumdem_engine_fingerprint DEPENDS ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp)
 
 # The build's fingerprint: the same over every source of the drumdem binary (the engine, the
-# measurement, the studies and their reports, the commands) and the same flags. A study point's
+# measurement, the studies and their reports, the commands: their .hpp, .cpp and CMake files, so
+# an editor's backup or a .rej changes nothing) and the same flags. A study point's
 # measurement records it (measured_by), so a build that measures otherwise, committed or not,
 # measures the finished runs again; the version string alone is the same for two dirty trees.
-file(GLOB_RECURSE DRUMDEM_BUILD_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
-  src/* integrators/* verification/* studies/*.hpp studies/*.cpp studies/CMakeLists.txt app/*)
+set(build_globs)
+foreach(folder src integrators verification studies app)
+  list(APPEND build_globs ${folder}/*.hpp ${folder}/*.cpp ${folder}/CMakeLists.txt)
+endforeach()
+file(GLOB_RECURSE DRUMDEM_BUILD_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${build_globs})
 list(APPEND DRUMDEM_BUILD_SOURCES CMakeLists.txt)
 string(REPLACE ";" "\n" build_list "${DRUMDEM_BUILD_SOURCES}")
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/build_sources.txt CONTENT "${build_list}\n" @ONLY)

@@ -21,13 +21,15 @@ if(DRUMDEM_TSAN)
   set_tests_properties(${tsan_test} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment}")
   # The study's own threads (one worker per --jobs point, app/study_command.cpp), hand-written
   # with std::thread: a two-point study on two jobs, run by the TSan build of drumdem, whose
-  # points' `drumdem run` processes are TSan builds too (a report in one fails its point, so both
-  # points must be completed). Broken on purpose (scripts/mutations/tsan/): caught.
+  # points' `drumdem run` processes are TSan builds too, each on two threads with every loop
+  # threaded (DRUMDEM_PARALLEL_GRAINS=1: the small drum is below the usual threshold). Both points
+  # must be completed and no point's log may hold a TSan report (a run that reported after its
+  # run.json was written would otherwise pass). Broken on purpose (scripts/mutations/tsan/): caught.
   set(tsan_study tsan/two_study_points_at_once_have_no_data_race_in_the_study_or_its_runs)
   set(tsan_study_dir ${CMAKE_CURRENT_BINARY_DIR}/tsan-study)
   add_test(NAME ${tsan_study} COMMAND sh -c
-    "rm -rf '${tsan_study_dir}' && '$<TARGET_FILE:drumdem>' study '${CMAKE_CURRENT_SOURCE_DIR}/tsan/two-points-at-once.toml' --out '${tsan_study_dir}' --jobs 2 --quiet && test $(grep -c ',completed,' '${tsan_study_dir}/points.csv') -eq 2")
-  set_tests_properties(${tsan_study} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment}")
+    "rm -rf '${tsan_study_dir}' && '$<TARGET_FILE:drumdem>' study '${CMAKE_CURRENT_SOURCE_DIR}/tsan/two-points-at-once.toml' --out '${tsan_study_dir}' --jobs 2 --threads 2 --quiet && test $(grep -c ',completed,' '${tsan_study_dir}/points.csv') -eq 2 && ! grep -l ThreadSanitizer '${tsan_study_dir}'/points/*/run.log")
+  set_tests_properties(${tsan_study} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment};DRUMDEM_PARALLEL_GRAINS=1")
   return()
 endif()
 
@@ -73,6 +75,7 @@ drumdem_test(test_regression regression test_main.cpp test_regression.cpp)
 drumdem_test(test_measure unit test_main.cpp test_measure.cpp)
 drumdem_test(test_restart unit test_main.cpp test_restart.cpp)
 drumdem_test(test_study study test_main.cpp test_study.cpp)
+add_dependencies(test_study drumdem_build_fingerprint)  # drumdem/build_fingerprint.hpp: measured_by
 drumdem_test(test_bad_input unit test_main.cpp test_bad_input.cpp)
 drumdem_test(test_readers unit test_main.cpp test_readers.cpp)
 drumdem_test(test_richardson unit test_main.cpp test_richardson.cpp)
@@ -100,7 +103,7 @@ set_tests_properties(regression/the_engine_fingerprint_follows_the_engine_source
 # patch whose context has drifted would only be found there, as "PATCH DOES NOT APPLY", and eight
 # had drifted unnoticed by 2026-12-18). Skipped outside a git checkout.
 add_test(NAME regression/every_mutation_patch_still_applies
-         COMMAND sh -c "git rev-parse --is-inside-work-tree >/dev/null 2>&1 || exit 77; s=0; for p in scripts/mutations/*.patch; do git apply --check \"$p\" || { echo \"does not apply: $p\"; s=1; }; done; exit $s"
+         COMMAND sh -c "git rev-parse --is-inside-work-tree >/dev/null 2>&1 || exit 77; s=0; for p in scripts/mutations/*.patch scripts/mutations/tsan/*.patch; do git apply --check \"$p\" || { echo \"does not apply: $p\"; s=1; }; done; exit $s"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(regression/every_mutation_patch_still_applies PROPERTIES SKIP_RETURN_CODE 77 LABELS "regression")
 if(MPI_CXX_FOUND)

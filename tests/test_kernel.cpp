@@ -141,7 +141,7 @@ BOOST_AUTO_TEST_CASE(the_list_built_on_threads_is_the_one_thread_list) {
   for (double& y : strip.y) y *= 0.05;  // 0 .. 1 mm: one row of cells
   const double reach = 5e-4, skin = 1e-4;
   const std::size_t threshold = parallel_grains;
-  // A plain pair, not a structured binding: C++20 lets no lambda capture a binding (clang refuses).
+  // A plain pair, not a structured binding: clang before 16 refuses a lambda that captures one.
   for (const auto& scene : {std::pair{square, Box{0, 0, 0.02, 0.02}}, std::pair{strip, Box{0, 0, 0.02, 1e-3}}}) {
     const Grains& g = scene.first;
     const Box& box = scene.second;

@@ -450,28 +450,39 @@ BOOST_AUTO_TEST_CASE(a_clump_in_one_frame_beyond_the_foot_of_the_pile_leaves_the
 }
 
 // Where the pile ends, exactly: the last column found in at least half of the frames. A tilted
-// straight pile of 16 frames gets, beyond its left end, a column 5 mm above the line in k of
-// them: in 8 it is the pile's (the ratio is the one with it in all 16), in 7 it is not (the ratio
-// is the one without it); and it moves the ratio, or this would prove nothing.
+// straight pile gets, beyond one end, a column 5 mm above the line in k of its frames: with k at
+// half or more it is the pile's (the ratio is the one with it in every frame), below half it is
+// not (the ratio is the one without it); and it moves the ratio, or this would prove nothing.
+// Both ends, 16 frames (8 is half) and 15 (7 is not: a threshold of frames / 2 rounded down
+// would keep it).
 BOOST_AUTO_TEST_CASE(the_pile_ends_at_the_last_column_found_in_at_least_half_of_the_frames) {
   const double d = 2 * r;
   const auto line = [](double x) { return 0.3 * x - 0.1 * R; };
   const int columns = 80;  // x from -0.8 R to +0.8 R
   const auto x_of = [&](int c) { return -0.8 * R + (c + 0.5) * d; };
-  const auto ratio_with_end_column_in = [&](int frames_with_it) {
-    SurfaceAnalysis s;
-    s.column_width = d;
-    for (int frame = 0; frame < 16; ++frame) {
-      if (frame < frames_with_it) s.points.push_back({x_of(0), line(x_of(0)) + 0.005, frame, 0});
-      for (int c = 1; c < columns; ++c) s.points.push_back({x_of(c), line(x_of(c)), frame, c});
+  for (const int sparse_column : {0, columns - 1})
+    for (const int frames : {16, 15}) {
+      const auto ratio_with_end_column_in = [&](int frames_with_it) {
+        SurfaceAnalysis s;
+        s.column_width = d;
+        for (int frame = 0; frame < frames; ++frame)
+          for (int c = 0; c < columns; ++c) {
+            const bool sparse = c == sparse_column;
+            if (!sparse || frame < frames_with_it)
+              s.points.push_back({x_of(c), line(x_of(c)) + (sparse ? 0.005 : 0.0), frame, c});
+          }
+        return isoperimetric_ratio(s, R);
+      };
+      const double with_it = ratio_with_end_column_in(frames), without_it = ratio_with_end_column_in(0);
+      const int half = (frames + 1) / 2;  // the fewest frames that are at least half
+      BOOST_TEST_MESSAGE("end column " << sparse_column << ", " << frames << " frames: with it " << with_it
+                                       << ", without " << without_it);
+      BOOST_TEST(std::abs(with_it - without_it) > 1e-3);
+      BOOST_TEST(std::abs(ratio_with_end_column_in(half) - with_it) < 1e-12,
+                 frames << " frames, column " << sparse_column);
+      BOOST_TEST(std::abs(ratio_with_end_column_in(half - 1) - without_it) < 1e-12,
+                 frames << " frames, column " << sparse_column);
     }
-    return isoperimetric_ratio(s, R);
-  };
-  const double with_it = ratio_with_end_column_in(16), without_it = ratio_with_end_column_in(0);
-  BOOST_TEST_MESSAGE("with the end column " << with_it << ", without " << without_it);
-  BOOST_TEST(std::abs(with_it - without_it) > 1e-3);
-  BOOST_TEST(std::abs(ratio_with_end_column_in(8) - with_it) < 1e-12);
-  BOOST_TEST(std::abs(ratio_with_end_column_in(7) - without_it) < 1e-12);
 }
 
 // The fluctuations of curved piles, over 16 frames k in which something swings as

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "drumdem/build_fingerprint.hpp"
 #include "physics/parallel.hpp"
 #include "studies/study_file.hpp"
 
@@ -427,14 +428,26 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   BOOST_TEST(rescened.status != 0);
   BOOST_TEST(contains(rescened.output, "its scene file's text differs"), rescened.output);
 
-  // A run whose frames are gone fails its measurement: analysis_failed, with no stale numbers.
-  fs::remove_all(point / "run" / "frames");
+  // A run whose frames are gone fails its measurement: analysis_failed, with no stale numbers;
+  // with its frames back, the next --remeasure makes it a completed point again (what the
+  // command is for: a measurement that failed, mended).
+  const fs::path frames_aside = scratch("remeasure-frames-aside");
+  fs::remove_all(frames_aside);
+  fs::rename(point / "run" / "frames", frames_aside);
   const Result unmeasurable = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
   BOOST_TEST(unmeasurable.status == 0, unmeasurable.output);
   const auto failed = nlohmann::json::parse(slurp(point / "point.json"));
   BOOST_TEST(failed["status"] == "analysis_failed", failed.dump(1));
   BOOST_TEST(failed.contains("diagnostic"));
   BOOST_TEST(!failed.contains("observables"), failed.dump(1));
+  fs::rename(frames_aside, point / "run" / "frames");
+  const Result mended = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
+  BOOST_TEST(mended.status == 0, mended.output);
+  const auto back = nlohmann::json::parse(slurp(point / "point.json"));
+  BOOST_TEST(back["status"] == "completed", back.dump(1));
+  BOOST_TEST(back["observables"] == measured["observables"], back.dump(1));
+  BOOST_TEST(!back.contains("diagnostic"));
+  fs::remove_all(point / "run" / "frames");
 
   fs::remove_all(point);
   const Result missing = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --remeasure");
@@ -458,12 +471,13 @@ BOOST_AUTO_TEST_CASE(a_build_of_the_same_engine_reuses_the_runs_and_measures_the
   const auto ran = nlohmann::json::parse(slurp(elsewhere / "run" / "run.json"));
   BOOST_TEST(measured["identity"]["engine"] == ran["engine"]);
   // Made by this build: its version and its sources' fingerprint (two dirty trees of one commit differ).
-  const std::string made_by = measured["measured_by"];
-  BOOST_TEST(made_by.starts_with(ran["drumdem_version"].get<std::string>() + " sources "), made_by);
-  BOOST_TEST(made_by.size() == ran["drumdem_version"].get<std::string>().size() + 9 + 16, made_by);
+  const std::string version = ran["drumdem_version"];
+  BOOST_TEST(measured["measured_by"] == version + " sources " + drumdem::build_fingerprint);
+  BOOST_TEST(std::string(drumdem::build_fingerprint) != ran["engine"].get<std::string>());
   auto spoiled = measured;
   spoiled["observables"]["angle_global_deg"] = 999.0;
-  spoiled["measured_by"] = "an older build of the same engine";
+  // A build of the same commit and engine whose other sources differ (its measurement, say).
+  spoiled["measured_by"] = version + " sources 0000000000000000";
   std::ofstream(elsewhere / "point.json") << spoiled.dump(1);
   const std::string run_json = slurp(elsewhere / "run" / "run.json");
   for (const fs::path& file : {foreign / "point.json", foreign / "run" / "run.json"}) {
