@@ -167,7 +167,15 @@ BOOST_AUTO_TEST_CASE(the_list_built_on_threads_is_the_one_thread_list) {
     const auto expected = brute_force_pairs(g, reach + skin);
     BOOST_TEST((std::set<std::pair<int, int>>(one.begin(), one.end()) == expected));
     BOOST_TEST(one.size() == expected.size());
-    for (const int threads : {2, 3, 8}) BOOST_TEST((pairs_of(threads, rows) == one), threads << " threads");
+#ifdef DRUMDEM_SANITIZED
+    // Not 8 under ASan: libomp (LLVM 14) leaves 4320 bytes of its own thread bookkeeping unfreed
+    // at exit once a process asks for more threads than cores, which LeakSanitizer reports (a
+    // suppression of libomp.so would also hide a leak of ours inside any parallel region).
+    const std::vector<int> thread_counts = {2, 3};
+#else
+    const std::vector<int> thread_counts = {2, 3, 8};
+#endif
+    for (const int threads : thread_counts) BOOST_TEST((pairs_of(threads, rows) == one), threads << " threads");
   }
 }
 
