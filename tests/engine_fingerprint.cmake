@@ -45,15 +45,21 @@ if(edited STREQUAL flags)
   message(SEND_ERROR "other compiler flags left the fingerprint: ${edited}")
 endif()
 
+# Each of the files (the arguments after `why`) must be in the list: else "FILE WHY".
+function(require_listed list why)
+  foreach(file IN LISTS ARGN)
+    list(FIND ${list} ${file} at)
+    if(at EQUAL -1)
+      message(SEND_ERROR "${file} ${why}")
+    endif()
+  endforeach()
+endfunction()
+
 file(STRINGS ${BINARY_DIR}/generated/engine_sources.txt listed)
-foreach(engine src/physics/force_kernel.hpp src/physics/effects/cundall_strack_friction.hpp src/scene/scene.cpp
+require_listed(listed "decides a run's frames but is not in the engine's fingerprint"
+               src/physics/force_kernel.hpp src/physics/effects/cundall_strack_friction.hpp src/scene/scene.cpp
                src/io/checkpoint.cpp src/core/grains.hpp integrators/simulation.cpp integrators/velocity_leapfrog.hpp
                app/run_scene.cpp app/main.cpp CMakeLists.txt)
-  list(FIND listed ${engine} at)
-  if(at EQUAL -1)
-    message(SEND_ERROR "${engine} decides a run's frames but is not in the engine's fingerprint")
-  endif()
-endforeach()
 foreach(file IN LISTS listed)
   if(file MATCHES "^(src/measure|studies|verification|tests|bench|docs)/|^app/(study|analyse|verify)_command")
     message(SEND_ERROR "${file} does not decide a run's frames, yet it is in the engine's fingerprint")
@@ -64,13 +70,9 @@ foreach(file IN LISTS listed)
 endforeach()
 # The build's fingerprint (a point's measured_by) covers the engine and what measures its runs.
 file(STRINGS ${BINARY_DIR}/generated/build_sources.txt built)
-foreach(file IN LISTS listed ITEMS src/measure/profile.cpp src/measure/surface.cpp app/study_command.cpp
-                                  app/analyse_command.cpp studies/study_report.cpp)
-  list(FIND built ${file} at)
-  if(at EQUAL -1)
-    message(SEND_ERROR "${file} is built into drumdem but is not in the build's fingerprint")
-  endif()
-endforeach()
+require_listed(built "is built into drumdem but is not in the build's fingerprint" ${listed}
+               src/measure/profile.cpp src/measure/surface.cpp app/study_command.cpp app/analyse_command.cpp
+               studies/study_report.cpp)
 foreach(file IN LISTS built)
   if(file MATCHES "^(tests|bench|docs|scenes)/|\\.toml$")
     message(SEND_ERROR "${file} is not a source of drumdem, yet it is in the build's fingerprint")
