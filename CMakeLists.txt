@@ -84,23 +84,31 @@ file(GLOB_RECURSE DRUMDEM_ENGINE_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOUR
   src/core/* src/physics/* src/scene/* src/io/* integrators/*.hpp integrators/*.cpp
   app/main.cpp app/run_*.hpp app/run_*.cpp app/resume.* app/scene_input.* app/point_process.*)
 list(APPEND DRUMDEM_ENGINE_SOURCES CMakeLists.txt src/CMakeLists.txt integrators/CMakeLists.txt)
-string(REPLACE ";" "\n" engine_list "${DRUMDEM_ENGINE_SOURCES}")
-file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/engine_sources.txt CONTENT "${engine_list}\n" @ONLY)
 get_directory_property(engine_options COMPILE_OPTIONS)
 list(REMOVE_ITEM engine_options -Werror)
 string(REPLACE ";" " " engine_options "${engine_options}")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 string(CONCAT engine_build "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} "
               "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}")
-list(TRANSFORM DRUMDEM_ENGINE_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE engine_paths)
-add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DLIST_FILE=${CMAKE_BINARY_DIR}/generated/engine_sources.txt
-          "-DBUILD=${engine_build}" -DOUTPUT=${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp
-          -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
-  DEPENDS ${engine_paths} ${CMAKE_BINARY_DIR}/generated/engine_sources.txt ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
-  COMMENT "Engine fingerprint" VERBATIM)
-add_custom_target(drumdem_engine_fingerprint DEPENDS ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp)
+# generated/NAME_sources.txt lists the files (relative to the source tree); the target
+# drumdem_NAME writes generated/drumdem/NAME.hpp with drumdem::NAME, the SHA-256 of their text
+# and of engine_build, rewritten only when it changes.
+function(add_source_fingerprint name)
+  string(REPLACE "_fingerprint" "_sources.txt" list_file ${name})
+  set(list_file ${CMAKE_BINARY_DIR}/generated/${list_file})
+  set(header ${CMAKE_BINARY_DIR}/generated/drumdem/${name}.hpp)
+  string(REPLACE ";" "\n" listed "${ARGN}")
+  file(CONFIGURE OUTPUT ${list_file} CONTENT "${listed}\n" @ONLY)
+  list(TRANSFORM ARGN PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE paths)
+  add_custom_command(
+    OUTPUT ${header}
+    COMMAND ${CMAKE_COMMAND} -DNAME=${name} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DLIST_FILE=${list_file}
+            "-DBUILD=${engine_build}" -DOUTPUT=${header} -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+    DEPENDS ${paths} ${list_file} ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+    COMMENT "${name}" VERBATIM)
+  add_custom_target(drumdem_${name} DEPENDS ${header})
+endfunction()
+add_source_fingerprint(engine_fingerprint ${DRUMDEM_ENGINE_SOURCES})
 
 # The build's fingerprint: the same over every source of the drumdem binary (the engine, the
 # measurement, the studies and their reports, the commands: their .hpp, .cpp and CMake files, so
@@ -112,19 +120,7 @@ foreach(folder src integrators verification studies app)
   list(APPEND build_globs ${folder}/*.hpp ${folder}/*.cpp ${folder}/CMakeLists.txt)
 endforeach()
 file(GLOB_RECURSE DRUMDEM_BUILD_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${build_globs})
-list(APPEND DRUMDEM_BUILD_SOURCES CMakeLists.txt)
-string(REPLACE ";" "\n" build_list "${DRUMDEM_BUILD_SOURCES}")
-file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/build_sources.txt CONTENT "${build_list}\n" @ONLY)
-list(TRANSFORM DRUMDEM_BUILD_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE build_paths)
-add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/generated/drumdem/build_fingerprint.hpp
-  COMMAND ${CMAKE_COMMAND} -DNAME=build_fingerprint -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-          -DLIST_FILE=${CMAKE_BINARY_DIR}/generated/build_sources.txt "-DBUILD=${engine_build}"
-          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/drumdem/build_fingerprint.hpp
-          -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
-  DEPENDS ${build_paths} ${CMAKE_BINARY_DIR}/generated/build_sources.txt ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
-  COMMENT "Build fingerprint" VERBATIM)
-add_custom_target(drumdem_build_fingerprint DEPENDS ${CMAKE_BINARY_DIR}/generated/drumdem/build_fingerprint.hpp)
+add_source_fingerprint(build_fingerprint ${DRUMDEM_BUILD_SOURCES} CMakeLists.txt)
 
 # One-way dependencies: src <- integrators <- verification, studies <- app, tests.
 add_subdirectory(src)
