@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
                       "Validate the study, list its points and their estimated cost; run nothing");
   study_cmd
       ->add_flag("--report-only", study.report_only,
-                 "Write the report again from DIR/study.json (a finished study); run no point")
+                 "Write the report again from DIR/study.json (a finished study), or from the points finished so far "
+                 "(an unfinished one: a partial report, the rest listed as pending); run no point")
       ->excludes("--plan");
   study_cmd
       ->add_flag("--remeasure", study.remeasure,

@@ -212,6 +212,14 @@ nlohmann::json profile_json(const RunMeasurements& m) {
   return {{"depth_over_R", depth}, {"velocity", velocity}, {"velocity_uncertainty", uncertainty}};
 }
 
+// What every point's result starts with: its place in the study and its swept settings.
+nlohmann::json point_header(const StudyPoint& point) {
+  nlohmann::json header = {
+      {"index", point.index}, {"id", point.id}, {"seed", point.seed}, {"configuration", point.configuration}};
+  for (const auto& [key, value] : point.settings) header["settings"][key] = value.label;
+  return header;
+}
+
 // Whether a run folder's run.json is a run of this study's scene with these overrides.
 bool ran_with(const std::optional<nlohmann::json>& manifest, const Study& study, const nlohmann::json& overrides) {
   return manifest && (*manifest)["overrides"] == overrides && (*manifest)["scene_file"] == study.scene.string();
@@ -269,9 +277,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
     line = "already done";
     return done;
   }
-  nlohmann::json result = {
-      {"index", point.index}, {"id", point.id}, {"seed", point.seed}, {"configuration", point.configuration}};
-  for (const auto& [key, value] : point.settings) result["settings"][key] = value.label;
+  nlohmann::json result = point_header(point);
   result["identity"] = identity;
 
   RunOptions run;
@@ -366,18 +372,13 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   return result;
 }
 
-// --report-only: the points of a finished study, from DIR/study.json, and the ranks and jobs of
-// the run that made them (the report describes that run, not this command).
+// --report-only: the points of a finished study, from `written` (its DIR/study.json), and the
+// ranks and jobs of the run that made them (the report describes that run, not this command).
 std::vector<nlohmann::json> points_from_study_json(const Study& study, const StudyOptions& options,
-                                                   StudyReportSettings& settings) {
+                                                   const nlohmann::json& written, StudyReportSettings& settings) {
   const std::filesystem::path file = options.out / "study.json";
-  const auto written = read_json(file);
-  if (!written)
-    throw StudyError(file.string() +
-                     ": no such file (or not JSON); --report-only rewrites the report of a "
-                     "finished study: run it first without --report-only");
   // The points' ids encode only the swept values and seeds: the rest of what made them must match.
-  const auto& made = (*written)["study"];
+  const auto& made = written["study"];
   const auto differs = [&](const char* field, const nlohmann::json& mine) {
     if (made.value(field, nlohmann::json()) != mine)
       throw StudyError(file.string() + ": its study's " + field + " is " + made.value(field, nlohmann::json()).dump() +
@@ -388,7 +389,7 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
   differs("seeds", study.seeds);
   if (std::filesystem::path(made.value("scene", "")).filename() != study.scene.filename())
     differs("scene", study.scene.string());
-  const auto& points = (*written)["points"];
+  const auto& points = written["points"];
   if (!points.is_array() || points.size() != study.points.size())
     throw StudyError(file.string() + " has " + std::to_string(points.is_array() ? points.size() : 0) + " points and " +
                      options.study.string() + " has " + std::to_string(study.points.size()) +
@@ -403,6 +404,53 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
   }
   settings.ranks = made.value("ranks", 1);
   settings.jobs = made.value("jobs", 1);
+  return all;
+}
+
+// Throws unless a point's recorded result (DIR/points/ID/point.json) was made with the settings
+// this study file gives the point now; the engine that ran it may be another.
+void require_same_settings(const Study& study, const StudyOptions& options, const StudyPoint& point,
+                           const nlohmann::json& done) {
+  nlohmann::json now = point_identity(study, point), then = done.value("identity", nlohmann::json::object());
+  for (const char* build : {"engine", "drumdem_version"}) {  // drumdem_version: identities before 2026-12-18
+    now.erase(build);
+    then.erase(build);
+  }
+  const auto differs = [&](const char* key) { return now[key] != then.value(key, nlohmann::json()); };
+  if (now != then)
+    throw StudyError((options.out / "points" / point.id / "point.json").string() +
+                     ": this point ran with other settings than " + options.study.string() + " gives it now (" +
+                     (differs("scene_text")  ? "its scene file's text differs"
+                      : differs("overrides") ? "its overrides differ"
+                                             : "allow_coarse_dt differs") +
+                     "): was the study or its scene changed since the study ran?");
+}
+
+// --report-only on an unfinished study (no DIR/study.json, or a partial one): the points finished
+// so far, from their point.json, and a pending result for every other point (not run yet, or its
+// run interrupted: running the study again resumes it). `pending` counts those.
+std::vector<nlohmann::json> points_so_far(const Study& study, const StudyOptions& options, std::size_t& pending) {
+  std::vector<nlohmann::json> all;
+  pending = 0;
+  for (const auto& point : study.points) {
+    auto done = read_json(options.out / "points" / point.id / "point.json");
+    if (!done || done->value("retry", false)) {
+      nlohmann::json waiting = point_header(point);
+      waiting["status"] = std::string(to_string(PointStatus::pending));
+      waiting["diagnostic"] = done ? "its run was interrupted (" + done->value("diagnostic", std::string()) + ")"
+                                   : std::string("not run yet");
+      all.push_back(std::move(waiting));
+      ++pending;
+      continue;
+    }
+    require_same_settings(study, options, point, *done);
+    done->erase("identity");
+    all.push_back(std::move(*done));
+  }
+  if (pending == study.points.size())
+    throw StudyError((options.out / "points").string() + ": no point of " + options.study.string() +
+                     " has finished there yet; --report-only writes the report of the points a study has "
+                     "finished: run it first without --report-only");
   return all;
 }
 
@@ -421,24 +469,13 @@ std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study,
       throw StudyError((dir / "point.json").string() +
                        ": no such file (or not JSON); --remeasure measures again the runs of a finished study: run "
                        "it first without --remeasure");
-    nlohmann::json now = point_identity(study, point), then = done->value("identity", nlohmann::json::object());
-    for (const char* build : {"engine", "drumdem_version"}) {  // drumdem_version: identities before 2026-12-18
-      now.erase(build);
-      then.erase(build);
-    }
-    const auto differs = [&](const char* key) { return now[key] != then.value(key, nlohmann::json()); };
-    if (now != then)
-      throw StudyError((dir / "point.json").string() + ": this point ran with other settings than " +
-                       options.study.string() + " gives it now (" +
-                       (differs("scene_text")  ? "its scene file's text differs"
-                        : differs("overrides") ? "its overrides differ"
-                                               : "allow_coarse_dt differs") +
-                       "): was the study or its scene changed since the study ran?");
+    require_same_settings(study, options, point, *done);
     const std::filesystem::path run_dir = dir / "run";
     // The run in the folder must be the one point.json describes (a refused rerun leaves an
     // earlier run's run.json in place).
     const auto manifest = read_json(run_dir / "run.json");
-    const auto run = ran_with(manifest, study, now["overrides"]) ? recorded_run(run_dir) : std::nullopt;
+    const auto overrides = point_identity(study, point)["overrides"];
+    const auto run = ran_with(manifest, study, overrides) ? recorded_run(run_dir) : std::nullopt;
     if (run && run->status == RunStatus::completed && done->value("status", "") != to_string(PointStatus::refused)) {
       if (!measure_point(run_dir, *done)) return std::nullopt;
       write_file_atomically(dir / "point.json", done->dump(1) + "\n");
@@ -506,9 +543,17 @@ int study_command(const StudyOptions& options) {
   if (options.report_only) {
     if (ranks.rank() != 0) return exit_ok;
     StudyReportSettings settings;
-    const auto all = points_from_study_json(study, options, settings);
+    const auto written = read_json(options.out / "study.json");
+    if (written && (*written)["study"].value("points_pending", 0) == 0) {  // a finished study
+      const auto all = points_from_study_json(study, options, *written, settings);
+      return write_reports(study, all, options, settings,
+                           " (from " + (options.out / "study.json").string() + "; no point run)");
+    }
+    const auto all = points_so_far(study, options, settings.pending);
     return write_reports(study, all, options, settings,
-                         " (from " + (options.out / "study.json").string() + "; no point run)");
+                         " (a partial report: " + std::to_string(study.points.size() - settings.pending) + " of " +
+                             std::to_string(study.points.size()) + " points finished so far, from " +
+                             (options.out / "points").string() + "; no point run)");
   }
   if (options.remeasure) {
     if (ranks.rank() != 0) return exit_ok;

@@ -291,7 +291,8 @@ void write_study_json(const Study& study, const std::vector<nlohmann::json>& poi
                 {"set", study.base_overrides()},
                 {"seeds", study.seeds},
                 {"ranks", settings.ranks},
-                {"jobs", settings.jobs}};
+                {"jobs", settings.jobs},
+                {"points_pending", settings.pending}};  // > 0: a partial report (--report-only reads the points)
   for (const auto& [key, values] : study.sweep) {
     json list = json::array();
     for (const auto& v : values) list.push_back(v.label);
@@ -704,6 +705,10 @@ void write_report_md(const Study& study, const StudyAnalysis& analysis, const Ve
   std::ostringstream md;
   md << "# Study: " << study.name << "\n\n";
   if (!study.description.empty()) md << study.description << "\n\n";
+  if (settings.pending > 0)
+    md << "**A partial report**: " << settings.pending << " of " << study.points.size()
+       << " points have not run yet (`--report-only` on an unfinished study); they are listed as pending, and "
+          "every number below is from the points finished so far. Running the study again runs the rest.\n\n";
   glance_section(md, analysis);
   if (!ref)
     md << "**No reference**: no configuration matching [reference] completed; errors cannot be computed.\n\n";

@@ -3,6 +3,7 @@
 // reference, the dt selection), points.csv (one row per run), report.md and its figures
 // (work-precision on the drum and on the verification references, sensitivity of every
 // observable, velocity profiles). What the numbers mean is defined in studies/study_analysis.hpp.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@ namespace drumdem {
 struct StudyReportSettings {
   int ranks = 1;
   int jobs = 1;
+  std::size_t pending = 0;  // points not run yet: a partial report of an unfinished study
 };
 
 // points: one result per study point, in index order (as run_point writes them). Returns the

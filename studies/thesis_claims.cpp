@@ -1078,8 +1078,13 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
   std::ostringstream md;
   md << "# The thesis's section 4, claim by claim: " << study.name << "\n\n";
   if (!study.description.empty()) md << study.description << "\n\n";
-  int completed = 0, failed = 0;
-  for (const auto& c : analysis.configurations) (c.completed() ? completed : failed)++;
+  int completed = 0, failed = 0, pending = 0;
+  for (const auto& c : analysis.configurations)
+    (c.completed() ? completed : c.status == PointStatus::pending ? pending : failed)++;
+  if (pending > 0)
+    md << "**A partial report**: " << pending << " of " << analysis.configurations.size()
+       << " configurations have not run yet (`--report-only` on an unfinished study); a claim whose tests need them "
+          "is judged on the points finished so far, or not measured.\n\n";
   md << completed << " configurations completed, " << failed
      << " did not (their claims' tests lack those points). Each claim of the thesis's section 4 is quoted (French, "
         "then English), turned into tests on the study's measurements (a trend as a fitted slope with its standard "

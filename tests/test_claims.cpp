@@ -272,6 +272,19 @@ BOOST_AUTO_TEST_CASE(a_tiny_grid_gives_every_claim_a_verdict_with_its_numbers,
     BOOST_TEST(fs::file_size(claims_dir / png) > 1000u, png);
 
   const std::string before = slurp(claims_dir / "claims.json");
+  // Unfinished (no study.json, one point not run): the claims are judged on the points so far,
+  // and the report says it is partial.
+  const std::string study_json = slurp(dir / "study.json");
+  fs::remove(dir / "study.json");
+  fs::path one_point;
+  for (const auto& e : fs::directory_iterator(dir / "points")) one_point = e.path();
+  fs::remove(one_point / "point.json");
+  const Result partial = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");
+  BOOST_TEST_REQUIRE(partial.status == 0, partial.output);
+  BOOST_TEST(contains(slurp(claims_dir / "report.md"), "**A partial report**: 1 of 30 configurations have not run"));
+  BOOST_TEST(nlohmann::json::parse(slurp(claims_dir / "claims.json"))["rows"].size() == 25u);
+  std::ofstream(dir / "study.json") << study_json;
+
   fs::remove(claims_dir / "claims.json");
   fs::remove_all(dir / "points");  // nothing left to run from: the report comes from study.json
   const Result again = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");

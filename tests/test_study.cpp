@@ -5,6 +5,7 @@
 #include "test_support.hpp"
 
 #include <algorithm>
+#include <map>
 #include <random>
 #include <set>
 
@@ -454,6 +455,82 @@ BOOST_AUTO_TEST_CASE(remeasure_measures_the_finished_runs_again_and_runs_no_poin
   BOOST_TEST(missing.status != 0);
   BOOST_TEST(contains(missing.output, (point / "point.json").string() + ": no such file"), missing.output);
   BOOST_TEST(contains(missing.output, "run it first without --remeasure"), missing.output);
+}
+
+// --report-only on an unfinished study writes a partial report from the points finished so far,
+// the others listed as pending, and says so; running the study then runs only those, and its
+// report is whole again. With no point finished there is nothing to report, and it says so.
+BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finished_so_far,
+                     *boost::unit_test::label("integration")) {
+  UninterruptedStudy s;
+  const auto whole = outcomes(s.dir);
+  const std::string whole_csv = without_timings(s.dir / "points.csv");
+  std::vector<fs::path> points;
+  for (const auto& e : fs::directory_iterator(s.dir / "points")) points.push_back(e.path());
+  std::sort(points.begin(), points.end());
+  BOOST_TEST_REQUIRE(points.size() == 4u);
+  // As an interrupted study leaves it: no study.json, one point never run, one killed (retry).
+  fs::remove(s.dir / "study.json");
+  const fs::path never = points[3], killed = points[2];
+  fs::remove_all(never);
+  auto interrupted = nlohmann::json::parse(slurp(killed / "point.json"));
+  interrupted["status"] = "failed";
+  interrupted["retry"] = true;
+  interrupted["diagnostic"] = "its run was killed by signal 9 (written by the test)";
+  std::ofstream(killed / "point.json") << interrupted.dump(1);
+
+  const Result partial = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
+  BOOST_TEST_REQUIRE(partial.status == 0, partial.output);
+  BOOST_TEST(contains(partial.output, "a partial report: 2 of 4 points finished so far"), partial.output);
+  BOOST_TEST(contains(slurp(s.dir / "report.md"), "**A partial report**: 2 of 4 points have not run yet"));
+  const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
+  BOOST_TEST(j["study"]["points_pending"] == 2);
+  std::map<std::string, nlohmann::json> by_id;
+  for (const auto& p : j["points"]) by_id[p["id"].get<std::string>()] = p;
+  BOOST_TEST(by_id[never.filename().string()]["status"] == "pending");
+  BOOST_TEST(by_id[never.filename().string()]["diagnostic"] == "not run yet");
+  BOOST_TEST(by_id[killed.filename().string()]["status"] == "pending");
+  BOOST_TEST(contains(by_id[killed.filename().string()]["diagnostic"].get<std::string>(), "signal 9"));
+  // The finished points are reported as they were measured: their configurations' outcomes are
+  // the whole study's.
+  const auto so_far = outcomes(s.dir);
+  int pending = 0, same = 0;
+  for (std::size_t k = 0; k < so_far.size(); ++k) {
+    if (so_far[k][1] == "pending")
+      ++pending;
+    else
+      same += so_far[k][2] == whole[k][2];
+  }
+  BOOST_TEST(pending == 2);
+  BOOST_TEST(same == 2);
+  // A second --report-only reads the points again (the partial study.json is not a finished one).
+  const Result again = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
+  BOOST_TEST(contains(again.output, "a partial report: 2 of 4"), again.output);
+
+  // Running the study runs the two others; the report is whole, and as the uninterrupted study's.
+  const Result rest = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --jobs 2");
+  BOOST_TEST_REQUIRE(rest.status == 0, rest.output);
+  BOOST_TEST(contains(rest.output, "already done"), rest.output);
+  BOOST_TEST(nlohmann::json::parse(slurp(s.dir / "study.json"))["study"]["points_pending"] == 0);
+  BOOST_TEST(!contains(slurp(s.dir / "report.md"), "partial report"));
+  BOOST_TEST(outcomes(s.dir) == whole);
+  BOOST_TEST(without_timings(s.dir / "points.csv") == whole_csv);
+  const Result finished = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
+  BOOST_TEST(contains(finished.output, "study.json; no point run"), finished.output);
+
+  // A finished point whose settings are not the study file's now is refused, naming it.
+  std::string longer = small_study();
+  longer.replace(longer.find("\"run.duration\" = 0.6"), 20, "\"run.duration\" = 0.7");
+  fs::remove(s.dir / "study.json");
+  const Result changed = run_drumdem("study " + write_scene("changed-partial", longer).string() + " --out " +
+                                     s.dir.string() + " --report-only");
+  BOOST_TEST(changed.status != 0);
+  BOOST_TEST(contains(changed.output, "point.json: this point ran with other settings than"), changed.output);
+  // Nothing finished: nothing to report.
+  fs::remove_all(s.dir / "points");
+  const Result nothing = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
+  BOOST_TEST(nothing.status != 0);
+  BOOST_TEST(contains(nothing.output, "has finished there yet"), nothing.output);
 }
 
 // A later build whose engine is this one's (cmake/EngineFingerprint.cmake: it changed only the
