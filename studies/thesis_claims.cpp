@@ -1101,12 +1101,13 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
   int n = 0;
   for (const auto& r : claims.rows) {
     md << "| " << ++n << " | " << r.id << " | " << r.section << ", Fig. " << r.figures << " |";
-    bool agree = true;
+    bool agree = true, all_measured = true;  // a column not measured neither agrees nor disagrees
     for (const auto& o : r.per_model) {
       md << " " << verdict_text(o.verdict) << " |";
       agree = agree && o.verdict == r.per_model.front().verdict;
+      all_measured = all_measured && o.verdict != Verdict::not_measured;
     }
-    md << " " << (r.per_model.size() < 2 ? "" : agree ? "yes" : "**no**") << " |\n";
+    md << " " << (r.per_model.size() < 2 || !all_measured ? "" : agree ? "yes" : "**no**") << " |\n";
   }
   md << "\n## The claims\n\n";
   n = 0;

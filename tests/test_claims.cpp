@@ -5,6 +5,7 @@
 
 #include "test_support.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 
@@ -272,17 +273,26 @@ BOOST_AUTO_TEST_CASE(a_tiny_grid_gives_every_claim_a_verdict_with_its_numbers,
     BOOST_TEST(fs::file_size(claims_dir / png) > 1000u, png);
 
   const std::string before = slurp(claims_dir / "claims.json");
-  // Unfinished (no study.json, one point not run): the claims are judged on the points so far,
-  // and the report says it is partial.
+  // Unfinished (no study.json, no static-friction point run yet): the claims are judged on the
+  // points so far, the report says it is partial, and a law with nothing measured neither agrees
+  // nor disagrees with the other.
   const std::string study_json = slurp(dir / "study.json");
   fs::remove(dir / "study.json");
-  fs::path one_point;
-  for (const auto& e : fs::directory_iterator(dir / "points")) one_point = e.path();
-  fs::remove(one_point / "point.json");
+  for (const auto& e : fs::directory_iterator(dir / "points"))
+    if (contains(e.path().filename().string(), "cundall-strack")) fs::remove(e.path() / "point.json");
   const Result partial = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");
   BOOST_TEST_REQUIRE(partial.status == 0, partial.output);
-  BOOST_TEST(contains(slurp(claims_dir / "report.md"), "**A partial report**: 1 of 30 configurations have not run"));
+  const std::string partial_md = slurp(claims_dir / "report.md");
+  BOOST_TEST(contains(partial_md, "**A partial report**: 15 of 30 configurations have not run"));
   BOOST_TEST(nlohmann::json::parse(slurp(claims_dir / "claims.json"))["rows"].size() == 25u);
+  std::istringstream table(partial_md);
+  int rows = 0;
+  for (std::string line; std::getline(table, line);)
+    if (line.size() > 3 && line.rfind("| ", 0) == 0 && std::isdigit(static_cast<unsigned char>(line[2]))) {
+      ++rows;
+      BOOST_TEST(contains(line, "| not measured |  |"), line);
+    }
+  BOOST_TEST(rows == 25);
   std::ofstream(dir / "study.json") << study_json;
 
   fs::remove(claims_dir / "claims.json");
