@@ -93,22 +93,22 @@ string(CONCAT engine_build "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSIO
 # generated/NAME_sources.txt lists the files (relative to the source tree); the target
 # drumdem_NAME writes generated/drumdem/NAME.hpp with drumdem::NAME, the SHA-256 of their text
 # and of engine_build, rewritten only when it changes.
-function(add_source_fingerprint name)
+function(add_source_fingerprint name output)
   string(REPLACE "_fingerprint" "_sources.txt" list_file ${name})
   set(list_file ${CMAKE_BINARY_DIR}/generated/${list_file})
-  set(header ${CMAKE_BINARY_DIR}/generated/drumdem/${name}.hpp)
   string(REPLACE ";" "\n" listed "${ARGN}")
   file(CONFIGURE OUTPUT ${list_file} CONTENT "${listed}\n" @ONLY)
   list(TRANSFORM ARGN PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE paths)
   add_custom_command(
-    OUTPUT ${header}
+    OUTPUT ${output}
     COMMAND ${CMAKE_COMMAND} -DNAME=${name} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DLIST_FILE=${list_file}
-            "-DBUILD=${engine_build}" -DOUTPUT=${header} -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
+            "-DBUILD=${engine_build}" -DOUTPUT=${output} -P ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
     DEPENDS ${paths} ${list_file} ${CMAKE_SOURCE_DIR}/cmake/EngineFingerprint.cmake
     COMMENT "${name}" VERBATIM)
-  add_custom_target(drumdem_${name} DEPENDS ${header})
+  add_custom_target(drumdem_${name} DEPENDS ${output})
 endfunction()
-add_source_fingerprint(engine_fingerprint ${DRUMDEM_ENGINE_SOURCES})
+add_source_fingerprint(engine_fingerprint ${CMAKE_BINARY_DIR}/generated/drumdem/engine_fingerprint.hpp
+                       ${DRUMDEM_ENGINE_SOURCES})
 
 # The build's fingerprint: the same over every source of the drumdem binary (the engine, the
 # measurement, the studies and their reports, the commands: their .hpp, .cpp and CMake files, so
@@ -120,7 +120,9 @@ foreach(folder src integrators verification studies app)
   list(APPEND build_globs ${folder}/*.hpp ${folder}/*.cpp ${folder}/CMakeLists.txt)
 endforeach()
 file(GLOB_RECURSE DRUMDEM_BUILD_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${build_globs})
-add_source_fingerprint(build_fingerprint ${DRUMDEM_BUILD_SOURCES} CMakeLists.txt)
+# A source file, not a header (it changes with every edit): app/build_fingerprint.hpp declares it.
+set(DRUMDEM_BUILD_FINGERPRINT_SOURCE ${CMAKE_BINARY_DIR}/generated/build_fingerprint.cpp)
+add_source_fingerprint(build_fingerprint ${DRUMDEM_BUILD_FINGERPRINT_SOURCE} ${DRUMDEM_BUILD_SOURCES} CMakeLists.txt)
 
 # One-way dependencies: src <- integrators <- verification, studies <- app, tests.
 add_subdirectory(src)

@@ -1,11 +1,12 @@
 # The command-line tool.
 add_library(drumdem_app
   run_scene.cpp run_manifest.cpp resume.cpp scene_input.cpp run_command.cpp point_process.cpp
-  verify_command.cpp analyse_command.cpp study_command.cpp)
+  verify_command.cpp analyse_command.cpp study_command.cpp ${DRUMDEM_BUILD_FINGERPRINT_SOURCE})
 find_package(Threads REQUIRED)
 target_include_directories(drumdem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drumdem_app PUBLIC drumdem_studies drumdem_verification Threads::Threads)
-add_dependencies(drumdem_app drumdem_engine_fingerprint drumdem_build_fingerprint)  # drumdem/*_fingerprint.hpp
+# drumdem/engine_fingerprint.hpp and build_fingerprint.cpp, made in the top directory
+add_dependencies(drumdem_app drumdem_engine_fingerprint drumdem_build_fingerprint)
 # Distributed studies: with Open MPI (Debian: libopenmpi-dev) the study command spreads its
 # points over the ranks of mpirun; without it, everything builds and studies run serially.
 if(MPI_CXX_FOUND)

@@ -15,10 +15,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/analyse_command.hpp"
+#include "app/build_fingerprint.hpp"
 #include "app/point_process.hpp"
 #include "app/run_command.hpp"
 #include "app/run_scene.hpp"
-#include "drumdem/build_fingerprint.hpp"
 #include "drumdem/engine_fingerprint.hpp"
 #include "drumdem/version.hpp"
 #include "integrators/integrators.hpp"

@@ -75,7 +75,6 @@ drumdem_test(test_regression regression test_main.cpp test_regression.cpp)
 drumdem_test(test_measure unit test_main.cpp test_measure.cpp)
 drumdem_test(test_restart unit test_main.cpp test_restart.cpp)
 drumdem_test(test_study study test_main.cpp test_study.cpp)
-add_dependencies(test_study drumdem_build_fingerprint)  # drumdem/build_fingerprint.hpp: measured_by
 drumdem_test(test_bad_input unit test_main.cpp test_bad_input.cpp)
 drumdem_test(test_readers unit test_main.cpp test_readers.cpp)
 drumdem_test(test_richardson unit test_main.cpp test_richardson.cpp)

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "drumdem/build_fingerprint.hpp"
+#include "app/build_fingerprint.hpp"
 #include "physics/parallel.hpp"
 #include "studies/study_file.hpp"
 
