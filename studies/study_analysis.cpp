@@ -37,7 +37,10 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
     const double n = static_cast<double>(c.runs.size());
     for (const auto* r : c.runs) {
       const auto status = parse_point_status(r->value("status", ""));
-      if (status != PointStatus::completed && c.completed()) {
+      // A seed that failed says more than one not run yet: it is the configuration's status.
+      const bool failed_over_pending =
+          c.status == PointStatus::pending && status != PointStatus::completed && status != PointStatus::pending;
+      if ((status != PointStatus::completed && c.completed()) || failed_over_pending) {
         c.status = status.value_or(PointStatus::failed);
         c.diagnostic = status ? r->value("diagnostic", "") : "its point.json names no known status";
       }
@@ -297,7 +300,11 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
                     "runs first";
     } else {
       out["dt_to_certify"] = dt_to_certify;
-      out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(*members.front(), dt_to_certify);
+      // Priced from the finest configuration that ran to the end (one not run yet has no steps).
+      const auto ran = std::find_if(members.begin(), members.end(),
+                                    [](const Configuration* c) { return c->completed() && c->steps > 0; });
+      if (ran != members.end())
+        out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(**ran, dt_to_certify);
     }
   }
   return out;

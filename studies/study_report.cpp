@@ -707,8 +707,10 @@ void write_report_md(const Study& study, const StudyAnalysis& analysis, const Ve
   if (!study.description.empty()) md << study.description << "\n\n";
   if (settings.pending > 0)
     md << "**A partial report**: " << settings.pending << " of " << study.points.size()
-       << " points have not run yet (`--report-only` on an unfinished study); they are listed as pending, and "
-          "every number below is from the points finished so far. Running the study again runs the rest.\n\n";
+       << " points have not finished (not run yet, or interrupted: `--report-only` on an unfinished study); they "
+          "are listed as pending, and every number below is from the points finished so far: the reference, the "
+          "errors, the extrapolated limits and the dt selection may all change once the rest has run. Running the "
+          "study again runs the rest.\n\n";
   glance_section(md, analysis);
   if (!ref)
     md << "**No reference**: no configuration matching [reference] completed; errors cannot be computed.\n\n";

@@ -1083,7 +1083,7 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
     (c.completed() ? completed : c.status == PointStatus::pending ? pending : failed)++;
   if (pending > 0)
     md << "**A partial report**: " << pending << " of " << analysis.configurations.size()
-       << " configurations have not run yet (`--report-only` on an unfinished study); a claim whose tests need them "
+       << " configurations have not finished (`--report-only` on an unfinished study); a claim whose tests need them "
           "is judged on the points finished so far, or not measured.\n\n";
   md << completed << " configurations completed, " << failed
      << " did not (their claims' tests lack those points). Each claim of the thesis's section 4 is quoted (French, "

@@ -283,7 +283,7 @@ BOOST_AUTO_TEST_CASE(a_tiny_grid_gives_every_claim_a_verdict_with_its_numbers,
   const Result partial = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");
   BOOST_TEST_REQUIRE(partial.status == 0, partial.output);
   const std::string partial_md = slurp(claims_dir / "report.md");
-  BOOST_TEST(contains(partial_md, "**A partial report**: 15 of 30 configurations have not run"));
+  BOOST_TEST(contains(partial_md, "**A partial report**: 15 of 30 configurations have not finished"));
   BOOST_TEST(nlohmann::json::parse(slurp(claims_dir / "claims.json"))["rows"].size() == 25u);
   std::istringstream table(partial_md);
   int rows = 0;

@@ -79,6 +79,30 @@ std::pair<drumdem::Study, std::vector<nlohmann::json>> half_order_ladder(double 
 
 BOOST_AUTO_TEST_SUITE(richardson)
 
+// In a partial report (a study not finished), a configuration with one seed failed and another
+// not run yet is failed, whichever seed comes first: the failure is what there is to say.
+BOOST_AUTO_TEST_CASE(a_failed_seed_outweighs_a_pending_one, *boost::unit_test::label("unit")) {
+  const std::string text =
+      std::string("name = \"seeds\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+      "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+      "seeds = [1, 2]\n[sweep]\n\"integrator.dt\" = [1e-5, 2e-5]\n[tolerance]\nangle_global_deg = 1.0\n";
+  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  BOOST_TEST_REQUIRE(study.points.size() == 4u);
+  std::vector<nlohmann::json> points(4);
+  for (const auto& p : study.points) {
+    // Configuration 0: seed 1 pending, seed 2 failed; configuration 1 the other way round.
+    const bool pending = (p.configuration == 0) == (p.seed == 1);
+    points[static_cast<std::size_t>(p.index)] = {{"status", pending ? "pending" : "failed"},
+                                                 {"diagnostic", pending ? "not run yet" : "a fault"}};
+  }
+  const auto analysis = drumdem::analyse_study(study, points);
+  BOOST_TEST_REQUIRE(analysis.configurations.size() == 2u);
+  for (const auto& c : analysis.configurations) {
+    BOOST_TEST(drumdem::to_string(c.status) == "failed", c.index);
+    BOOST_TEST(c.diagnostic == "a fault", c.index);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(noiseless_power_laws_give_their_order_limit_and_coefficient_to_round_off) {
   std::mt19937_64 rng(1);
   for (double p : {0.5, 1.0, 2.0, 3.0}) {

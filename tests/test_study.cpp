@@ -482,7 +482,7 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   const Result partial = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
   BOOST_TEST_REQUIRE(partial.status == 0, partial.output);
   BOOST_TEST(contains(partial.output, "a partial report: 2 of 4 points finished so far"), partial.output);
-  BOOST_TEST(contains(slurp(s.dir / "report.md"), "**A partial report**: 2 of 4 points have not run yet"));
+  BOOST_TEST(contains(slurp(s.dir / "report.md"), "**A partial report**: 2 of 4 points have not finished"));
   const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
   BOOST_TEST(j["study"]["points_pending"] == 2);
   std::map<std::string, nlohmann::json> by_id;
