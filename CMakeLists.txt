@@ -91,8 +91,9 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 string(CONCAT engine_build "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} "
               "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}")
 # generated/NAME_sources.txt lists the files (relative to the source tree); the target
-# drumdem_NAME writes generated/drumdem/NAME.hpp with drumdem::NAME, the SHA-256 of their text
-# and of engine_build, rewritten only when it changes.
+# drumdem_NAME writes `output` with drumdem::NAME, the SHA-256 of their text and of engine_build,
+# rewritten only when it changes: a header, or for an output ending in .cpp the definition that
+# app/NAME.hpp declares (cmake/EngineFingerprint.cmake).
 function(add_source_fingerprint name output)
   string(REPLACE "_fingerprint" "_sources.txt" list_file ${name})
   set(list_file ${CMAKE_BINARY_DIR}/generated/${list_file})

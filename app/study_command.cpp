@@ -408,9 +408,10 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
 }
 
 // Throws unless a point's recorded result (DIR/points/ID/point.json) was made with the settings
-// this study file gives the point now; the engine that ran it may be another.
-void require_same_settings(const Study& study, const StudyOptions& options, const StudyPoint& point,
-                           const nlohmann::json& done) {
+// this study file gives the point now; the engine that ran it may be another. Returns those
+// settings (the point's identity without its engine).
+nlohmann::json require_same_settings(const Study& study, const StudyOptions& options, const StudyPoint& point,
+                                     const nlohmann::json& done) {
   nlohmann::json now = point_identity(study, point), then = done.value("identity", nlohmann::json::object());
   for (const char* build : {"engine", "drumdem_version"}) {  // drumdem_version: identities before 2026-12-18
     now.erase(build);
@@ -424,6 +425,7 @@ void require_same_settings(const Study& study, const StudyOptions& options, cons
                       : differs("overrides") ? "its overrides differ"
                                              : "allow_coarse_dt differs") +
                      "): was the study or its scene changed since the study ran?");
+  return now;
 }
 
 // --report-only on an unfinished study (no DIR/study.json, or a partial one): the points finished
@@ -437,8 +439,7 @@ std::vector<nlohmann::json> points_so_far(const Study& study, const StudyOptions
     if (!done || done->value("retry", false)) {
       nlohmann::json waiting = point_header(point);
       waiting["status"] = std::string(to_string(PointStatus::pending));
-      waiting["diagnostic"] = done ? "its run was interrupted (" + done->value("diagnostic", std::string()) + ")"
-                                   : std::string("not run yet");
+      waiting["diagnostic"] = done ? "interrupted: " + done->value("diagnostic", std::string()) : "not run yet";
       all.push_back(std::move(waiting));
       ++pending;
       continue;
@@ -469,12 +470,11 @@ std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study,
       throw StudyError((dir / "point.json").string() +
                        ": no such file (or not JSON); --remeasure measures again the runs of a finished study: run "
                        "it first without --remeasure");
-    require_same_settings(study, options, point, *done);
+    const auto overrides = require_same_settings(study, options, point, *done)["overrides"];
     const std::filesystem::path run_dir = dir / "run";
     // The run in the folder must be the one point.json describes (a refused rerun leaves an
     // earlier run's run.json in place).
     const auto manifest = read_json(run_dir / "run.json");
-    const auto overrides = point_identity(study, point)["overrides"];
     const auto run = ran_with(manifest, study, overrides) ? recorded_run(run_dir) : std::nullopt;
     if (run && run->status == RunStatus::completed && done->value("status", "") != to_string(PointStatus::refused)) {
       if (!measure_point(run_dir, *done)) return std::nullopt;

@@ -301,8 +301,8 @@ json selection_against_limit(const Study& study, const std::vector<const Configu
     } else {
       out["dt_to_certify"] = dt_to_certify;
       // Priced from the finest configuration that ran to the end (one not run yet has no steps).
-      const auto ran = std::find_if(members.begin(), members.end(),
-                                    [](const Configuration* c) { return c->completed() && c->steps > 0; });
+      const auto ran =
+          std::find_if(members.begin(), members.end(), [](const Configuration* c) { return c->completed(); });
       if (ran != members.end())
         out["wall_seconds_for_50_s_at_dt_to_certify"] = cost_for_thesis_run(**ran, dt_to_certify);
     }
