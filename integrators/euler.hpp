@@ -34,9 +34,11 @@ struct Euler {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc);
-    drift(g, dt);
-    kick(g, acc, dt);
+    compute_between(kernel, g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc, no_update,
+                    [&](std::size_t i) {
+                      drift_grain(g, i, dt);
+                      kick_grain(g, acc, i, dt);
+                    });
   }
 };
 

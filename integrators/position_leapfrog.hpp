@@ -37,10 +37,13 @@ struct PositionLeapfrog {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    drift(g, 0.5 * dt);
-    kernel.compute(g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt, velocity_lag), acc);
-    kick(g, acc, dt);
-    drift(g, 0.5 * dt);
+    compute_between(
+        kernel, g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt, velocity_lag), acc,
+        [&](std::size_t i) { drift_grain(g, i, 0.5 * dt); },
+        [&](std::size_t i) {
+          kick_grain(g, acc, i, dt);
+          drift_grain(g, i, 0.5 * dt);
+        });
   }
 };
 

@@ -34,13 +34,13 @@ struct Trapezoid {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kernel.compute(g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc);
     const double half_dt2 = 0.5 * dt * dt;
-    for_each_grain(g.size(), [&](std::size_t i) {
-      g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;
-      g.y[i] += g.vy[i] * dt + acc.ay[i] * half_dt2;
-    });
-    kick(g, acc, dt);
+    compute_between(kernel, g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc, no_update,
+                    [&](std::size_t i) {
+                      g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;
+                      g.y[i] += g.vy[i] * dt + acc.ay[i] * half_dt2;
+                      kick_grain(g, acc, i, dt);
+                    });
   }
 };
 

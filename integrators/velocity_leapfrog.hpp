@@ -39,10 +39,13 @@ struct VelocityLeapfrog {
 
   template <class Kernel>
   void step(Grains& g, Kernel& kernel, double t, double dt) {
-    kick(g, acc, 0.5 * dt);
-    drift(g, dt);
-    kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt, velocity_lag), acc);
-    kick(g, acc, 0.5 * dt);
+    compute_between(
+        kernel, g, Evaluation::step(t + dt, dt, history_lead, dt, velocity_lag), acc,
+        [&](std::size_t i) {
+          kick_grain(g, acc, i, 0.5 * dt);
+          drift_grain(g, i, dt);
+        },
+        [&](std::size_t i) { kick_grain(g, acc, i, 0.5 * dt); });
   }
 };
 

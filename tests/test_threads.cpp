@@ -9,13 +9,16 @@
 #include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "physics/kernel_factory.hpp"
 #include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
+#include "test_support.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
+#include <utility>
 
 namespace {
 
@@ -79,6 +82,52 @@ drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<dr
   return g;
 }
 
+// Forwards compute() alone: compute_between then runs a scheme's updates as loops of their own.
+template <class Kernel>
+struct UnfusedKernel {
+  Kernel& kernel;
+  void compute(const drumdem::Grains& g, const drumdem::Evaluation& e, drumdem::Accelerations& a) {
+    kernel.compute(g, e, a);
+  }
+};
+
+// The small drum settled for 0.05 s, then 400 steps of Scheme on `threads` threads with every loop
+// threaded, its updates fused into the kernel's passes or run as loops of their own; the grains,
+// and how many times the neighbour list was built.
+template <class Scheme>
+std::pair<drumdem::Grains, std::uint64_t> small_drum_steps(const std::vector<drumdem::Override>& law, bool fused,
+                                                           int threads) {
+  using namespace drumdem;
+  std::vector<Override> sets = law;
+  sets.push_back({"run.duration", "0.05"});
+  const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"), sets);
+  Grains g = starting_grains(scene);
+  struct NoFrames : SimulationObserver {
+    void frame(const Grains&, int, double) override {}
+  } none;
+  BOOST_TEST_REQUIRE(!simulate(scene, g, none).fault);
+  const std::size_t threshold = parallel_grains;
+  parallel_grains = 1;
+  use_threads(threads);
+  const std::uint64_t builds = with_force_kernel(scene, [&](auto& kernel) {
+    UnfusedKernel<std::decay_t<decltype(kernel)>> unfused{kernel};
+    Scheme scheme;
+    const double dt = scene.integrator.dt;
+    const auto run = [&](auto& k) {
+      scheme.start(g, k, 0.0);
+      for (int step = 0; step < 400; ++step) scheme.step(g, k, step * dt, dt);
+    };
+    if (fused)
+      run(kernel);
+    else
+      run(unfused);
+    return kernel.neighbour_builds();
+  });
+  parallel_grains = threshold;
+  use_threads(1);
+  return {g, builds};
+}
+
 bool same_bits(const drumdem::Grains& a, const drumdem::Grains& b) {
   return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.omega == b.omega;
 }
@@ -115,6 +164,22 @@ BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_throu
       for (const int threads : {2, 3})
         BOOST_TEST(same_bits(one, small_drum_after(scheme, law, threads)),
                    scheme << ", " << law[0].key << ", " << threads << " threads");
+    }
+}
+
+// A scheme's updates before and after its force run inside the kernel's passes over the grains
+// (compute_between): the same bits as the same updates run as loops of their own, on one thread
+// and on blocks of threads, through neighbour-list rebuilds (the list's first build and each
+// later one take different paths through the kernel's update).
+BOOST_AUTO_TEST_CASE_TEMPLATE(a_schemes_updates_fused_into_the_kernels_passes_give_the_bits_of_their_own_loops, Scheme,
+                              alternatives_of<drumdem::AnyIntegrator>::type) {
+  for (const auto& law : laws)
+    for (const int threads : {1, 2, 3}) {
+      const auto [unfused, unfused_builds] = small_drum_steps<Scheme>(law, false, threads);
+      const auto [fused, fused_builds] = small_drum_steps<Scheme>(law, true, threads);
+      BOOST_TEST(same_bits(unfused, fused), law[0].key << ", " << threads << " threads");
+      BOOST_TEST(fused_builds == unfused_builds);
+      BOOST_TEST(fused_builds >= 3u, fused_builds << " builds");
     }
 }
 

@@ -36,6 +36,11 @@
 
 namespace drumdem {
 
+// A per-grain update that does nothing: ForceKernel::compute without a scheme's updates.
+struct NoGrainUpdate {
+  void operator()(std::size_t) const {}
+};
+
 // The first contact, in one evaluation, whose overlap went beyond the allowed fraction of the
 // smaller radius, or whose centres coincided. partner = -1 is the drum wall.
 struct ContactFault {
@@ -103,7 +108,18 @@ class ForceKernel {
 
   // accelerations <- forces(grains, t) / mass, torques / inertia; on a committed evaluation the
   // contacts' state advances (see the top of this file).
-  void compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc) {
+  //
+  // A scheme's per-grain updates around the force can ride in the kernel's own passes over the
+  // grains instead of parallel loops of their own (each loop starts the threads and meets a
+  // barrier, which on 2 threads cost more than the updates themselves): before(i) runs on every
+  // grain before any force is computed (it may read the accelerations of the evaluation before),
+  // and after(i) on grain i once its acceleration is final, on the thread that computed it. Each
+  // may change grain i only. after(i) is safe because, once the crossing pairs are in their slots,
+  // a block's pass reads no grain outside the block, and its grains' sums are complete only after
+  // its walk; on one thread the whole walk comes before the first after(i).
+  template <class BeforeGrain = NoGrainUpdate, class AfterGrain = NoGrainUpdate>
+  void compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc, BeforeGrain&& before = {},
+               AfterGrain&& after = {}) {
     const std::size_t n = g.size();
     acc.size_to(n);
     ++evaluations_;
@@ -128,8 +144,9 @@ class ForceKernel {
     [[maybe_unused]] const bool keep = evaluation.committed;
     committed_before_ = committed_before_ || evaluation.committed;
 
-    const bool rebuilt =
-        neighbours_.update(g, reach, settings_.max_radius, settings_.skin_fraction * settings_.max_radius, bounds(g));
+    const bool rebuilt = neighbours_.update(
+        g, reach, settings_.max_radius, settings_.skin_fraction * settings_.max_radius, [&] { return bounds(g); },
+        before);
     if constexpr (GrainLaw::has_state) {
       if (rebuilt) neighbours_.carry_over(pair_state_);
       if (restored_) place_restored_history();
@@ -297,12 +314,16 @@ class ForceKernel {
             from_earlier_blocks(block, k);
             walk(block, walk_events_[k], true);
             finish(block, wall_events_[k]);
+#pragma omp simd
+            for (std::size_t i = block.begin; i < block.end; ++i) after(i);
           });
       for (std::size_t k = 0; k < blocks; ++k) pair_events_[k].merge_canonically(walk_events_[k]);
     } else {
       zero_sums(Block{0, n});
       walk(Block{0, n}, pair_events_[0], false);
       finish(Block{0, n}, wall_events_[0]);
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) after(i);
     }
     // The first fault and the largest overlap, as the canonical walk would have met them: the
     // pairs block by block (each block's two passes merged above), then the wall. Both are
@@ -375,6 +396,7 @@ class ForceKernel {
   }
 
   std::uint64_t evaluations() const { return evaluations_; }
+  std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
   const std::optional<ContactFault>& fault() const { return fault_; }
   const OverlapRecord& largest_overlap() const { return largest_overlap_; }
   // A resumed run goes on from the largest overlap its checkpoint recorded.
@@ -511,9 +533,10 @@ class ForceKernel {
   }
 
   // The wall on grain i, added to its sums (the wall's state is the grain's own).
-  void add_wall(const DrumWall& wall, const Grains& g, std::size_t i, [[maybe_unused]] const HistoryAdvance& advance,
-                [[maybe_unused]] bool keep, double now, double watch_fraction, ContactEvents& events, double& sum_x,
-                double& sum_y, double& sum_torque) {
+  [[gnu::always_inline]] void add_wall(const DrumWall& wall, const Grains& g, std::size_t i,
+                                       [[maybe_unused]] const HistoryAdvance& advance, [[maybe_unused]] bool keep,
+                                       double now, double watch_fraction, ContactEvents& events, double& sum_x,
+                                       double& sum_y, double& sum_torque) {
     const double x = g.x[i], y = g.y[i], r = g.radius[i];
     if (!wall.touches(x * x + y * y, r + wall_law_.reach())) {  // reach: 0 for every production wall law
       if constexpr (WallLaw::has_state)

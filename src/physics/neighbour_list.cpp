@@ -6,22 +6,6 @@
 
 namespace drumdem {
 
-bool NeighbourList::update(const Grains& g, double reach, double max_radius, double skin, Box box) {
-  const std::size_t n = g.size();
-  bool stale = x_at_build_.size() != n || reach != reach_ || skin != skin_;
-  if (!stale) {
-    const double limit2 = 0.25 * skin * skin;
-    // !(d2 <= limit2) also rebuilds on NaN, so a broken state never hides behind an old list.
-    const auto moved_far = [&](std::size_t i) {
-      const double dx = g.x[i] - x_at_build_[i], dy = g.y[i] - y_at_build_[i];
-      return !(dx * dx + dy * dy <= limit2);
-    };
-    stale = count_grains(n, moved_far) != 0;
-  }
-  if (stale) build(g, reach, max_radius, skin, box);
-  return stale;
-}
-
 void NeighbourList::build(const Grains& g, double reach, double max_radius, double skin, Box box) {
   const std::size_t n = g.size();
   reach_ = reach;

@@ -21,7 +21,31 @@ namespace drumdem {
 class NeighbourList {
  public:
   // Rebuilds when needed; returns true when it did.
-  bool update(const Grains& g, double reach, double max_radius, double skin, Box box);
+  bool update(const Grains& g, double reach, double max_radius, double skin, Box box) {
+    return update(
+        g, reach, max_radius, skin, [box] { return box; }, [](std::size_t) {});
+  }
+  // The same, with before_each(i) run on every grain first, in the pass over the grains that
+  // tests for a rebuild (so a scheme's update before its force needs no parallel loop of its
+  // own); box_of() gives the grid's box, and is asked only when the list is rebuilt.
+  template <class BoxOf, class BeforeEach>
+  bool update(const Grains& g, double reach, double max_radius, double skin, BoxOf&& box_of, BeforeEach&& before_each) {
+    const std::size_t n = g.size();
+    bool stale = x_at_build_.size() != n || reach != reach_ || skin != skin_;
+    if (stale) {
+      for_each_grain(n, before_each);
+    } else {
+      const double limit2 = 0.25 * skin * skin;
+      // !(d2 <= limit2) also rebuilds on NaN, so a broken state never hides behind an old list.
+      stale = count_grains(n, [&](std::size_t i) {
+                before_each(i);
+                const double dx = g.x[i] - x_at_build_[i], dy = g.y[i] - y_at_build_[i];
+                return !(dx * dx + dy * dy <= limit2);
+              }) != 0;
+    }
+    if (stale) build(g, reach, max_radius, skin, box_of());
+    return stale;
+  }
 
   // Calls visit(i, j, slot) for every listed pair, i < j, in canonical order; slot is the pair's
   // index in the list (0 .. pairs() - 1), stable until the next build: per-contact state kept in

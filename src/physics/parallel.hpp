@@ -31,9 +31,10 @@ struct Block {
 template <class EachGrain>
 void for_each_grain(std::size_t n, EachGrain&& each_grain) {
   if (parallel_for(n)) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for simd schedule(static)
     for (std::size_t i = 0; i < n; ++i) each_grain(i);
   } else {
+#pragma omp simd
     for (std::size_t i = 0; i < n; ++i) each_grain(i);
   }
 }
@@ -44,9 +45,10 @@ template <class IsCounted>
 std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
   std::size_t count = 0;
   if (parallel_for(n)) {
-#pragma omp parallel for schedule(static) reduction(+ : count)
+#pragma omp parallel for simd schedule(static) reduction(+ : count)
     for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
   } else {
+#pragma omp simd reduction(+ : count)
     for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
   }
   return count;
