@@ -10,6 +10,7 @@
 #include "integrators/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "physics/kernel_factory.hpp"
+#include "physics/neighbour_list.hpp"
 #include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
 #include "test_support.hpp"
@@ -181,6 +182,57 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(a_schemes_updates_fused_into_the_kernels_passes_gi
       BOOST_TEST(fused_builds == unfused_builds);
       BOOST_TEST(fused_builds >= 3u, fused_builds << " builds");
     }
+}
+
+// The test above would pass as well if compute_between always took its fallback: a ForceKernel
+// must run the updates inside compute (the evaluation already counted), a kernel without the
+// overload around it.
+BOOST_AUTO_TEST_CASE(a_force_kernel_runs_the_updates_inside_its_evaluation_and_a_plain_kernel_around_it) {
+  using namespace drumdem;
+  const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"));
+  Grains g = starting_grains(scene);
+  with_force_kernel(scene, [&](auto& kernel) {
+    Accelerations acc;
+    std::uint64_t before_saw = 99, after_saw = 99;
+    const auto before = [&](std::size_t) { before_saw = kernel.evaluations(); };
+    const auto after = [&](std::size_t) { after_saw = kernel.evaluations(); };
+    compute_between(kernel, g, Evaluation::trial(0.0), acc, before, after);
+    BOOST_TEST(before_saw == 1u);
+    BOOST_TEST(after_saw == 1u);
+    UnfusedKernel<std::decay_t<decltype(kernel)>> unfused{kernel};
+    compute_between(unfused, g, Evaluation::trial(0.0), acc, before, after);
+    BOOST_TEST(before_saw == 1u);
+    BOOST_TEST(after_saw == 2u);
+    return 0;
+  });
+}
+
+// The update before the force runs in the list's displacement test, ahead of that test: a grain it
+// moves past half the skin rebuilds the list in the same call, not one step later.
+BOOST_AUTO_TEST_CASE(the_list_tests_each_grain_after_the_update_before_the_force_has_moved_it) {
+  using namespace drumdem;
+  const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"));
+  Grains g = starting_grains(scene);
+  const double r = *std::max_element(g.radius.begin(), g.radius.end());
+  const double skin = 0.2 * r;
+  const Box box{-0.05, -0.05, 0.05, 0.05};
+  NeighbourList list;
+  std::size_t updated = 0;
+  const auto nudge = [&](double dx) {
+    return [&g, &updated, dx](std::size_t i) {
+      ++updated;
+      if (i == 7) g.x[i] += dx;
+    };
+  };
+  BOOST_TEST(list.update(
+      g, 0.0, r, skin, [&] { return box; }, nudge(0.0)));  // the first build
+  BOOST_TEST(updated == g.size());
+  BOOST_TEST(!list.update(
+      g, 0.0, r, skin, [&] { return box; }, nudge(0.4 * skin)));
+  BOOST_TEST(list.update(
+      g, 0.0, r, skin, [&] { return box; }, nudge(0.2 * skin)));  // 0.6 skin from the build
+  BOOST_TEST(updated == 3 * g.size());
+  BOOST_TEST(list.builds() == 2u);
 }
 
 // The bit-identity tests above would pass as well if the helpers never threaded at all: these
