@@ -57,18 +57,28 @@ void expect_thread_count_invisible(const std::string& scene, const std::string& 
   }
 }
 
+struct NoFrames : drumdem::SimulationObserver {
+  void frame(const drumdem::Grains&, int, double) override {}
+};
+
+// The 200-grain small drum with `law`, settled for 0.05 s (serial): its scene and grains.
+std::pair<drumdem::Scene, drumdem::Grains> settled_small_drum(const std::vector<drumdem::Override>& law) {
+  using namespace drumdem;
+  std::vector<Override> sets = law;
+  sets.push_back({"run.duration", "0.05"});
+  const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"), sets);
+  Grains g = starting_grains(scene);
+  NoFrames none;
+  BOOST_TEST_REQUIRE(!simulate(scene, g, none).fault);
+  return {scene, g};
+}
+
 // The 200-grain small drum, settled for 0.05 s (serial), then each scheme for 0.005 s from it on
 // `threads` threads with every loop sent through the threaded passes (parallel_grains = 1).
 drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<drumdem::Override>& law, int threads) {
   using namespace drumdem;
+  Grains g = settled_small_drum(law).second;
   std::vector<Override> sets = law;
-  sets.push_back({"run.duration", "0.05"});
-  const Scene settling = load_scene_from_string(small_drum_scene("0.05", "100"), sets);
-  Grains g = starting_grains(settling);
-  struct NoFrames : SimulationObserver {
-    void frame(const Grains&, int, double) override {}
-  } none;
-  BOOST_TEST_REQUIRE(!simulate(settling, g, none).fault);
   sets.push_back({"run.duration", "0.005"});
   sets.push_back({"integrator.scheme", scheme});
   sets.push_back({"run.sort_every", "7"});  // re-sorted 142 times between the threaded passes
@@ -76,6 +86,7 @@ drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<dr
   const std::size_t threshold = parallel_grains;
   parallel_grains = 1;
   use_threads(threads);
+  NoFrames none;
   const SimulationReport report = simulate(scene, g, none);
   parallel_grains = threshold;
   use_threads(1);
@@ -99,14 +110,9 @@ template <class Scheme>
 std::pair<drumdem::Grains, std::uint64_t> small_drum_steps(const std::vector<drumdem::Override>& law, bool fused,
                                                            int threads) {
   using namespace drumdem;
-  std::vector<Override> sets = law;
-  sets.push_back({"run.duration", "0.05"});
-  const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"), sets);
-  Grains g = starting_grains(scene);
-  struct NoFrames : SimulationObserver {
-    void frame(const Grains&, int, double) override {}
-  } none;
-  BOOST_TEST_REQUIRE(!simulate(scene, g, none).fault);
+  auto settled = settled_small_drum(law);
+  const Scene& scene = settled.first;
+  Grains& g = settled.second;
   const std::size_t threshold = parallel_grains;
   parallel_grains = 1;
   use_threads(threads);
