@@ -18,6 +18,12 @@ option(DRUMDEM_WERROR "Treat compiler warnings as errors (-Werror)" OFF)
 if(DRUMDEM_WERROR)
   add_compile_options(-Werror)
 endif()
+# `omp simd` (physics/parallel.hpp) asks for vector lanes where they pay; clang reports every such
+# loop it cannot vectorise (a rebuild's no-op update, a loop with a branch) as a warning, which
+# -Werror would make an error. The release build is g++, whose throughput the benchmark measures.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-Wno-pass-failed)
+endif()
 # -O3 without -ffast-math: results must be bit-reproducible and IEEE-faithful.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
