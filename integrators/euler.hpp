@@ -32,13 +32,16 @@ struct Euler {
   template <class Kernel>
   void start(Grains&, Kernel&, double) {}
 
-  template <class Kernel>
-  void step(Grains& g, Kernel& kernel, double t, double dt) {
-    compute_between(kernel, g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc, no_update,
-                    [&](std::size_t i) {
-                      drift_grain(g, i, dt);
-                      kick_grain(g, acc, i, dt);
-                    });
+  // Returns how many grains flagged(i) flagged at the end of the step (the run's fault check).
+  template <class Kernel, class Flagged = NoGrainFlagged>
+  std::size_t step(Grains& g, Kernel& kernel, double t, double dt, Flagged&& flagged = {}) {
+    return compute_between(
+        kernel, g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc, NoGrainUpdate{},
+        [&](std::size_t i) {
+          drift_grain(g, i, dt);
+          kick_grain(g, acc, i, dt);
+        },
+        flagged);
   }
 };
 

@@ -3,6 +3,7 @@
 // accelerations over h) and a drift (positions advance by the velocities over h); grain by grain,
 // so on any number of threads (physics/parallel.hpp).
 #include <cstddef>
+#include <type_traits>
 
 #include "core/grains.hpp"
 #include "physics/evaluation.hpp"
@@ -29,23 +30,46 @@ inline void drift(Grains& g, double h) {
   for_each_grain(g.size(), [&](std::size_t i) { drift_grain(g, i, h); });
 }
 
-// for_each_grain(before), kernel.compute, for_each_grain(after): the same bits, with the two
-// updates run inside the kernel's own passes over the grains where it offers that (ForceKernel;
-// see its compute), which spares two parallel loops a step. before(i) and after(i) change grain
-// i only; before(i) may read the accelerations of the evaluation before.
-template <class Kernel, class Before, class After>
-void compute_between(Kernel& kernel, Grains& g, const Evaluation& evaluation, Accelerations& acc, Before&& before,
-                     After&& after) {
-  if constexpr (requires { kernel.compute(g, evaluation, acc, before, after); }) {
-    kernel.compute(g, evaluation, acc, before, after);
-  } else {
-    for_each_grain(g.size(), before);
-    kernel.compute(g, evaluation, acc);
-    for_each_grain(g.size(), after);
-  }
+// A check of a grain at the end of a step that flags none: a step taken without the run's fault
+// check (integrators/simulation.cpp), as the verification cases and the stability probes take it.
+struct NoGrainFlagged {
+  bool operator()(std::size_t) const { return false; }
+};
+
+// How many grains flagged(i) flags, on the threads; no loop at all for a NoGrainFlagged.
+template <class Flagged>
+std::size_t count_flagged(std::size_t n, Flagged&& flagged) {
+  if constexpr (std::is_same_v<std::decay_t<Flagged>, NoGrainFlagged>)
+    return 0;
+  else
+    return count_grains(n, flagged);
 }
 
-// A before or after that does nothing.
-inline void no_update(std::size_t) {}
+// for_each_grain(before), kernel.compute, for_each_grain(after), then flagged(i) on every grain:
+// the same bits, with the updates and the check run inside the kernel's own passes over the
+// grains where it offers that (ForceKernel; see its compute), which spares three parallel loops a
+// step. before(i) and after(i) change grain i only; before(i) may read the accelerations of the
+// evaluation before; flagged(i) reads grain i only, once after(i) has made its step final.
+// Returns how many grains flagged(i) flagged.
+template <class Kernel, class Before, class After, class Flagged = NoGrainFlagged>
+std::size_t compute_between(Kernel& kernel, Grains& g, const Evaluation& evaluation, Accelerations& acc,
+                            Before&& before, After&& after, Flagged&& flagged = {}) {
+  if constexpr (requires { kernel.compute(g, evaluation, acc, before, after); }) {
+    if constexpr (std::is_same_v<std::decay_t<Flagged>, NoGrainFlagged>) {
+      kernel.compute(g, evaluation, acc, before, after);
+      return 0;
+    } else {
+      return kernel.compute(g, evaluation, acc, before, [&](std::size_t i) {
+        after(i);
+        return flagged(i);
+      });
+    }
+  } else {
+    update_grains(g.size(), before);
+    kernel.compute(g, evaluation, acc);
+    update_grains(g.size(), after);
+    return count_flagged(g.size(), flagged);
+  }
+}
 
 }  // namespace drumdem

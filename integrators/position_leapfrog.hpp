@@ -35,15 +35,17 @@ struct PositionLeapfrog {
   template <class Kernel>
   void start(Grains&, Kernel&, double) {}
 
-  template <class Kernel>
-  void step(Grains& g, Kernel& kernel, double t, double dt) {
-    compute_between(
+  // Returns how many grains flagged(i) flagged at the end of the step (the run's fault check).
+  template <class Kernel, class Flagged = NoGrainFlagged>
+  std::size_t step(Grains& g, Kernel& kernel, double t, double dt, Flagged&& flagged = {}) {
+    return compute_between(
         kernel, g, Evaluation::step(t + 0.5 * dt, dt, history_lead, 0.5 * dt, velocity_lag), acc,
         [&](std::size_t i) { drift_grain(g, i, 0.5 * dt); },
         [&](std::size_t i) {
           kick_grain(g, acc, i, dt);
           drift_grain(g, i, 0.5 * dt);
-        });
+        },
+        flagged);
   }
 };
 

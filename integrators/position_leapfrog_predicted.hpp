@@ -41,8 +41,9 @@ struct PositionLeapfrogPredicted {
     kernel.compute(g, Evaluation::trial(t), acc);
   }
 
-  template <class Kernel>
-  void step(Grains& g, Kernel& kernel, double t, double dt) {
+  // Returns how many grains flagged(i) flagged at the end of the step (the run's fault check).
+  template <class Kernel, class Flagged = NoGrainFlagged>
+  std::size_t step(Grains& g, Kernel& kernel, double t, double dt, Flagged&& flagged = {}) {
     drift(g, 0.5 * dt);
     predicted.predict(g, acc, 0.5 * dt);
     predicted.swap_into(g);
@@ -50,6 +51,7 @@ struct PositionLeapfrogPredicted {
     predicted.swap_into(g);
     kick(g, acc, dt);
     drift(g, 0.5 * dt);
+    return count_flagged(g.size(), flagged);
   }
 };
 

@@ -43,23 +43,14 @@ double specific_kinetic_energy(const Grains& g, std::size_t i) {
   return 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.inertia[i] * g.inverse_mass[i] * g.omega[i] * g.omega[i]);
 }
 
-// Index of the grain with the smallest id among those whose state is not finite, that left the
-// drum, or whose kinetic energy passed the runaway bound, or -1 (the smallest id, so that the
-// grain named does not depend on the order the grains are kept in).
-int first_bad_grain(const Grains& g, double limit2, double energy_bound) {
-  // Cheap vectorisable pass first; the scan for the culprit runs only on failure.
-  const std::size_t bad = count_grains(g.size(), [&](std::size_t i) {
-    const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    return !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
-  });
-  if (!bad) return -1;
+// Index of the grain with the smallest id among those is_bad flags, or -1 (the smallest id, so
+// that the grain named does not depend on the order the grains are kept in). Serial: it runs only
+// once a step's own check (the scheme's, folded into its last pass) has flagged some grain.
+template <class IsBad>
+int first_bad_grain(const Grains& g, IsBad&& is_bad) {
   int found = -1;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    if ((!(r2 < limit2) || !(specific_kinetic_energy(g, i) < energy_bound)) &&
-        (found < 0 || g.id[i] < g.id[static_cast<std::size_t>(found)]))
-      found = static_cast<int>(i);
-  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (is_bad(i) && (found < 0 || g.id[i] < g.id[static_cast<std::size_t>(found)])) found = static_cast<int>(i);
   return found;
 }
 
@@ -143,12 +134,19 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   report.steps = report.started_at_step = first_step - 1;
   if (!resume) checkpoint(0);  // a run always has a checkpoint to fall back on
 
+  // A grain whose state is not finite, that left the drum, or whose kinetic energy passed the
+  // runaway bound (a NaN fails both comparisons). The scheme runs it on each grain in the pass
+  // that ends its step, so the check opens no parallel loop of its own.
+  const auto left_or_ran_away = [&](std::size_t i) -> bool {
+    const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
+    return !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
+  };
   for (std::uint64_t step = first_step; step <= steps; ++step) {
     const double t = static_cast<double>(step - 1) * dt;
-    integrator.step(g, kernel, t, dt);
+    const std::size_t flagged = integrator.step(g, kernel, t, dt, left_or_ran_away);
     const double now = static_cast<double>(step) * dt;
 
-    const int bad = first_bad_grain(g, limit2, energy_bound);
+    const int bad = flagged ? first_bad_grain(g, left_or_ran_away) : -1;
     if (bad >= 0 || kernel.fault()) [[unlikely]] {
       StepFault f;
       f.step = step;

@@ -32,15 +32,18 @@ struct Trapezoid {
   template <class Kernel>
   void start(Grains&, Kernel&, double) {}
 
-  template <class Kernel>
-  void step(Grains& g, Kernel& kernel, double t, double dt) {
+  // Returns how many grains flagged(i) flagged at the end of the step (the run's fault check).
+  template <class Kernel, class Flagged = NoGrainFlagged>
+  std::size_t step(Grains& g, Kernel& kernel, double t, double dt, Flagged&& flagged = {}) {
     const double half_dt2 = 0.5 * dt * dt;
-    compute_between(kernel, g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc, no_update,
-                    [&](std::size_t i) {
-                      g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;
-                      g.y[i] += g.vy[i] * dt + acc.ay[i] * half_dt2;
-                      kick_grain(g, acc, i, dt);
-                    });
+    return compute_between(
+        kernel, g, Evaluation::step(t, dt, history_lead, 0.0, velocity_lag), acc, NoGrainUpdate{},
+        [&](std::size_t i) {
+          g.x[i] += g.vx[i] * dt + acc.ax[i] * half_dt2;
+          g.y[i] += g.vy[i] * dt + acc.ay[i] * half_dt2;
+          kick_grain(g, acc, i, dt);
+        },
+        flagged);
   }
 };
 

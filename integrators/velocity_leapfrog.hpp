@@ -37,15 +37,16 @@ struct VelocityLeapfrog {
     kernel.compute(g, Evaluation::trial(t), acc);
   }
 
-  template <class Kernel>
-  void step(Grains& g, Kernel& kernel, double t, double dt) {
-    compute_between(
+  // Returns how many grains flagged(i) flagged at the end of the step (the run's fault check).
+  template <class Kernel, class Flagged = NoGrainFlagged>
+  std::size_t step(Grains& g, Kernel& kernel, double t, double dt, Flagged&& flagged = {}) {
+    return compute_between(
         kernel, g, Evaluation::step(t + dt, dt, history_lead, dt, velocity_lag), acc,
         [&](std::size_t i) {
           kick_grain(g, acc, i, 0.5 * dt);
           drift_grain(g, i, dt);
         },
-        [&](std::size_t i) { kick_grain(g, acc, i, 0.5 * dt); });
+        [&](std::size_t i) { kick_grain(g, acc, i, 0.5 * dt); }, flagged);
   }
 };
 

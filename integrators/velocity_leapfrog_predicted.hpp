@@ -40,8 +40,9 @@ struct VelocityLeapfrogPredicted {
     kernel.compute(g, Evaluation::trial(t), acc);
   }
 
-  template <class Kernel>
-  void step(Grains& g, Kernel& kernel, double t, double dt) {
+  // Returns how many grains flagged(i) flagged at the end of the step (the run's fault check).
+  template <class Kernel, class Flagged = NoGrainFlagged>
+  std::size_t step(Grains& g, Kernel& kernel, double t, double dt, Flagged&& flagged = {}) {
     kick(g, acc, 0.5 * dt);
     drift(g, dt);
     predicted.predict(g, acc, 0.5 * dt);
@@ -49,6 +50,7 @@ struct VelocityLeapfrogPredicted {
     kernel.compute(g, Evaluation::step(t + dt, dt, history_lead, dt, velocity_lag), acc);
     predicted.swap_into(g);
     kick(g, acc, 0.5 * dt);
+    return count_flagged(g.size(), flagged);
   }
 };
 

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <thread>
 #include <utility>
@@ -103,12 +104,19 @@ struct UnfusedKernel {
   }
 };
 
+struct StepsTaken {
+  drumdem::Grains grains;
+  std::uint64_t builds = 0;       // of the neighbour list
+  std::uint64_t flagged = 0;      // grains the steps' own check flagged, summed over the steps
+  std::uint64_t flagged_now = 0;  // the same check run on every grain after each step
+};
+
 // The small drum settled for 0.05 s, then 400 steps of Scheme on `threads` threads with every loop
-// threaded, its updates fused into the kernel's passes or run as loops of their own; the grains,
-// and how many times the neighbour list was built.
+// threaded, its updates fused into the kernel's passes or run as loops of their own, each step
+// checking its grains as a run does (integrators/simulation.cpp) with a check that any update of a
+// grain may change: the parity of the last bits of its x, vx and omega.
 template <class Scheme>
-std::pair<drumdem::Grains, std::uint64_t> small_drum_steps(const std::vector<drumdem::Override>& law, bool fused,
-                                                           int threads) {
+StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fused, int threads) {
   using namespace drumdem;
   auto settled = settled_small_drum(law);
   const Scene& scene = settled.first;
@@ -116,13 +124,22 @@ std::pair<drumdem::Grains, std::uint64_t> small_drum_steps(const std::vector<dru
   const std::size_t threshold = parallel_grains;
   parallel_grains = 1;
   use_threads(threads);
-  const std::uint64_t builds = with_force_kernel(scene, [&](auto& kernel) {
+  StepsTaken taken;
+  const auto last_bit_set = [&](std::size_t i) -> bool {
+    return ((std::bit_cast<std::uint64_t>(g.x[i]) ^ std::bit_cast<std::uint64_t>(g.vx[i]) ^
+             std::bit_cast<std::uint64_t>(g.omega[i])) &
+            1u) != 0;
+  };
+  taken.builds = with_force_kernel(scene, [&](auto& kernel) {
     UnfusedKernel<std::decay_t<decltype(kernel)>> unfused{kernel};
     Scheme scheme;
     const double dt = scene.integrator.dt;
     const auto run = [&](auto& k) {
       scheme.start(g, k, 0.0);
-      for (int step = 0; step < 400; ++step) scheme.step(g, k, step * dt, dt);
+      for (int step = 0; step < 400; ++step) {
+        taken.flagged += scheme.step(g, k, step * dt, dt, last_bit_set);
+        for (std::size_t i = 0; i < g.size(); ++i) taken.flagged_now += last_bit_set(i) ? 1 : 0;
+      }
     };
     if (fused)
       run(kernel);
@@ -132,7 +149,8 @@ std::pair<drumdem::Grains, std::uint64_t> small_drum_steps(const std::vector<dru
   });
   parallel_grains = threshold;
   use_threads(1);
-  return {g, builds};
+  taken.grains = g;
+  return taken;
 }
 
 bool same_bits(const drumdem::Grains& a, const drumdem::Grains& b) {
@@ -177,16 +195,24 @@ BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_throu
 // A scheme's updates before and after its force run inside the kernel's passes over the grains
 // (compute_between): the same bits as the same updates run as loops of their own, on one thread
 // and on blocks of threads, through neighbour-list rebuilds (the list's first build and each
-// later one take different paths through the kernel's update).
+// later one take different paths through the kernel's update). The check a step folds into its
+// last pass sees each grain's final state, and every block's count is summed: it flags what a
+// check of every grain after the step flags (about half the grains each step).
 BOOST_AUTO_TEST_CASE_TEMPLATE(a_schemes_updates_fused_into_the_kernels_passes_give_the_bits_of_their_own_loops, Scheme,
                               alternatives_of<drumdem::AnyIntegrator>::type) {
   for (const auto& law : laws)
     for (const int threads : {1, 2, 3}) {
-      const auto [unfused, unfused_builds] = small_drum_steps<Scheme>(law, false, threads);
-      const auto [fused, fused_builds] = small_drum_steps<Scheme>(law, true, threads);
-      BOOST_TEST(same_bits(unfused, fused), law[0].key << ", " << threads << " threads");
-      BOOST_TEST(fused_builds == unfused_builds);
-      BOOST_TEST(fused_builds >= 3u, fused_builds << " builds");
+      BOOST_TEST_CONTEXT(law[0].key << ", " << threads << " threads") {
+        const StepsTaken unfused = small_drum_steps<Scheme>(law, false, threads);
+        const StepsTaken fused = small_drum_steps<Scheme>(law, true, threads);
+        BOOST_TEST(same_bits(unfused.grains, fused.grains));
+        BOOST_TEST(fused.builds == unfused.builds);
+        BOOST_TEST(fused.builds >= 3u, fused.builds << " builds");
+        BOOST_TEST(fused.flagged == fused.flagged_now);
+        BOOST_TEST(unfused.flagged == unfused.flagged_now);
+        BOOST_TEST(fused.flagged > 400u * 200u / 4u);  // 200 grains, 400 steps, each a coin toss
+        BOOST_TEST(fused.flagged < 400u * 200u * 3u / 4u);
+      }
     }
 }
 

@@ -36,11 +36,6 @@
 
 namespace drumdem {
 
-// A per-grain update that does nothing: ForceKernel::compute without a scheme's updates.
-struct NoGrainUpdate {
-  void operator()(std::size_t) const {}
-};
-
 // The first contact, in one evaluation, whose overlap went beyond the allowed fraction of the
 // smaller radius, or whose centres coincided. partner = -1 is the drum wall.
 struct ContactFault {
@@ -116,10 +111,12 @@ class ForceKernel {
   // and after(i) on grain i once its acceleration is final, on the thread that computed it. Each
   // may change grain i only. after(i) is safe because, once the crossing pairs are in their slots,
   // a block's pass reads no grain outside the block, and its grains' sums are complete only after
-  // its walk; on one thread the whole walk comes before the first after(i).
+  // its walk; on one thread the whole walk comes before the first after(i). An after(i) that
+  // returns bool folds a check into the update (the run's per-step fault check): compute returns
+  // how many grains it flagged, an integer summed block by block, so the same on any threads.
   template <class BeforeGrain = NoGrainUpdate, class AfterGrain = NoGrainUpdate>
-  void compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc, BeforeGrain&& before = {},
-               AfterGrain&& after = {}) {
+  std::size_t compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc, BeforeGrain&& before = {},
+                      AfterGrain&& after = {}) {
     const std::size_t n = g.size();
     acc.size_to(n);
     ++evaluations_;
@@ -307,6 +304,7 @@ class ForceKernel {
     if (team > 1) {
       split_into_blocks(static_cast<std::size_t>(team), n);
       const std::size_t blocks = pair_blocks_.size();
+      flagged_in_block_.assign(blocks, 0);
       in_block_passes(
           team, pair_blocks_, [&](Block block, std::size_t k) { crossing_pairs(block, k, pair_events_[k]); },
           [&](Block block, std::size_t k) {
@@ -314,16 +312,14 @@ class ForceKernel {
             from_earlier_blocks(block, k);
             walk(block, walk_events_[k], true);
             finish(block, wall_events_[k]);
-#pragma omp simd
-            for (std::size_t i = block.begin; i < block.end; ++i) after(i);
+            flagged_in_block_[k] = update_block(block, after);
           });
       for (std::size_t k = 0; k < blocks; ++k) pair_events_[k].merge_canonically(walk_events_[k]);
     } else {
       zero_sums(Block{0, n});
       walk(Block{0, n}, pair_events_[0], false);
       finish(Block{0, n}, wall_events_[0]);
-#pragma omp simd
-      for (std::size_t i = 0; i < n; ++i) after(i);
+      flagged_in_block_.assign(1, update_block(Block{0, n}, after));
     }
     // The first fault and the largest overlap, as the canonical walk would have met them: the
     // pairs block by block (each block's two passes merged above), then the wall. Both are
@@ -342,6 +338,9 @@ class ForceKernel {
           fault_->partner = id_of(e.fault->partner);
         }
       }
+    std::size_t flagged = 0;
+    for (const std::size_t count : flagged_in_block_) flagged += count;
+    return flagged;
   }
 
   // The order that puts the grains cell by cell on this kernel's grid (core/grain_order.hpp).
@@ -599,6 +598,7 @@ class ForceKernel {
   std::vector<unsigned char> pair_touching_;
   // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
   std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
+  std::vector<std::size_t> flagged_in_block_;                     // grains after(i) flagged, block by block
   std::vector<Block> pair_blocks_;                                // the blocks of grains, each walked by one thread
   std::vector<std::vector<int>> crossing_rows_, crossed_grains_;  // per block (split_into_blocks)
   std::uint64_t blocks_of_build_ = std::numeric_limits<std::uint64_t>::max();  // the list build they follow

@@ -23,7 +23,7 @@ class NeighbourList {
   // Rebuilds when needed; returns true when it did.
   bool update(const Grains& g, double reach, double max_radius, double skin, Box box) {
     return update(
-        g, reach, max_radius, skin, [box] { return box; }, [](std::size_t) {});
+        g, reach, max_radius, skin, [box] { return box; }, NoGrainUpdate{});
   }
   // The same, with before_each(i) run on every grain first, in the pass over the grains that
   // tests for a rebuild (so a scheme's update before its force needs no parallel loop of its
@@ -33,7 +33,7 @@ class NeighbourList {
     const std::size_t n = g.size();
     bool stale = x_at_build_.size() != n || reach != reach_ || skin != skin_;
     if (stale) {
-      for_each_grain(n, before_each);
+      update_grains(n, before_each);  // no loop for a NoGrainUpdate
     } else {
       const double limit2 = 0.25 * skin * skin;
       // !(d2 <= limit2) also rebuilds on NaN, so a broken state never hides behind an old list.

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace drumdem {
@@ -25,6 +26,33 @@ inline int team_size(std::size_t grains) { return parallel_for(grains) ? omp_get
 struct Block {
   std::size_t begin, end;
 };
+
+// A per-grain update that does nothing: a scheme with no update before its force, or a kernel
+// called without a scheme's updates.
+struct NoGrainUpdate {
+  void operator()(std::size_t) const {}
+};
+
+// Whether update(i) also says something of grain i (returns bool): a check folded into an
+// update, so that the check costs no pass over the grains of its own.
+template <class Update>
+constexpr bool reports_grains = std::is_same_v<std::invoke_result_t<Update&, std::size_t>, bool>;
+
+// Runs update(i) for i in [block.begin, block.end) and returns how many of them returned true
+// (0 when update returns nothing).
+template <class Update>
+std::size_t update_block(Block block, Update&& update) {
+  if constexpr (reports_grains<Update>) {
+    std::size_t count = 0;
+#pragma omp simd reduction(+ : count)
+    for (std::size_t i = block.begin; i < block.end; ++i) count += update(i) ? 1 : 0;
+    return count;
+  } else {
+#pragma omp simd
+    for (std::size_t i = block.begin; i < block.end; ++i) update(i);
+    return 0;
+  }
+}
 // Calls each_grain(i) for i in [0, n), on the process's threads when n is large enough. A loop too
 // small for threads never enters OpenMP at all: even a region with if(false) costs libgomp a team
 // allocation and a futex, which a 20-grain verification case would pay every step.
@@ -52,6 +80,20 @@ std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
     for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
   }
   return count;
+}
+
+// update(i) for every grain, on the process's threads when there are enough grains; returns how
+// many returned true (update_block). A NoGrainUpdate opens no loop at all.
+template <class Update>
+std::size_t update_grains(std::size_t n, Update&& update) {
+  if constexpr (std::is_same_v<std::decay_t<Update>, NoGrainUpdate>) {
+    return 0;
+  } else if constexpr (reports_grains<Update>) {
+    return count_grains(n, update);
+  } else {
+    for_each_grain(n, update);
+    return 0;
+  }
 }
 
 // Runs first(blocks[k], k) for every k, a barrier, then second(blocks[k], k) for every k, on up to
