@@ -69,16 +69,15 @@ set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindin
 find_package(MPI COMPONENTS CXX QUIET)
 find_program(GNUPLOT_EXECUTABLE gnuplot REQUIRED)
 
-# The version string written into every run manifest.
-execute_process(
-  COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE DRUMDEM_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-  ERROR_QUIET)
-if(NOT DRUMDEM_GIT_VERSION)
-  set(DRUMDEM_GIT_VERSION "unknown")
-endif()
-configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/drumdem/version.hpp @ONLY)
+# The version string written into every run manifest (drumdem/version.hpp): `git describe` at
+# every build, not at configure time, so that an incremental build after a commit names it
+# (cmake/Version.cmake; the header is rewritten only when the string changes).
+set(DRUMDEM_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/drumdem/version.hpp)
+add_custom_target(drumdem_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DOUTPUT=${DRUMDEM_VERSION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/Version.cmake
+  BYPRODUCTS ${DRUMDEM_VERSION_HEADER}
+  COMMENT "version" VERBATIM)
 
 # The engine's fingerprint (cmake/EngineFingerprint.cmake): the files that decide a run's frames,
 # from the scene's text to the frame files and checkpoints, and the compiler with the flags that

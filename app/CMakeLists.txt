@@ -5,8 +5,9 @@ add_library(drumdem_app
 find_package(Threads REQUIRED)
 target_include_directories(drumdem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drumdem_app PUBLIC drumdem_studies drumdem_verification Threads::Threads)
-# drumdem/engine_fingerprint.hpp and build_fingerprint.cpp, made in the top directory
-add_dependencies(drumdem_app drumdem_engine_fingerprint drumdem_build_fingerprint)
+# drumdem/engine_fingerprint.hpp, build_fingerprint.cpp and drumdem/version.hpp, made in the top
+# directory
+add_dependencies(drumdem_app drumdem_engine_fingerprint drumdem_build_fingerprint drumdem_version)
 # Distributed studies: with Open MPI (Debian: libopenmpi-dev) the study command spreads its
 # points over the ranks of mpirun; without it, everything builds and studies run serially.
 if(MPI_CXX_FOUND)
@@ -19,3 +20,4 @@ endif()
 
 add_executable(drumdem main.cpp)
 target_link_libraries(drumdem PRIVATE drumdem_app CLI11::CLI11)
+add_dependencies(drumdem drumdem_version)

@@ -8,3 +8,4 @@ target_link_libraries(drumdem_study_file PUBLIC drumdem_schemes)
 add_library(drumdem_studies gnuplot.cpp verification_report.cpp analysis_figures.cpp series.cpp study_analysis.cpp study_report.cpp richardson.cpp thesis_claims.cpp)
 target_include_directories(drumdem_studies PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drumdem_studies PUBLIC drumdem_study_file drumdem_verification)
+add_dependencies(drumdem_studies drumdem_version)  # verification_report.cpp: drumdem/version.hpp
