@@ -1,0 +1,8 @@
+set terminal pngcairo size 760,520 enhanced font 'Sans,10'
+set output 'fig24-profiles-vs-rpm-bo0.png'
+set grid
+set key outside bottom center horizontal maxrows 4 font ',9'
+set title 'Velocity profiles, Bo 0 (thesis Figure 24)'
+set xlabel 'depth d/R'
+set ylabel 'velocity in the drum frame (m/s)'
+plot 'fig24-profiles-vs-rpm-bo0.dat' index 0 using 1:2 with lines lw 1.5 lc 1 dt 1 title '10 rpm, coulomb, dt 5e-6', 'fig24-profiles-vs-rpm-bo0.dat' index 1 using 1:2 with lines lw 1.5 lc 2 dt 1 title '20 rpm, coulomb, dt 5e-6'
