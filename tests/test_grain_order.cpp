@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "run_comparison.hpp"
+#include "small_drum_pile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,10 +20,6 @@
 namespace {
 
 using namespace drumdem;
-
-struct NoFrames : SimulationObserver {
-  void frame(const Grains&, int, double) override {}
-};
 
 // Keeps the last frame it is handed (frames come in id order).
 struct LastFrame : SimulationObserver {
@@ -89,10 +86,7 @@ BOOST_AUTO_TEST_CASE(a_shuffled_pile_re_sorted_every_7_steps_runs_as_the_pile_in
   const std::vector<Override> law = {{"contact.friction_model", "cundall-strack"}, {"rolling.friction", "0.1"}};
   std::vector<Override> settle = law;
   settle.push_back({"run.sort_every", "0"});
-  const Scene settling = load_scene_from_string(small_drum_scene("0.1", "10"), settle);
-  Grains pile = starting_grains(settling);
-  NoFrames none;
-  BOOST_TEST_REQUIRE(!simulate(settling, pile, none).fault);
+  const Grains pile = settled_small_drum(settle, "0.1", "10").second;
 
   std::vector<Override> plain = law, sorting = law;
   plain.push_back({"run.sort_every", "0"});

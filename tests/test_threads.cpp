@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "run_comparison.hpp"
+#include "small_drum_pile.hpp"
 
 #include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
@@ -58,27 +59,11 @@ void expect_thread_count_invisible(const std::string& scene, const std::string& 
   }
 }
 
-struct NoFrames : drumdem::SimulationObserver {
-  void frame(const drumdem::Grains&, int, double) override {}
-};
-
-// The 200-grain small drum with `law`, settled for 0.05 s (serial): its scene and grains.
-std::pair<drumdem::Scene, drumdem::Grains> settled_small_drum(const std::vector<drumdem::Override>& law) {
-  using namespace drumdem;
-  std::vector<Override> sets = law;
-  sets.push_back({"run.duration", "0.05"});
-  const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"), sets);
-  Grains g = starting_grains(scene);
-  NoFrames none;
-  BOOST_TEST_REQUIRE(!simulate(scene, g, none).fault);
-  return {scene, g};
-}
-
 // The 200-grain small drum, settled for 0.05 s (serial), then each scheme for 0.005 s from it on
 // `threads` threads with every loop sent through the threaded passes (parallel_grains = 1).
 drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<drumdem::Override>& law, int threads) {
   using namespace drumdem;
-  Grains g = settled_small_drum(law).second;
+  Grains g = settled_small_drum(law, "0.05", "100").second;
   std::vector<Override> sets = law;
   sets.push_back({"run.duration", "0.005"});
   sets.push_back({"integrator.scheme", scheme});
@@ -118,7 +103,7 @@ struct StepsTaken {
 template <class Scheme>
 StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fused, int threads) {
   using namespace drumdem;
-  auto settled = settled_small_drum(law);
+  auto settled = settled_small_drum(law, "0.05", "100");
   const Scene& scene = settled.first;
   Grains& g = settled.second;
   const std::size_t threshold = parallel_grains;
