@@ -50,6 +50,20 @@ std::set<std::pair<int, int>> brute_force_pairs(const Grains& g, double extra) {
 
 double max_radius(const Grains& g) { return *std::max_element(g.radius.begin(), g.radius.end()); }
 
+// The list's contacts_before(i), for every i, is the number of pairs (a, b), a < i, closer than
+// R_a + R_b + reach (what the kernel weighs its blocks by).
+bool contacts_before_agree(const NeighbourList& list, const Grains& g, double reach) {
+  std::vector<std::size_t> before(g.size() + 1, 0);
+  for (const auto& [a, b] : brute_force_pairs(g, reach)) ++before[static_cast<std::size_t>(a) + 1];
+  for (std::size_t i = 0; i < g.size(); ++i) before[i + 1] += before[i];
+  for (std::size_t i = 0; i <= g.size(); ++i)
+    if (list.contacts_before(i) != before[i]) {
+      BOOST_TEST_MESSAGE("contacts_before(" << i << ") = " << list.contacts_before(i) << ", brute force " << before[i]);
+      return false;
+    }
+  return before.back() > 0;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(kernel)
@@ -97,6 +111,7 @@ BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
     });
     BOOST_TEST((listed == brute_force_pairs(g, reach + skin)));
     BOOST_TEST(next_slot == list.pairs());
+    BOOST_TEST(contacts_before_agree(list, g, reach));
     BOOST_TEST(list.grid().cell_side() >= 2 * max_radius(g) + reach + skin);
     // Not rebuilt until some grain has moved more than skin / 2.
     Grains moved = g;
@@ -153,6 +168,7 @@ BOOST_AUTO_TEST_CASE(the_list_built_on_threads_is_the_one_thread_list) {
       parallel_grains = threshold;
       use_threads(1);
       rows = list.grid().cells_y();
+      BOOST_TEST(contacts_before_agree(list, g, reach), threads << " threads");
       std::vector<std::pair<int, int>> out;
       list.for_each_pair([&](int i, int j, std::size_t slot) {
         BOOST_TEST(slot == out.size());
@@ -205,6 +221,72 @@ BOOST_AUTO_TEST_CASE(one_kernel_on_another_thread_count_between_builds_gives_the
     parallel_grains = threshold;
     use_threads(1);
     BOOST_TEST(kernel.neighbours().builds() == 1u);  // one build: the thread count alone changed
+    return 0;
+  });
+}
+
+// The blocks of a threaded evaluation hold equal costs, counted here from brute-force contacts:
+// grain_cost a grain, 1 a listed pair, contact_cost a pair in contact. A block's cost is within
+// one row's cost of an equal share (the split is at grains), and the blocks tile the grains.
+BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
+  // A 20 x 20 square lattice of equal grains: the bottom half pressed together (every lattice
+  // neighbour in contact), the top half apart by half the skin (listed, not in contact).
+  Grains g;
+  const double r = 5e-4, skin = 0.2 * r;
+  for (int row = 0; row < 20; ++row)
+    for (int column = 0; column < 20; ++column) {
+      const double spacing = row < 10 ? 1.98 * r : 2 * r + 0.5 * skin;
+      const double y = row < 10 ? row * spacing : 10 * 1.98 * r + (row - 10) * spacing;
+      g.add(column * spacing, y, 0, 0, 0, r, 4e-6, 0.5);
+    }
+  Scene s = pair_scene(0.5, 0.6, 0.0);
+  s.grains.resize(1);
+  s.grains[0].radius = max_radius(g);
+  s.grains[0].mass = 4e-6;
+  const std::size_t threshold = parallel_grains;
+  with_force_kernel(s, [&](auto& kernel) {
+    using Kernel = std::decay_t<decltype(kernel)>;
+    Accelerations acc;
+    kernel.compute(g, Evaluation::trial(0.0), acc);
+    const NeighbourList& list = kernel.neighbours();
+    const auto contacts = brute_force_pairs(g, 0.0);
+    std::vector<std::size_t> row_cost(g.size(), Kernel::grain_cost);
+    list.for_each_pair([&](int i, int j, std::size_t) {
+      row_cost[static_cast<std::size_t>(i)] += contacts.count({i, j}) ? Kernel::contact_cost : 1;
+    });
+    std::size_t total = 0, largest_row = 0;
+    for (const std::size_t c : row_cost) {
+      total += c;
+      largest_row = std::max(largest_row, c);
+    }
+    BOOST_TEST_REQUIRE(list.pairs() > 700u);
+    BOOST_TEST_REQUIRE(contacts.size() > 300u);
+    // This pile tells the two apart: halves of equal numbers of listed pairs are not of equal cost.
+    std::size_t half_of_the_pairs = 0, cost_up_to_it = 0;
+    while (list.first_slot(static_cast<int>(half_of_the_pairs)) < list.pairs() / 2)
+      cost_up_to_it += row_cost[half_of_the_pairs++];
+    BOOST_TEST_REQUIRE(std::abs(static_cast<double>(cost_up_to_it) - static_cast<double>(total) / 2.0) >
+                       3.0 * static_cast<double>(largest_row));
+    parallel_grains = 1;
+    for (const int threads : {2, 3}) {
+      use_threads(threads);
+      kernel.compute(g, Evaluation::trial(0.0), acc);
+      const std::vector<Block>& blocks = kernel.blocks();
+      BOOST_TEST_REQUIRE(blocks.size() == static_cast<std::size_t>(threads));
+      std::size_t next = 0;
+      for (const Block& b : blocks) {
+        BOOST_TEST(b.begin == next);
+        next = b.end;
+        std::size_t cost = 0;
+        for (std::size_t i = b.begin; i < b.end; ++i) cost += row_cost[i];
+        const double share = static_cast<double>(total) / threads;
+        BOOST_TEST(std::abs(static_cast<double>(cost) - share) <= static_cast<double>(largest_row),
+                   threads << " threads: a block of cost " << cost << " against a share of " << share);
+      }
+      BOOST_TEST(next == g.size());
+    }
+    parallel_grains = threshold;
+    use_threads(1);
     return 0;
   });
 }

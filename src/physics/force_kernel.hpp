@@ -101,6 +101,11 @@ class ForceKernel {
 
   static constexpr bool has_history = GrainLaw::has_state || WallLaw::has_state;
 
+  // What a block pass spends on its grains, in units of a listed pair out of contact: each grain
+  // (its sums, the wall test, its updates) costs grain_cost, each listed pair 1, and each pair in
+  // contact contact_cost (the force). Only where the blocks end depends on these, never a result.
+  static constexpr std::size_t grain_cost = 1, contact_cost = 2;
+
   // accelerations <- forces(grains, t) / mass, torques / inertia; on a committed evaluation the
   // contacts' state advances (see the top of this file).
   //
@@ -404,6 +409,8 @@ class ForceKernel {
   const WallLaw& wall_law() const { return wall_law_; }
   const KernelSettings& settings() const { return settings_; }
   const NeighbourList& neighbours() const { return neighbours_; }
+  // The blocks of grains of the last evaluation on more than one thread, one per thread.
+  const std::vector<Block>& blocks() const { return pair_blocks_; }
 
   // The contacts' state as it stands after the last committed evaluation: the pairs with a
   // non-zero state, in canonical order, and every grain's wall state (for a checkpoint).
@@ -558,21 +565,41 @@ class ForceKernel {
     if constexpr (WallLaw::has_couple) sum_torque += f.couple;
   }
 
-  // The grains cut into `team` blocks holding equal numbers of listed pairs (a pile and the grains
-  // still falling onto it have very different numbers), and per block the rows with a pair
-  // reaching a later block and the grains that are the second grain of a pair from an earlier
-  // one. All of it follows from the list alone, so it is redone only when the list is rebuilt:
-  // each evaluation then visits the few crossing rows and grains instead of testing every grain.
+  // The cost of the rows 0 .. i-1, by the contacts of the list's build.
+  std::size_t cost_before(std::size_t i) const {
+    return grain_cost * i + neighbours_.first_slot(static_cast<int>(i)) +
+           (contact_cost - 1) * neighbours_.contacts_before(i);
+  }
+  // The first grain whose rows' cost before it reaches `cost`.
+  std::size_t first_grain_from_cost(std::size_t cost, std::size_t n) const {
+    std::size_t low = 0, high = n;
+    while (low < high) {
+      const std::size_t mid = low + (high - low) / 2;
+      if (cost_before(mid) < cost)
+        low = mid + 1;
+      else
+        high = mid;
+    }
+    return low;
+  }
+
+  // The grains cut into `team` blocks of equal cost (above): a pile and the grains still falling
+  // onto it have very different numbers of pairs, and the pairs at the bottom of a pile are in
+  // contact where those of its flowing layer are often only listed. Per block also the rows with
+  // a pair reaching a later block and the grains that are the second grain of a pair from an
+  // earlier one. All of it follows from the list alone, so it is redone only when the list is
+  // rebuilt: each evaluation then visits the few crossing rows and grains instead of testing every
+  // grain.
   void split_into_blocks(std::size_t team, std::size_t n) {
     if (blocks_of_build_ == neighbours_.builds() && pair_blocks_.size() == team) return;
     blocks_of_build_ = neighbours_.builds();
     pair_blocks_.resize(team);
     crossing_rows_.resize(team);
     crossed_grains_.resize(team);
-    const std::size_t pairs = neighbours_.pairs();
+    const std::size_t cost = cost_before(n);
     for (std::size_t t = 0; t < team; ++t) {
-      const Block block{t == 0 ? 0 : neighbours_.first_grain_from_slot(pairs * t / team),
-                        t + 1 == team ? n : neighbours_.first_grain_from_slot(pairs * (t + 1) / team)};
+      const Block block{t == 0 ? 0 : first_grain_from_cost(cost * t / team, n),
+                        t + 1 == team ? n : first_grain_from_cost(cost * (t + 1) / team, n)};
       pair_blocks_[t] = block;
       crossing_rows_[t].clear();
       crossed_grains_[t].clear();

@@ -38,31 +38,40 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
     const int row_begin = static_cast<int>(band.begin), row_end = static_cast<int>(band.end);
     // About half of the candidates are listed, in no pattern a branch predictor could learn, so
     // each candidate is written to the next free place and the place advances only when it is
-    // listed: no branch (room for every candidate is made first).
+    // listed: no branch (room for every candidate is made first). A listed pair is written as
+    // (a << 32 | b << 1 | in contact now), the last bit for contacts_before().
     std::vector<std::int64_t>& pending = found_[k];
     pending.resize(grid_.candidate_pairs(row_begin, row_end) + 1);
     std::size_t found = 0;
     std::int64_t* next = pending.data();
     grid_.for_each_candidate_pair_from_rows(row_begin, row_end, [&](int i, int j) {
-      const double dx = x[i] - x[j], dy = y[i] - y[j];
-      const double listed = r[i] + r[j] + reach + skin;
+      const double dx = x[i] - x[j], dy = y[i] - y[j], d2 = dx * dx + dy * dy;
+      const double contact = r[i] + r[j] + reach, listed = contact + skin;
       const int a = std::min(i, j), b = std::max(i, j);
-      next[found] = (static_cast<std::int64_t>(a) << 32) | b;
-      found += dx * dx + dy * dy < listed * listed ? 1 : 0;
+      next[found] =
+          (static_cast<std::int64_t>(a) << 32) | (static_cast<std::int64_t>(b) << 1) | (d2 < contact * contact ? 1 : 0);
+      found += d2 < listed * listed ? 1 : 0;
     });
     pending.resize(found);
   });
   std::vector<int> count(n + 1, 0);
+  contacts_before_.assign(n + 1, 0);
   for (const auto& pending : found_)
-    for (const std::int64_t p : pending) ++count[static_cast<std::size_t>(p >> 32) + 1];
+    for (const std::int64_t p : pending) {
+      ++count[static_cast<std::size_t>(p >> 32) + 1];
+      contacts_before_[static_cast<std::size_t>(p >> 32) + 1] += static_cast<int>(p & 1);
+    }
   start_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i + 1];
+  for (std::size_t i = 0; i < n; ++i) {
+    start_[i + 1] = start_[i] + count[i + 1];
+    contacts_before_[i + 1] += contacts_before_[i];
+  }
   partner_.resize(static_cast<std::size_t>(start_[n]));
   std::vector<int>& cursor = count;  // reuse as fill cursors
   std::copy(start_.begin(), start_.end() - 1, cursor.begin());
   for (const auto& pending : found_)
     for (const std::int64_t p : pending) {
-      const int a = static_cast<int>(p >> 32), b = static_cast<int>(p & 0xffffffff);
+      const int a = static_cast<int>(p >> 32), b = static_cast<int>((p & 0xffffffff) >> 1);
       partner_[cursor[a]++] = b;
     }
   // Each grain has a handful of partners: sorting each short run (by insertion: a call to

@@ -100,12 +100,9 @@ class NeighbourList {
     return second_start_[i] == second_start_[i + 1] ? partner_.size()
                                                     : static_cast<std::size_t>(second_slot_[second_start_[i]]);
   }
-  // The first grain whose pairs come at or after slot k: splitting the grains there gives
-  // blocks with equal numbers of pairs.
-  std::size_t first_grain_from_slot(std::size_t k) const {
-    return static_cast<std::size_t>(std::lower_bound(start_.begin(), start_.end() - 1, static_cast<int>(k)) -
-                                    start_.begin());
-  }
+  // How many of the pairs of rows 0 .. i-1 were in contact (closer than R_i + R_j + reach) when
+  // the list was built: of what a pass over those rows costs, the contacts are most of it.
+  std::size_t contacts_before(std::size_t i) const { return static_cast<std::size_t>(contacts_before_[i]); }
 
   // The grains were moved to other places in memory: the next update() rebuilds, and the list
   // before it holds none of their pairs (nothing is carried over from it).
@@ -127,6 +124,7 @@ class NeighbourList {
   std::vector<int> partner_;                            // always > i
   std::vector<int> previous_start_, previous_partner_;  // the list before the last build
   std::vector<int> second_start_, second_slot_;         // slots of (a, i), a < i: second_slot_[second_start_[i] ..]
+  std::vector<int> contacts_before_;                    // contacts_before()
   std::vector<double> x_at_build_, y_at_build_;
   std::vector<Block> bands_;                      // bands of cell rows, one per thread of a build
   std::vector<std::vector<std::int64_t>> found_;  // per band: (i << 32 | j) pairs found during a build
