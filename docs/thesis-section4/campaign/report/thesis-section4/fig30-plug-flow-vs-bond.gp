@@ -5,6 +5,4 @@ set key outside bottom center horizontal maxrows 4 font ',9'
 set title 'Plug-flow depth against Bo (thesis Figure 30)'
 set xlabel 'Bo'
 set ylabel 'plug-flow depth d/R'
-set label 1 'no point of the study has a value here' at graph 0.5, 0.5 center
-set yrange [0:1]
-plot 0 notitle lc rgb 'white'
+plot 'fig30-plug-flow-vs-bond.dat' index 0 using 1:2:3 with yerrorlines dt 1 lc 1 pt 6 title 'plug, 30 rpm, coulomb, dt 5e-6', 'fig30-plug-flow-vs-bond.dat' index 1 using 1:2:3 with yerrorlines dt 1 lc 2 pt 6 title 'plug, 70 rpm, coulomb, dt 5e-6', 'fig30-plug-flow-vs-bond.dat' index 2 using 1:2:3 with yerrorlines dt 2 lc 1 pt 8 title 'plug, 30 rpm, cundall-strack + rolling 0.1, dt 2e-5', 'fig30-plug-flow-vs-bond.dat' index 3 using 1:2:3 with yerrorlines dt 2 lc 2 pt 8 title 'plug, 70 rpm, cundall-strack + rolling 0.1, dt 2e-5'
