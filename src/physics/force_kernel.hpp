@@ -104,7 +104,10 @@ class ForceKernel {
   // What a block pass spends on its grains, in units of a listed pair out of contact: each grain
   // (its sums, the wall test, its updates) costs grain_cost, each listed pair 1, and each pair in
   // contact contact_cost (the force). Only where the blocks end depends on these, never a result.
-  static constexpr std::size_t grain_cost = 1, contact_cost = 2;
+  // Chosen by timing the settled 4000-grain pile on 2 threads with the weights (0, 1) (the blocks
+  // of equal listed pairs before), (1, 2), (1, 3), (2, 3) and (1, 4), alternated (README,
+  // Throughput): (2, 3) was the fastest or within 0.5 % of it for every law.
+  static constexpr std::size_t grain_cost = 2, contact_cost = 3;
 
   // accelerations <- forces(grains, t) / mass, torques / inertia; on a committed evaluation the
   // contacts' state advances (see the top of this file).
