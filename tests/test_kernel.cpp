@@ -118,7 +118,9 @@ BOOST_AUTO_TEST_CASE(neighbour_list_holds_every_pair_within_reach_plus_skin) {
     moved.x[7] += 0.49 * skin;
     BOOST_TEST(!list.update(moved, reach, max_radius(g), skin, {0, 0, 0.02, 0.02}));
     moved.x[7] += 0.02 * skin;
+    for (std::size_t i = 0; i < moved.size(); i += 3) moved.y[i] += 0.3 * skin;  // other contacts now
     BOOST_TEST(list.update(moved, reach, max_radius(g), skin, {0, 0, 0.02, 0.02}));
+    BOOST_TEST(contacts_before_agree(list, moved, reach));  // counted afresh, not on the last build's
   }
 }
 

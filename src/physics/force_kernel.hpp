@@ -106,7 +106,8 @@ class ForceKernel {
   // contact contact_cost (the force). Only where the blocks end depends on these, never a result.
   // Chosen by timing the settled 4000-grain pile on 2 threads with the weights (0, 1) (the blocks
   // of equal listed pairs before), (1, 2), (1, 3), (2, 3) and (1, 4), alternated (README,
-  // Throughput): (2, 3) was the fastest or within 0.5 % of it for every law.
+  // Throughput): (2, 3) was within 1.3 % of the fastest for slip-only and the fastest for the
+  // two static-friction laws.
   static constexpr std::size_t grain_cost = 2, contact_cost = 3;
 
   // accelerations <- forces(grains, t) / mass, torques / inertia; on a committed evaluation the

@@ -126,8 +126,9 @@ class NeighbourList {
   std::vector<int> second_start_, second_slot_;         // slots of (a, i), a < i: second_slot_[second_start_[i] ..]
   std::vector<int> contacts_before_;                    // contacts_before()
   std::vector<double> x_at_build_, y_at_build_;
-  std::vector<Block> bands_;                      // bands of cell rows, one per thread of a build
-  std::vector<std::vector<std::int64_t>> found_;  // per band: (i << 32 | j) pairs found during a build
+  std::vector<Block> bands_;  // bands of cell rows, one per thread of a build
+  // Per band: the pairs found during a build, as (i << 32 | j << 1 | in contact).
+  std::vector<std::vector<std::int64_t>> found_;
   double reach_ = -1, skin_ = -1;
   std::uint64_t builds_ = 0;
 };
