@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <ranges>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -574,17 +575,11 @@ class ForceKernel {
     return grain_cost * i + neighbours_.first_slot(static_cast<int>(i)) +
            (contact_cost - 1) * neighbours_.contacts_before(i);
   }
-  // The first grain whose rows' cost before it reaches `cost`.
+  // The first grain whose rows' cost before it reaches `cost`, for a cost up to cost_before(n):
+  // the predicate is false at n, so the search never returns the end of 0 .. n.
   std::size_t first_grain_from_cost(std::size_t cost, std::size_t n) const {
-    std::size_t low = 0, high = n;
-    while (low < high) {
-      const std::size_t mid = low + (high - low) / 2;
-      if (cost_before(mid) < cost)
-        low = mid + 1;
-      else
-        high = mid;
-    }
-    return low;
+    const auto grains = std::views::iota(std::size_t{0}, n + 1);
+    return *std::ranges::partition_point(grains, [&](std::size_t i) { return cost_before(i) < cost; });
   }
 
   // The grains cut into `team` blocks of equal cost (above): a pile and the grains still falling
