@@ -20,6 +20,7 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <set>
 #include <thread>
 #include <utility>
 
@@ -259,17 +260,22 @@ BOOST_AUTO_TEST_CASE(the_parallel_helpers_spread_their_work_over_the_threads_the
   using namespace drumdem;
   const std::size_t n = 4 * parallel_grains;
   use_threads(2);
-  std::vector<int> ran_on(n, -1);
-  for_each_grain(n, [&](std::size_t i) { ran_on[i] = omp_get_thread_num(); });
-  BOOST_TEST(std::count(ran_on.begin(), ran_on.end(), 0) > 0);
-  BOOST_TEST(std::count(ran_on.begin(), ran_on.end(), 1) > 0);
-  BOOST_TEST(std::count(ran_on.begin(), ran_on.end(), -1) == 0);
-  std::vector<int> counted_on(n, -1);
+  // The loops are `omp simd`, in which no OpenMP routine may be called: the threads are told
+  // apart by their std::thread ids instead of omp_get_thread_num().
+  const auto threads_in = [](const std::vector<std::thread::id>& ran_on) {
+    return std::set<std::thread::id>(ran_on.begin(), ran_on.end());
+  };
+  std::vector<std::thread::id> ran_on(n);
+  for_each_grain(n, [&](std::size_t i) { ran_on[i] = std::this_thread::get_id(); });
+  BOOST_TEST(threads_in(ran_on).size() == 2u);
+  BOOST_TEST(!threads_in(ran_on).contains(std::thread::id{}));  // every grain was visited
+  std::vector<std::thread::id> counted_on(n);
   BOOST_TEST(count_grains(n, [&](std::size_t i) {
-               counted_on[i] = omp_get_thread_num();
+               counted_on[i] = std::this_thread::get_id();
                return i % 3 == 0;
              }) == (n + 2) / 3);
-  BOOST_TEST(std::count(counted_on.begin(), counted_on.end(), 1) > 0);
+  BOOST_TEST(threads_in(counted_on).size() == 2u);
+  BOOST_TEST(!threads_in(counted_on).contains(std::thread::id{}));
   BOOST_TEST(team_size(n) == 2);
   BOOST_TEST(team_size(parallel_grains - 1) == 1);  // too few grains to repay a team
 
