@@ -21,4 +21,4 @@ add_library(drumdem_core
   measure/profile.cpp
   measure/dury.cpp)
 target_include_directories(drumdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(drumdem_core PUBLIC toml11::toml11 nlohmann_json::nlohmann_json GSL::gsl OpenMP::OpenMP_CXX)
+target_link_libraries(drumdem_core PUBLIC toml11::toml11 nlohmann_json::nlohmann_json GSL::gsl OpenMP::OpenMP_CXX Boost::headers)

@@ -24,7 +24,8 @@ ContactGeometry overlap_of(double gap, double normal_velocity = 0.0, double meff
           .normal_velocity = normal_velocity,
           .slip_x = 0.0,
           .slip_y = 0.0,
-          .effective_mass = meff};
+          .effective_mass = meff,
+          .root_effective_mass = std::sqrt(meff)};
 }
 }  // namespace
 
@@ -85,7 +86,8 @@ BOOST_AUTO_TEST_CASE(coulomb_friction_opposes_slip_with_mu_times_normal_force) {
                     .normal_velocity = 0.0,
                     .slip_x = 0.0,
                     .slip_y = -0.3,
-                    .effective_mass = 2e-6};  // slip along -y
+                    .effective_mass = 2e-6,
+                    .root_effective_mass = std::sqrt(2e-6)};  // slip along -y
   ContactForce f;
   f.normal = 2e-3;
   friction.add_tangential(c, f);
@@ -124,7 +126,8 @@ BOOST_AUTO_TEST_CASE(coulomb_friction_is_mu_fn_along_the_tangent_against_the_sli
                       .normal_velocity = vn,
                       .slip_x = dvx + spin * ny - vn * nx,
                       .slip_y = dvy - spin * nx - vn * ny,
-                      .effective_mass = 2e-6};
+                      .effective_mass = 2e-6,
+                      .root_effective_mass = std::sqrt(2e-6)};
     ContactForce f;
     f.normal = 2e-3 * (1.0 + uniform(random));
     friction.add_tangential(c, f);
@@ -158,6 +161,7 @@ BOOST_AUTO_TEST_CASE(drum_wall_geometry) {
   BOOST_TEST(c.slip_x == 0.1 + r * 30.0 - 0.05 * 2.0, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(c.slip_y == 0.0);
   BOOST_TEST(c.effective_mass == 4e-6);
+  BOOST_TEST(c.root_effective_mass == std::sqrt(4e-6));
   BOOST_TEST(wall.touches(0.0495 * 0.0495 + 1e-9, r));
   BOOST_TEST(!wall.touches(0.04 * 0.04, r));
 }
@@ -173,7 +177,8 @@ BOOST_AUTO_TEST_CASE(contact_law_composition_adds_only_chosen_effects) {
                     .normal_velocity = -0.05,
                     .slip_x = 0.2,
                     .slip_y = 0.0,
-                    .effective_mass = 2e-6};
+                    .effective_mass = 2e-6,
+                    .root_effective_mass = std::sqrt(2e-6)};
   const ContactForce b = bare.evaluate(c);
   BOOST_TEST(b.normal == 2e-3, boost::test_tools::tolerance(1e-14));
   BOOST_TEST(b.tangential_x == 0.0);

@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "core/grain_order.hpp"
 #include "integrators/integrators.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
@@ -227,9 +228,52 @@ BOOST_AUTO_TEST_CASE(one_kernel_on_another_thread_count_between_builds_gives_the
   });
 }
 
+// A law with a dashpot reads each listed pair's m* and sqrt(m*) from what the kernel kept at
+// the list's build. Re-sorting the grains rebuilds the list with as many pairs as before, but
+// with other grains, of other masses, in most slots: the kernel that has evaluated the old order
+// must then give, bit for bit, what a fresh kernel gives on the new one. For both dashpot laws
+// (slip-only friction reads sqrt(m*) in the normal dashpot; static friction in its tangential
+// one as well), on 1 and 2 threads.
+BOOST_AUTO_TEST_CASE(the_pairs_masses_follow_the_grains_when_they_are_re_sorted) {
+  const Grains before = random_grains(300, 0.01, 12);
+  GrainOrder reversed(before.size());
+  for (std::size_t k = 0; k < reversed.size(); ++k) reversed[k] = static_cast<int>(before.size() - 1 - k);
+  Grains after = before;
+  reorder(after, reversed);
+  const std::size_t threshold = parallel_grains;
+  parallel_grains = 1;
+  for (const FrictionModel model : {FrictionModel::coulomb_slip, FrictionModel::cundall_strack})
+    for (const int threads : {1, 2}) {
+      Scene s = pair_scene(0.5, 0.6, 0.0);
+      s.contact.friction_model = model;
+      s.grains.resize(1);
+      s.grains[0].radius = max_radius(before);
+      s.grains[0].mass = 4e-6;
+      use_threads(threads);
+      with_force_kernel(s, [&](auto& kernel) {
+        auto fresh = kernel;
+        Accelerations old_order, kept, fresh_kernel;
+        kernel.compute(before, Evaluation::trial(0.0), old_order);
+        const std::size_t pairs = kernel.neighbours().pairs();
+        kernel.grains_reordered(reversed);
+        kernel.compute(after, Evaluation::trial(0.0), kept);
+        fresh.compute(after, Evaluation::trial(0.0), fresh_kernel);
+        BOOST_TEST_REQUIRE(kernel.neighbours().builds() == 2u);
+        BOOST_TEST_REQUIRE(kernel.neighbours().pairs() == pairs);  // the same count: only the grains in the slots moved
+        BOOST_TEST(kept.ax == fresh_kernel.ax, friction_model_key(model) << ", " << threads << " threads");
+        BOOST_TEST(kept.ay == fresh_kernel.ay, friction_model_key(model) << ", " << threads << " threads");
+        BOOST_TEST(kept.alpha == fresh_kernel.alpha, friction_model_key(model) << ", " << threads << " threads");
+        return 0;
+      });
+    }
+  parallel_grains = threshold;
+  use_threads(1);
+}
+
 // The blocks of a threaded evaluation hold equal costs, counted here from brute-force contacts:
 // grain_cost a grain, 1 a listed pair, contact_cost a pair in contact. A block's cost is within
-// one row's cost of an equal share (the split is at grains), and the blocks tile the grains.
+// one row's cost of an equal share (the split is at grains), and the blocks tile the grains, for
+// teams of 2, 3, 4 and 8 (more threads than this VM's cores: OpenMP still makes the team).
 BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
   // A 20 x 20 square lattice of equal grains: the bottom half pressed together (every lattice
   // neighbour in contact), the top half apart by half the skin (listed, not in contact).
@@ -270,7 +314,7 @@ BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
     BOOST_TEST_REQUIRE(std::abs(static_cast<double>(cost_up_to_it) - static_cast<double>(total) / 2.0) >
                        3.0 * static_cast<double>(largest_row));
     parallel_grains = 1;
-    for (const int threads : {2, 3}) {
+    for (const int threads : {2, 3, 4, 8}) {
       use_threads(threads);
       kernel.compute(g, Evaluation::trial(0.0), acc);
       const std::vector<Block>& blocks = kernel.blocks();

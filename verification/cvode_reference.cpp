@@ -28,6 +28,7 @@ struct SwitchedLaw {
   static constexpr bool has_state = false;
   static constexpr bool needs_rolling_kinematics = false;
   static constexpr bool needs_frame_rate = false;
+  static constexpr bool needs_effective_mass = Law::needs_effective_mass;
   using State = NoContactState;
   using friction_type = Frictionless;
   using rolling_type = NoRollingResistance;

@@ -23,6 +23,9 @@ struct ContactLaw {
   static constexpr bool has_torque = has_tangential_force || has_couple;
   static constexpr bool needs_rolling_kinematics = drumdem::needs_rolling_kinematics<Rolling>;
   static constexpr bool needs_frame_rate = drumdem::needs_frame_rate<Friction>;
+  static constexpr bool needs_effective_mass =
+      drumdem::needs_effective_mass<Damping> || drumdem::needs_effective_mass<Friction> ||
+      drumdem::needs_effective_mass<Cohesion> || drumdem::needs_effective_mass<Rolling>;
   static_assert(!(declares_has_torque<Damping> || declares_has_torque<Friction> || declares_has_torque<Cohesion> ||
                   declares_has_torque<Rolling>),
                 "an effect declares sets_tangential_force or sets_couple, not has_torque (physics/effect_traits.hpp)");

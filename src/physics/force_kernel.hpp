@@ -17,11 +17,12 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <ranges>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include <boost/iterator/counting_iterator.hpp>
 
 #include "core/grain_order.hpp"
 #include "core/grains.hpp"
@@ -177,6 +178,27 @@ class ForceKernel {
     double* pair_cross = pair_cross_.data();
     double* pair_couple = pair_couple_.data();
     unsigned char* touching = pair_touching_.data();
+    // Each listed pair's m* and sqrt(m*), for a law with a dashpot: they depend on the two masses
+    // alone, so they are computed once per list build instead of once per contact and step (the
+    // same expression, and IEEE division and sqrt are correctly rounded: the same bits). Each
+    // block fills its own rows' slots before it reads any of them.
+    const bool masses_stale = GrainLaw::needs_effective_mass && (rebuilt || pair_mass_.size() != neighbours_.pairs());
+    if (masses_stale) {
+      pair_mass_.resize(neighbours_.pairs());
+      pair_root_mass_.resize(neighbours_.pairs());
+    }
+    double* pair_mass = pair_mass_.data();
+    double* pair_root_mass = pair_root_mass_.data();
+    const auto keep_pair_masses = [&](Block block) {
+      if (!masses_stale) return;
+      for (std::size_t row = block.begin; row < block.end; ++row) {
+        const int i = static_cast<int>(row);
+        neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
+          pair_mass[slot] = mass[i] * mass[j] / (mass[i] + mass[j]);
+          pair_root_mass[slot] = std::sqrt(pair_mass[slot]);
+        });
+      }
+    };
 
     // The force of the listed pair (i, j) into p; false when the two do not interact.
     const auto pair_force = [&](int i, int j, std::size_t slot, ContactEvents& events, PairForce& p) {
@@ -206,7 +228,11 @@ class ForceKernel {
       // Slip of the contact point (MODEL.md §2) minus its normal part (which is vn).
       const double ux = dvx + spin_speed * ny - vn * nx;
       const double uy = dvy - spin_speed * nx - vn * ny;
-      ContactGeometry c{gap, nx, ny, vn, ux, uy, mass[i] * mass[j] / (mass[i] + mass[j])};
+      ContactGeometry c{gap, nx, ny, vn, ux, uy, 0.0, 0.0};
+      if constexpr (GrainLaw::needs_effective_mass) {
+        c.effective_mass = pair_mass[slot];
+        c.root_effective_mass = pair_root_mass[slot];
+      }
       if constexpr (GrainLaw::needs_rolling_kinematics) {
         c.rolling_rate = omega[i] - omega[j];
         c.rolling_radius = radius[i] * radius[j] / radii;
@@ -316,7 +342,11 @@ class ForceKernel {
       const std::size_t blocks = pair_blocks_.size();
       flagged_in_block_.assign(blocks, 0);
       in_block_passes(
-          team, pair_blocks_, [&](Block block, std::size_t k) { crossing_pairs(block, k, pair_events_[k]); },
+          team, pair_blocks_,
+          [&](Block block, std::size_t k) {
+            keep_pair_masses(block);
+            crossing_pairs(block, k, pair_events_[k]);
+          },
           [&](Block block, std::size_t k) {
             zero_sums(block);
             from_earlier_blocks(block, k);
@@ -326,6 +356,7 @@ class ForceKernel {
           });
       for (std::size_t k = 0; k < blocks; ++k) pair_events_[k].merge_canonically(walk_events_[k]);
     } else {
+      keep_pair_masses(Block{0, n});
       zero_sums(Block{0, n});
       walk(Block{0, n}, pair_events_[0], false);
       finish(Block{0, n}, wall_events_[0]);
@@ -576,10 +607,12 @@ class ForceKernel {
            (contact_cost - 1) * neighbours_.contacts_before(i);
   }
   // The first grain whose rows' cost before it reaches `cost`, for a cost up to cost_before(n):
-  // the predicate is false at n, so the search never returns the end of 0 .. n.
+  // the predicate is false at n, so the search never returns the end of 0 .. n. (Boost's
+  // counting iterator, not std::views::iota: clang 14, the sanitizer build's compiler, cannot
+  // compile libstdc++ 12's <ranges>.)
   std::size_t first_grain_from_cost(std::size_t cost, std::size_t n) const {
-    const auto grains = std::views::iota(std::size_t{0}, n + 1);
-    return *std::ranges::partition_point(grains, [&](std::size_t i) { return cost_before(i) < cost; });
+    using Grain = boost::counting_iterator<std::size_t>;
+    return *std::partition_point(Grain(0), Grain(n + 1), [&](std::size_t i) { return cost_before(i) < cost; });
   }
 
   // The grains cut into `team` blocks of equal cost (above): a pile and the grains still falling
@@ -622,6 +655,7 @@ class ForceKernel {
   // Each listed pair's force in the last evaluation (per slot; touching = 0: no contact).
   std::vector<double> pair_force_x_, pair_force_y_, pair_cross_, pair_couple_;
   std::vector<unsigned char> pair_touching_;
+  std::vector<double> pair_mass_, pair_root_mass_;  // per slot: m* and sqrt(m*) (a law with a dashpot)
   // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
   std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
   std::vector<std::size_t> flagged_in_block_;                     // grains after(i) flagged, block by block

@@ -18,7 +18,8 @@ namespace drumdem {
 struct CundallStrackFriction {
   static constexpr const char* name = "cundall-strack (tangential spring, Coulomb cap)";
   static constexpr bool sets_tangential_force = true;
-  static constexpr bool needs_frame_rate = true;  // the spring is fed the slip on the velocities' tangent
+  static constexpr bool needs_frame_rate = true;      // the spring is fed the slip on the velocities' tangent
+  static constexpr bool needs_effective_mass = true;  // its dashpot
   struct State {
     double spring = 0;  // xi, m
   };
@@ -41,7 +42,7 @@ struct CundallStrackFriction {
       s.spring = h.since_onset(c) * feed;
     else
       s.spring += h.before * feed;
-    const double eta = damping_coefficient * std::sqrt(c.effective_mass);
+    const double eta = damping_coefficient * c.root_effective_mass;
     double force = -stiffness * s.spring - eta * slip;
     const double cap = coefficient * std::abs(f.normal);
     if (std::abs(force) > cap) {

@@ -26,10 +26,13 @@ inline double dashpot_coefficient(double restitution, double stiffness) {
 
 struct LinearDashpot {
   static constexpr const char* name = "linear dashpot";
+  static constexpr bool needs_effective_mass = true;
   double coefficient;  // eta / sqrt(m*), from dashpot_coefficient()
 
   double eta(double effective_mass) const { return coefficient * std::sqrt(effective_mass); }
-  double normal_force(const ContactGeometry& c, double) const { return -eta(c.effective_mass) * c.normal_velocity; }
+  double normal_force(const ContactGeometry& c, double) const {
+    return -coefficient * c.root_effective_mass * c.normal_velocity;
+  }
 };
 
 // Option (off by default, not the thesis's): the total normal force spring + dashpot is
@@ -37,6 +40,7 @@ struct LinearDashpot {
 // larger than eps (Schwager & Poeschel 2007); `drumdem verify` measures by how much.
 struct ClippedLinearDashpot {
   static constexpr const char* name = "linear dashpot, attraction clipped";
+  static constexpr bool needs_effective_mass = true;
   LinearDashpot dashpot;
 
   double normal_force(const ContactGeometry& c, double spring_force) const {
