@@ -270,6 +270,71 @@ BOOST_AUTO_TEST_CASE(the_pairs_masses_follow_the_grains_when_they_are_re_sorted)
   use_threads(1);
 }
 
+// Every dashpot that reads m* must say so, or the kernel hands it 0 (effect_traits.hpp).
+static_assert(ContactLaw<LinearDashpot, Frictionless, NoCohesion>::needs_effective_mass);
+static_assert(ContactLaw<ClippedLinearDashpot, Frictionless, NoCohesion>::needs_effective_mass);
+static_assert(ContactLaw<NoDamping, CundallStrackFriction, NoCohesion>::needs_effective_mass);
+static_assert(!ContactLaw<NoDamping, CoulombSlipFriction, NoCohesion>::needs_effective_mass);
+
+// The dashpots' forces on grains of unequal masses against an all-pairs sum written here from
+// MODEL.md §2 (spring k delta plus dashpot -eta vn along n, eta = coefficient sqrt(m_i m_j /
+// (m_i + m_j)); the clipped one never attractive), on 1 and 2 threads: the pair masses kept per
+// slot must be each pair's own (every shipped scene has grains of one mass, where any pair's
+// m* would do).
+BOOST_AUTO_TEST_CASE(the_dashpots_use_each_pairs_own_masses) {
+  const Grains g = random_grains(300, 0.01, 13);
+  const double stiffness = 200.0, coefficient = dashpot_coefficient(0.5, stiffness);
+  std::vector<double> ax(g.size(), 0.0), ay(g.size(), 0.0);
+  const auto expected_for = [&](bool clipped) {
+    std::fill(ax.begin(), ax.end(), 0.0);
+    std::fill(ay.begin(), ay.end(), 0.0);
+    for (const auto& [i, j] : brute_force_pairs(g, 0.0)) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], d = std::hypot(dx, dy);
+      const double nx = dx / d, ny = dy / d;
+      const double vn = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny;
+      const double spring = stiffness * (g.radius[i] + g.radius[j] - d);
+      double dashpot = -coefficient * std::sqrt(g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j])) * vn;
+      if (clipped) dashpot = std::max(dashpot, -spring);
+      const double f = spring + dashpot;
+      ax[static_cast<std::size_t>(i)] += f * nx / g.mass[i];
+      ay[static_cast<std::size_t>(i)] += f * ny / g.mass[i];
+      ax[static_cast<std::size_t>(j)] -= f * nx / g.mass[j];
+      ay[static_cast<std::size_t>(j)] -= f * ny / g.mass[j];
+    }
+  };
+  const auto largest_gap = [&](const Accelerations& a) {
+    double gap = 0, scale = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      gap = std::max({gap, std::abs(a.ax[i] - ax[i]), std::abs(a.ay[i] - ay[i])});
+      scale = std::max({scale, std::abs(ax[i]), std::abs(ay[i])});
+    }
+    return gap / scale;
+  };
+  KernelSettings settings;
+  settings.max_radius = max_radius(g);
+  const std::size_t threshold = parallel_grains;
+  parallel_grains = 1;
+  for (const int threads : {1, 2}) {
+    use_threads(threads);
+    using Plain = ContactLaw<LinearDashpot, Frictionless, NoCohesion>;
+    using Clipped = ContactLaw<ClippedLinearDashpot, Frictionless, NoCohesion>;
+    Accelerations a;
+    ForceKernel<Plain, Plain> plain(Plain{{stiffness}, {coefficient}, {}, {}},
+                                    Plain{{stiffness}, {coefficient}, {}, {}}, settings);
+    plain.compute(g, Evaluation::trial(0.0), a);
+    expected_for(false);
+    BOOST_TEST(largest_gap(a) < 1e-12, threads << " threads, linear dashpot: " << largest_gap(a));
+    const LinearDashpot dashpot{coefficient};
+    ForceKernel<Clipped, Clipped> clipped(Clipped{{stiffness}, {dashpot}, {}, {}},
+                                          Clipped{{stiffness}, {dashpot}, {}, {}}, settings);
+    clipped.compute(g, Evaluation::trial(0.0), a);
+    expected_for(true);
+    BOOST_TEST(largest_gap(a) < 1e-12, threads << " threads, clipped dashpot: " << largest_gap(a));
+  }
+  parallel_grains = threshold;
+  use_threads(1);
+}
+
 // The blocks of a threaded evaluation hold equal costs, counted here from brute-force contacts:
 // grain_cost a grain, 1 a listed pair, contact_cost a pair in contact. A block's cost is within
 // one row's cost of an equal share (the split is at grains), and the blocks tile the grains, for
