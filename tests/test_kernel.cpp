@@ -338,7 +338,8 @@ BOOST_AUTO_TEST_CASE(the_dashpots_use_each_pairs_own_masses) {
 // The blocks of a threaded evaluation hold equal costs, counted here from brute-force contacts:
 // grain_cost a grain, 1 a listed pair, contact_cost a pair in contact. A block's cost is within
 // one row's cost of an equal share (the split is at grains), and the blocks tile the grains, for
-// teams of 2, 3, 4 and 8 (more threads than this VM's cores: OpenMP still makes the team).
+// teams of 2, 3, 4 and 8 (more threads than this VM's cores: OpenMP still makes the team; 2 and
+// 3 under the sanitizers).
 BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
   // A 20 x 20 square lattice of equal grains: the bottom half pressed together (every lattice
   // neighbour in contact), the top half apart by half the skin (listed, not in contact).
@@ -379,7 +380,12 @@ BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
     BOOST_TEST_REQUIRE(std::abs(static_cast<double>(cost_up_to_it) - static_cast<double>(total) / 2.0) >
                        3.0 * static_cast<double>(largest_row));
     parallel_grains = 1;
-    for (const int threads : {2, 3, 4, 8}) {
+#ifdef DRUMDEM_SANITIZED
+    const std::vector<int> teams = {2, 3};  // not 4 or 8 under ASan: libomp's leak (see above)
+#else
+    const std::vector<int> teams = {2, 3, 4, 8};
+#endif
+    for (const int threads : teams) {
       use_threads(threads);
       kernel.compute(g, Evaluation::trial(0.0), acc);
       const std::vector<Block>& blocks = kernel.blocks();
