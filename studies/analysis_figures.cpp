@@ -30,9 +30,13 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
       g << p.derivative_depth[k] / R << "," << p.derivative[k] << "\n";
   }
   {
-    std::ofstream f(dir / "theta_mid.csv");
-    f << "frame,theta_mid_deg\n";
-    for (std::size_t k = 0; k < s.mid_angle_per_frame.size(); ++k) f << k << "," << s.mid_angle_per_frame[k] << "\n";
+    // The angles' time series: intermittent avalanches and slumps show here, not in the means.
+    std::ofstream f(dir / "angles.csv");
+    f.precision(10);
+    f << "time,angle_global_deg,angle_bottom_deg,angle_mid_deg,angle_top_deg\n";
+    for (std::size_t k = 0; k < s.angle_frames.size(); ++k)
+      f << run.frames[static_cast<std::size_t>(s.angle_frames[k])].time << "," << s.global_angle_per_frame[k] << ","
+        << s.bottom_angle_per_frame[k] << "," << s.mid_angle_per_frame[k] << "," << s.top_angle_per_frame[k] << "\n";
   }
   const double a = s.global.slope, b = s.global.intercept, n = std::sqrt(1 + a * a);
   const double mx = -a * b / (1 + a * a), my = b / (1 + a * a);
@@ -84,9 +88,10 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
   std::ostringstream theta;
   theta << "set terminal pngcairo size 900,500 enhanced font 'Sans,11'\nset output 'theta_mid.png'\nset datafile "
            "separator ','\n"
-        << "set xlabel 'analysed frame'\nset ylabel '{/Symbol q}_{mid} (deg)'\nset grid\nset key top right\n"
-        << "set title 'central surface angle over frames'\n"
-        << "plot 'theta_mid.csv' every ::1 using 1:2 with linespoints pt 7 title '{/Symbol q}_{mid}'\n";
+        << "set xlabel 't (s)'\nset ylabel 'angle (deg)'\nset grid\nset key top right\n"
+        << "set title 'central and global surface angles, frame by frame'\n"
+        << "plot 'angles.csv' every ::1 using 1:4 with linespoints pt 7 title '{/Symbol q}_{mid}', "
+        << "'angles.csv' every ::1 using 1:2 with linespoints pt 6 title 'global'\n";
   run_gnuplot(dir / "theta_mid.gp", theta.str());
 }
 

@@ -3,7 +3,7 @@
 //  snapshot.png      a frame, grains coloured by speed, the fitted surface and its normal (thesis Fig. 22, 25)
 //  surface.png       the surface points of all frames and the three local fits (Fig. 33)
 //  profile.png       rotating-frame velocity and its derivative against depth d/R (Fig. 23, 28)
-//  theta_mid.png     theta_mid over time (Fig. 50)
+//  theta_mid.png     theta_mid and the global angle over time (Fig. 50), from angles.csv (every angle per frame)
 #include <filesystem>
 
 #include "measure/profile.hpp"

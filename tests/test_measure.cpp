@@ -314,6 +314,19 @@ BOOST_AUTO_TEST_CASE(curved_surface_angles_match_their_exact_values) {
   }
 }
 
+// A frame with too few surface points has no per-frame angles: the ones that follow keep the
+// names of their own frames (angles.csv gives each row its frame's time from them).
+BOOST_AUTO_TEST_CASE(the_per_frame_angles_name_their_frames_when_a_frame_has_none) {
+  Grains few;  // five grains on the drum's floor: five surface points, fewer than a fit needs
+  for (int k = -2; k <= 2; ++k) few.add(2 * r * k, -R + 2 * r, 0, 0, 0, r, 4e-6, 0.5);
+  const auto dir = write_run("frame-without-angles", {pile([](double x) { return 0.3 * x; }), few,
+                                                      pile([](double x) { return 0.4 * x; })});
+  const SurfaceAnalysis s = analyse_surface(read_run(dir, 0));
+  BOOST_TEST(s.angle_frames == (std::vector<int>{0, 2}), boost::test_tools::per_element());
+  BOOST_TEST(s.global_angle_per_frame.size() == 2u);
+  BOOST_TEST(s.mid_angle_per_frame.size() == 2u);
+}
+
 BOOST_AUTO_TEST_CASE(an_oscillating_surface_gives_its_fluctuations) {
   // theta_mid(t) = 25 + 3 sin(2 pi k / 8) degrees over 16 frames: sigma of a sampled sine.
   std::vector<Grains> frames;
@@ -620,8 +633,28 @@ BOOST_AUTO_TEST_CASE(analyse_command_writes_measurements_and_figures, *boost::un
   BOOST_TEST(std::abs(m["angle_global_deg"].get<double>() - 28.25) < 0.5);
   BOOST_TEST(m["angle_global_deg_uncertainty"].get<double>() > 0.0);
   for (const char* figure :
-       {"snapshot.png", "surface.png", "profile.png", "theta_mid.png", "profile.csv", "surface.csv"})
+       {"snapshot.png", "surface.png", "profile.png", "theta_mid.png", "profile.csv", "surface.csv", "angles.csv"})
     BOOST_TEST(fs::exists(dir / "analysis" / figure), figure);
+  // The angles' time series: one row per frame at the frame's time (write_run: 0.25 s apart),
+  // the global angle alternating 28 and 28.5 deg. The per-frame fits of these piles were
+  // measured within 0.11 deg of their exact angles (above); bound 0.3.
+  std::ifstream angles(dir / "analysis" / "angles.csv");
+  std::string line;
+  std::getline(angles, line);
+  BOOST_TEST(line == "time,angle_global_deg,angle_bottom_deg,angle_mid_deg,angle_top_deg");
+  int rows = 0;
+  while (std::getline(angles, line)) {
+    double time = 0, global = 0;
+    char comma = 0;
+    std::istringstream row(line);
+    row >> time >> comma >> global;
+    BOOST_TEST_CONTEXT("angles.csv row " << rows << ": " << line) {
+      BOOST_TEST(time == 0.25 * rows);
+      BOOST_TEST(std::abs(global - (28.0 + 0.5 * (rows % 2))) < 0.3);
+    }
+    ++rows;
+  }
+  BOOST_TEST(rows == 6);
   // A drum-less run is a clear error, not a crash.
   const auto no_drum = write_run("command-no-drum", {pile([](double x) { return 0.2 * x; })}, false);
   BOOST_TEST(WEXITSTATUS(std::system(

@@ -93,9 +93,11 @@ SurfaceAnalysis analyse_surface(const RunFrames& run) {
   // Per frame.
   std::vector<std::vector<SurfacePoint>> by_frame(run.frames.size());
   for (const auto& p : out.points) by_frame[static_cast<std::size_t>(p.frame)].push_back(p);
-  for (auto& pts : by_frame) {
+  for (std::size_t frame = 0; frame < by_frame.size(); ++frame) {
+    const auto& pts = by_frame[frame];
     if (pts.size() < 8) continue;
     const std::size_t m = pts.size();
+    out.angle_frames.push_back(static_cast<int>(frame));
     out.global_angle_per_frame.push_back(fit_line(pts, 0, m).angle_degrees());
     out.bottom_angle_per_frame.push_back(fit_line(pts, 0, m / 4).angle_degrees());
     out.mid_angle_per_frame.push_back(fit_line(pts, m / 4, m - m / 4).angle_degrees());

@@ -13,7 +13,8 @@
 //  - Local angles: the kept points of all frames sorted by x, split by count into the first
 //    quarter, the central half and the last quarter, one least-squares line each.
 //  - theta_mid per frame: the same central-half fit on one frame's points; its standard
-//    deviation over frames is the temporal fluctuation.
+//    deviation over frames is the temporal fluctuation. The global and the other local angles
+//    are fitted per frame the same way; a frame with fewer than 8 kept points has none.
 //  - Spatio-temporal fluctuation: for each kept column the standard deviation over frames of
 //    its surface height; the mean over the central 50% of kept columns, divided by d.
 #include <vector>
@@ -43,6 +44,7 @@ struct SurfaceAnalysis {
   LineFit global, bottom, mid, top;
   std::vector<double> global_angle_per_frame, bottom_angle_per_frame, mid_angle_per_frame,
       top_angle_per_frame;        // degrees
+  std::vector<int> angle_frames;  // the frame (position in RunFrames::frames) of each per-frame angle
   double fluctuation_over_d = 0;  // spatio-temporal <sigma> / d
 };
 
