@@ -36,6 +36,15 @@ const Scene& thesis_scene(bool cohesive) {
   return cohesive ? sticky : plain;
 }
 
+// How often the neighbour list was rebuilt and how many pairs it lists: what its skin trades.
+template <class Kernel>
+void count_list_use(benchmark::State& state, const Kernel& kernel, const Grains& grains) {
+  state.counters["neighbour_builds_per_step"] =
+      static_cast<double>(kernel.neighbours().builds()) / static_cast<double>(state.iterations());
+  state.counters["listed_pairs_per_grain"] =
+      static_cast<double>(kernel.neighbours().pairs()) / static_cast<double>(grains.size());
+}
+
 // The pile after 0.3 s of the thesis drum from its fill (the grains have fallen and the pile
 // rotates); computed once per process.
 const Grains& settled_pile(bool cohesive) {
@@ -73,10 +82,7 @@ void drum_steps(benchmark::State& state) {
       scheme.step(grains, kernel, t, scene.integrator.dt);
       t += scene.integrator.dt;
     }
-    state.counters["neighbour_builds_per_step"] =
-        static_cast<double>(kernel.neighbours().builds()) / static_cast<double>(state.iterations());
-    state.counters["listed_pairs_per_grain"] =
-        static_cast<double>(kernel.neighbours().pairs()) / static_cast<double>(grains.size());
+    count_list_use(state, kernel, grains);
     return 0;
   });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
@@ -103,6 +109,7 @@ void friction_laws(benchmark::State& state) {
       scheme.step(grains, kernel, t, scene.integrator.dt);
       t += scene.integrator.dt;
     }
+    count_list_use(state, kernel, grains);
     return 0;
   });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));

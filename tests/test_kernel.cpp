@@ -344,7 +344,7 @@ BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
   // A 20 x 20 square lattice of equal grains: the bottom half pressed together (every lattice
   // neighbour in contact), the top half apart by half the skin (listed, not in contact).
   Grains g;
-  const double r = 5e-4, skin = 0.2 * r;
+  const double r = 5e-4, skin = KernelSettings{}.skin_fraction * r;  // the kernel's own skin
   for (int row = 0; row < 20; ++row)
     for (int column = 0; column < 20; ++column) {
       const double spacing = row < 10 ? 1.98 * r : 2 * r + 0.5 * skin;

@@ -319,8 +319,8 @@ BOOST_AUTO_TEST_CASE(curved_surface_angles_match_their_exact_values) {
 BOOST_AUTO_TEST_CASE(the_per_frame_angles_name_their_frames_when_a_frame_has_none) {
   Grains few;  // five grains on the drum's floor: five surface points, fewer than a fit needs
   for (int k = -2; k <= 2; ++k) few.add(2 * r * k, -R + 2 * r, 0, 0, 0, r, 4e-6, 0.5);
-  const auto dir = write_run("frame-without-angles", {pile([](double x) { return 0.3 * x; }), few,
-                                                      pile([](double x) { return 0.4 * x; })});
+  const auto dir = write_run("frame-without-angles",
+                             {pile([](double x) { return 0.3 * x; }), few, pile([](double x) { return 0.4 * x; })});
   const SurfaceAnalysis s = analyse_surface(read_run(dir, 0));
   BOOST_TEST(s.angle_frames == (std::vector<int>{0, 2}), boost::test_tools::per_element());
   BOOST_TEST(s.global_angle_per_frame.size() == 2u);

@@ -89,7 +89,14 @@ struct KernelSettings {
   Gravity gravity{0.0};
   double max_radius = 0;                // m, sets the cell side
   double overlap_fault_fraction = 0.2;  // an overlap above this fraction of a radius is a fault
-  double skin_fraction = 0.2;           // neighbour-list skin, as a fraction of max_radius
+  // The neighbour list's skin, as a fraction of max_radius. No result depends on it (a listed pair
+  // out of reach adds nothing; a test runs 5 % and 50 % to the same bits), only the cost: a wider
+  // skin lists more pairs and rebuilds less often. Timed on the settled 4000-grain pile (README,
+  // Throughput): 0.5 against 0.2 lists 2.6 pairs a grain instead of 2.2 and rebuilds every 48
+  // steps instead of 19: 3-7 % faster on one thread and 7-12 % on two without cohesion, as fast
+  // with it (0.8 is no faster without cohesion and 6-9 % slower with it, where the reach widens
+  // the listed ring).
+  double skin_fraction = 0.5;
 };
 
 template <class GrainLaw, class WallLaw>
@@ -113,7 +120,9 @@ class ForceKernel {
   static constexpr std::size_t grain_cost = 2, contact_cost = 3;
 
   // accelerations <- forces(grains, t) / mass, torques / inertia; on a committed evaluation the
-  // contacts' state advances (see the top of this file).
+  // contacts' state advances (see the top of this file). Precondition: no grain's mass changes
+  // between two builds of the neighbour list, since each listed pair's m* is kept from its build
+  // (nothing in drumdem changes a mass; a re-sort, which moves them, rebuilds the list).
   //
   // A scheme's per-grain updates around the force can ride in the kernel's own passes over the
   // grains instead of parallel loops of their own (each loop starts the threads and meets a
@@ -384,10 +393,16 @@ class ForceKernel {
     return flagged;
   }
 
-  // The order that puts the grains cell by cell on this kernel's grid (core/grain_order.hpp).
+  // The order that puts the grains cell by cell (core/grain_order.hpp): neighbours next to each
+  // other in memory. The order sets the order forces are summed in, so its cells keep the side
+  // they had while the list's skin was 0.2 R_max: a run re-sorted into it keeps its bits whatever
+  // the skin (any side near 2 R_max puts neighbours together as well).
+  static constexpr double order_cell_skin_fraction = 0.2;
   GrainOrder cell_order(const Grains& g) const {
-    const double skin = settings_.skin_fraction * settings_.max_radius;
-    return drumdem::cell_order(g, 2.0 * settings_.max_radius + grain_law_.reach() + skin, bounds(g));
+    // (The expression the side had then, term for term, so it rounds the same.)
+    const double side =
+        2.0 * settings_.max_radius + grain_law_.reach() + order_cell_skin_fraction * settings_.max_radius;
+    return drumdem::cell_order(g, side, bounds(g));
   }
 
   // The grains have been reordered (order[k]: the place before of the grain now at k): each
