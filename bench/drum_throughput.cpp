@@ -189,7 +189,7 @@ void neighbour_build(benchmark::State& state) {
   NeighbourList list;
   for (auto _ : state) {
     list.forget();
-    list.update(grains, 0.0, max_radius, 0.2 * max_radius, Box{-drum, -drum, drum, drum});
+    list.update(grains, 0.0, max_radius, KernelSettings{}.skin_fraction * max_radius, Box{-drum, -drum, drum, drum});
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
   state.SetLabel(std::to_string(state.range(0)) + " thread(s), " + std::to_string(list.pairs()) + " listed pairs");

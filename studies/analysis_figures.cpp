@@ -8,6 +8,15 @@
 
 namespace drumdem {
 
+void write_angles_csv(const RunFrames& run, const SurfaceAnalysis& s, const std::filesystem::path& file) {
+  std::ofstream f(file);
+  f.precision(10);
+  f << "time,angle_global_deg,angle_bottom_deg,angle_mid_deg,angle_top_deg\n";
+  for (std::size_t k = 0; k < s.angle_frames.size(); ++k)
+    f << run.frames[static_cast<std::size_t>(s.angle_frames[k])].time << "," << s.global_angle_per_frame[k] << ","
+      << s.bottom_angle_per_frame[k] << "," << s.mid_angle_per_frame[k] << "," << s.top_angle_per_frame[k] << "\n";
+}
+
 void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, const VelocityProfile& p,
                             const std::filesystem::path& dir) {
   const double R = *run.drum_radius;
@@ -29,15 +38,7 @@ void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& s, cons
     for (std::size_t k = 0; k < p.derivative.size(); ++k)
       g << p.derivative_depth[k] / R << "," << p.derivative[k] << "\n";
   }
-  {
-    // The angles' time series: intermittent avalanches and slumps show here, not in the means.
-    std::ofstream f(dir / "angles.csv");
-    f.precision(10);
-    f << "time,angle_global_deg,angle_bottom_deg,angle_mid_deg,angle_top_deg\n";
-    for (std::size_t k = 0; k < s.angle_frames.size(); ++k)
-      f << run.frames[static_cast<std::size_t>(s.angle_frames[k])].time << "," << s.global_angle_per_frame[k] << ","
-        << s.bottom_angle_per_frame[k] << "," << s.mid_angle_per_frame[k] << "," << s.top_angle_per_frame[k] << "\n";
-  }
+  write_angles_csv(run, s, dir / "angles.csv");
   const double a = s.global.slope, b = s.global.intercept, n = std::sqrt(1 + a * a);
   const double mx = -a * b / (1 + a * a), my = b / (1 + a * a);
   std::ostringstream snap;

@@ -12,6 +12,10 @@
 
 namespace drumdem {
 
+// The angles' time series, one row per frame with a fit (its time, then the global, bottom, mid
+// and top angles): intermittent avalanches and slumps show here, not in the means.
+void write_angles_csv(const RunFrames& run, const SurfaceAnalysis& surface, const std::filesystem::path& file);
+
 void write_analysis_figures(const RunFrames& run, const SurfaceAnalysis& surface, const VelocityProfile& profile,
                             const std::filesystem::path& directory);
 

@@ -18,6 +18,7 @@
 #include "measure/run_frames.hpp"
 #include "measure/statistics.hpp"
 #include "measure/surface.hpp"
+#include "studies/analysis_figures.hpp"
 
 namespace fs = std::filesystem;
 using namespace drumdem;
@@ -323,8 +324,35 @@ BOOST_AUTO_TEST_CASE(the_per_frame_angles_name_their_frames_when_a_frame_has_non
                              {pile([](double x) { return 0.3 * x; }), few, pile([](double x) { return 0.4 * x; })});
   const SurfaceAnalysis s = analyse_surface(read_run(dir, 0));
   BOOST_TEST(s.angle_frames == (std::vector<int>{0, 2}), boost::test_tools::per_element());
-  BOOST_TEST(s.global_angle_per_frame.size() == 2u);
-  BOOST_TEST(s.mid_angle_per_frame.size() == 2u);
+  for (const auto* angles :
+       {&s.global_angle_per_frame, &s.bottom_angle_per_frame, &s.mid_angle_per_frame, &s.top_angle_per_frame})
+    BOOST_TEST(angles->size() == 2u);
+  // The two piles' slopes are 0.3 and 0.4 (16.7 and 21.8 deg; fits within 0.3 deg, above).
+  BOOST_TEST(std::abs(s.global_angle_per_frame[0] - degrees(std::atan(0.3))) < 0.3);
+  BOOST_TEST(std::abs(s.global_angle_per_frame[1] - degrees(std::atan(0.4))) < 0.3);
+  // angles.csv: frame 2's time (write_run: 0.25 s apart) on the second row, and each column the
+  // angle it names, to the 10 digits written.
+  const auto file = dir / "angles.csv";
+  write_angles_csv(read_run(dir, 0), s, file);
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  BOOST_TEST(line == "time,angle_global_deg,angle_bottom_deg,angle_mid_deg,angle_top_deg");
+  for (std::size_t row = 0; row < 2; ++row) {
+    BOOST_TEST_REQUIRE(static_cast<bool>(std::getline(in, line)));
+    std::istringstream fields(line);
+    std::vector<double> v(5);
+    char comma = 0;
+    fields >> v[0];
+    for (std::size_t c = 1; c < 5; ++c) fields >> comma >> v[c];
+    BOOST_TEST_CONTEXT("row " << row << ": " << line) {
+      BOOST_TEST(v[0] == 0.5 * static_cast<double>(row));
+      const double expected[] = {s.global_angle_per_frame[row], s.bottom_angle_per_frame[row],
+                                 s.mid_angle_per_frame[row], s.top_angle_per_frame[row]};
+      for (std::size_t c = 0; c < 4; ++c) BOOST_TEST(std::abs(v[c + 1] - expected[c]) < 1e-7 * std::abs(expected[c]));
+    }
+  }
+  BOOST_TEST(!std::getline(in, line));
 }
 
 BOOST_AUTO_TEST_CASE(an_oscillating_surface_gives_its_fluctuations) {

@@ -94,8 +94,8 @@ struct KernelSettings {
   // skin lists more pairs and rebuilds less often. Timed on the settled 4000-grain pile (README,
   // Throughput): 0.5 against 0.2 lists 2.6 pairs a grain instead of 2.2 and rebuilds every 48
   // steps instead of 19: 3-7 % faster on one thread and 7-12 % on two without cohesion, as fast
-  // with it (0.8 is no faster without cohesion and 6-9 % slower with it, where the reach widens
-  // the listed ring).
+  // with it (0.8 is no faster without cohesion and 5-9 % slower than 0.5 with it, where the reach
+  // widens the listed ring).
   double skin_fraction = 0.5;
 };
 
