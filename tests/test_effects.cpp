@@ -24,7 +24,6 @@ ContactGeometry overlap_of(double gap, double normal_velocity = 0.0, double meff
           .normal_velocity = normal_velocity,
           .slip_x = 0.0,
           .slip_y = 0.0,
-          .effective_mass = meff,
           .root_effective_mass = std::sqrt(meff)};
 }
 }  // namespace
@@ -86,7 +85,6 @@ BOOST_AUTO_TEST_CASE(coulomb_friction_opposes_slip_with_mu_times_normal_force) {
                     .normal_velocity = 0.0,
                     .slip_x = 0.0,
                     .slip_y = -0.3,
-                    .effective_mass = 2e-6,
                     .root_effective_mass = std::sqrt(2e-6)};  // slip along -y
   ContactForce f;
   f.normal = 2e-3;
@@ -126,7 +124,6 @@ BOOST_AUTO_TEST_CASE(coulomb_friction_is_mu_fn_along_the_tangent_against_the_sli
                       .normal_velocity = vn,
                       .slip_x = dvx + spin * ny - vn * nx,
                       .slip_y = dvy - spin * nx - vn * ny,
-                      .effective_mass = 2e-6,
                       .root_effective_mass = std::sqrt(2e-6)};
     ContactForce f;
     f.normal = 2e-3 * (1.0 + uniform(random));
@@ -160,7 +157,6 @@ BOOST_AUTO_TEST_CASE(drum_wall_geometry) {
   // slip = v + omega x (-n r) + omega_d x (n R) = 0.1 + r*30 - R*2 along x.
   BOOST_TEST(c.slip_x == 0.1 + r * 30.0 - 0.05 * 2.0, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(c.slip_y == 0.0);
-  BOOST_TEST(c.effective_mass == 4e-6);
   BOOST_TEST(c.root_effective_mass == std::sqrt(4e-6));
   BOOST_TEST(wall.touches(0.0495 * 0.0495 + 1e-9, r));
   BOOST_TEST(!wall.touches(0.04 * 0.04, r));
@@ -177,7 +173,6 @@ BOOST_AUTO_TEST_CASE(contact_law_composition_adds_only_chosen_effects) {
                     .normal_velocity = -0.05,
                     .slip_x = 0.2,
                     .slip_y = 0.0,
-                    .effective_mass = 2e-6,
                     .root_effective_mass = std::sqrt(2e-6)};
   const ContactForce b = bare.evaluate(c);
   BOOST_TEST(b.normal == 2e-3, boost::test_tools::tolerance(1e-14));

@@ -10,9 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/grain_order.hpp"
 #include "integrators/integrators.hpp"
 #include "io/checkpoint.hpp"
 #include "physics/kernel_factory.hpp"
+#include "physics/parallel.hpp"
 #include "scene/initial_state.hpp"
 
 namespace {
@@ -41,22 +43,39 @@ struct Outcome {
   Grains grains;
   ContactHistory history;
   std::uint64_t builds = 0;
+  int sorts = 0;  // re-sorts that moved grains
 };
 
-// Steps the drum `steps` times with velocity leapfrog on a kernel with the given skin.
-Outcome run_drum(const Scene& s, double skin_fraction, int steps) {
+// Steps the drum `steps` times with velocity leapfrog on a kernel with the given skin, on
+// `threads` threads (every pass through the threaded blocks, however few the grains), and every
+// `sort_every` steps (0: never) puts the grains in cell order as a run does (simulation.cpp).
+Outcome run_drum(const Scene& s, double skin_fraction, int steps, int threads = 1, int sort_every = 0) {
   Outcome out{initial_grains(s), {}, 0};
+  const std::size_t threshold = parallel_grains;
+  parallel_grains = 1;
+  use_threads(threads);
   with_force_kernel(s, [&](auto& kernel) {
     auto settings = kernel.settings();
     settings.skin_fraction = skin_fraction;
     std::decay_t<decltype(kernel)> tuned(kernel.grain_law(), kernel.wall_law(), settings);
     VelocityLeapfrog scheme;
     scheme.start(out.grains, tuned, 0.0);
-    for (int step = 0; step < steps; ++step) scheme.step(out.grains, tuned, step * s.integrator.dt, s.integrator.dt);
+    for (int step = 0; step < steps; ++step) {
+      scheme.step(out.grains, tuned, step * s.integrator.dt, s.integrator.dt);
+      if (sort_every == 0 || (step + 1) % sort_every != 0) continue;
+      const GrainOrder order = tuned.cell_order(out.grains);
+      if (is_identity(order)) continue;
+      reorder(out.grains, order);
+      reorder(scheme.acc, order);
+      tuned.grains_reordered(order);
+      ++out.sorts;
+    }
     out.history = tuned.history();
     out.builds = tuned.neighbours().builds();
     return 0;
   });
+  parallel_grains = threshold;
+  use_threads(1);
   return out;
 }
 
@@ -84,6 +103,38 @@ BOOST_DATA_TEST_CASE(the_skin_does_not_change_a_bit_with_contact_history, boost:
   BOOST_TEST(thin.history.wall_values == thick.history.wall_values);
   BOOST_TEST(thin.history.fields == (law == 0 ? std::vector<std::string>{"tangential_spring"}
                                               : std::vector<std::string>{"tangential_spring", "rolling_moment"}));
+}
+
+// The same through re-sorts and threads, which the test above does not take: the grains put in
+// cell order every 250 steps (each re-sort hands the springs to the grains' new places and
+// rebuilds the list) and the kernel's threaded blocks on 2 threads, for both skins. Every run
+// must give the one-thread, 0.5-skin run's grains and springs, bit for bit.
+BOOST_DATA_TEST_CASE(the_skin_does_not_change_a_bit_through_re_sorts_on_threads, boost::unit_test::data::make({0, 1}),
+                     law) {
+  const Scene s = drum_with(stateful_laws[law].first, stateful_laws[law].second);
+  const Outcome reference = run_drum(s, 0.5, 4000, 1, 250);
+  BOOST_TEST_MESSAGE("re-sorts that moved grains: " << reference.sorts
+                                                    << " of 16; builds (skin 0.5 R): " << reference.builds);
+  BOOST_TEST(reference.sorts >= 4);  // the falling pile mixes: the sorts move grains
+  BOOST_TEST(reference.grains.id != initial_grains(s).id);
+  BOOST_TEST(reference.history.pairs() > 40u);
+  for (const double skin : {0.05, 0.5})
+    for (const int threads : {1, 2}) {
+      if (skin == 0.5 && threads == 1) continue;
+      BOOST_TEST_CONTEXT("skin " << skin << " R, " << threads << " threads") {
+        const Outcome other = run_drum(s, skin, 4000, threads, 250);
+        if (skin == 0.05) BOOST_TEST(other.builds > 2 * reference.builds);
+        BOOST_TEST(other.sorts == reference.sorts);
+        BOOST_TEST(other.grains.id == reference.grains.id);
+        BOOST_TEST(other.grains.x == reference.grains.x);
+        BOOST_TEST(other.grains.vx == reference.grains.vx);
+        BOOST_TEST(other.grains.omega == reference.grains.omega);
+        BOOST_TEST(other.history.first == reference.history.first);
+        BOOST_TEST(other.history.second == reference.history.second);
+        BOOST_TEST(other.history.pair_values == reference.history.pair_values);
+        BOOST_TEST(other.history.wall_values == reference.history.wall_values);
+      }
+    }
 }
 
 // The slip-only law carries nothing; the spring law carries one number per contact, and the

@@ -11,10 +11,10 @@ struct ContactGeometry {
   double nx, ny;           // unit normal from the partner towards grain i
   double normal_velocity;  // d(delta)/dt = (v_i - v_partner) . n, m/s
   double slip_x, slip_y;   // tangential part of the contact-point velocity of i relative to the partner, m/s
-  // Filled for a pair only for a law that reads them (ContactLaw::needs_effective_mass), always
-  // for the wall:
-  double effective_mass;       // m* = m_i m_j / (m_i + m_j) for a pair, m_i for the wall, kg
-  double root_effective_mass;  // sqrt(m*), kg^1/2: the dashpots' factor (kept per listed pair)
+  // Filled for a pair only for a law that reads it (ContactLaw::needs_effective_mass), always
+  // for the wall. m* = m_i m_j / (m_i + m_j) for a pair, m_i for the wall; the dashpots read only
+  // its root, so that is all a contact carries (and the kernel keeps per listed pair).
+  double root_effective_mass = 0;  // sqrt(m*), kg^1/2
   // Filled only for a law with rolling resistance (ContactLaw::needs_rolling_kinematics):
   double rolling_rate = 0;     // omega_i - omega_partner (wall: omega_i - omega_d), rad/s
   double rolling_radius = 0;   // R_i R_j / (R_i + R_j) (wall: R_i), m

@@ -7,8 +7,8 @@
 //                                                own (+ on grain i, - on its partner);
 //   static constexpr bool needs_rolling_kinematics  it reads ContactGeometry::rolling_*;
 //   static constexpr bool needs_frame_rate       it reads ContactGeometry::frame_rate;
-//   static constexpr bool needs_effective_mass   it reads ContactGeometry::effective_mass or
-//                                                root_effective_mass (a dashpot);
+//   static constexpr bool needs_effective_mass   it reads ContactGeometry::root_effective_mass
+//                                                (a dashpot);
 //   struct State { double ...; } and state_name  it carries state with each contact (a spring):
 //                                                the kernel keeps one State per listed pair and
 //                                                one per grain for the wall, hands it to the

@@ -187,24 +187,20 @@ class ForceKernel {
     double* pair_cross = pair_cross_.data();
     double* pair_couple = pair_couple_.data();
     unsigned char* touching = pair_touching_.data();
-    // Each listed pair's m* and sqrt(m*), for a law with a dashpot: they depend on the two masses
-    // alone, so they are computed once per list build instead of once per contact and step (the
-    // same expression, and IEEE division and sqrt are correctly rounded: the same bits). Each
-    // block fills its own rows' slots before it reads any of them.
-    const bool masses_stale = GrainLaw::needs_effective_mass && (rebuilt || pair_mass_.size() != neighbours_.pairs());
-    if (masses_stale) {
-      pair_mass_.resize(neighbours_.pairs());
-      pair_root_mass_.resize(neighbours_.pairs());
-    }
-    double* pair_mass = pair_mass_.data();
+    // Each listed pair's sqrt(m*), for a law with a dashpot: it depends on the two masses alone,
+    // so it is computed once per list build instead of once per contact and step (the same
+    // expression, and IEEE division and sqrt are correctly rounded: the same bits). Each block
+    // fills its own rows' slots before it reads any of them.
+    const bool masses_stale =
+        GrainLaw::needs_effective_mass && (rebuilt || pair_root_mass_.size() != neighbours_.pairs());
+    if (masses_stale) pair_root_mass_.resize(neighbours_.pairs());
     double* pair_root_mass = pair_root_mass_.data();
     const auto keep_pair_masses = [&](Block block) {
       if (!masses_stale) return;
       for (std::size_t row = block.begin; row < block.end; ++row) {
         const int i = static_cast<int>(row);
         neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
-          pair_mass[slot] = mass[i] * mass[j] / (mass[i] + mass[j]);
-          pair_root_mass[slot] = std::sqrt(pair_mass[slot]);
+          pair_root_mass[slot] = std::sqrt(mass[i] * mass[j] / (mass[i] + mass[j]));
         });
       }
     };
@@ -237,11 +233,8 @@ class ForceKernel {
       // Slip of the contact point (MODEL.md §2) minus its normal part (which is vn).
       const double ux = dvx + spin_speed * ny - vn * nx;
       const double uy = dvy - spin_speed * nx - vn * ny;
-      ContactGeometry c{gap, nx, ny, vn, ux, uy, 0.0, 0.0};
-      if constexpr (GrainLaw::needs_effective_mass) {
-        c.effective_mass = pair_mass[slot];
-        c.root_effective_mass = pair_root_mass[slot];
-      }
+      ContactGeometry c{gap, nx, ny, vn, ux, uy};
+      if constexpr (GrainLaw::needs_effective_mass) c.root_effective_mass = pair_root_mass[slot];
       if constexpr (GrainLaw::needs_rolling_kinematics) {
         c.rolling_rate = omega[i] - omega[j];
         c.rolling_radius = radius[i] * radius[j] / radii;
@@ -670,7 +663,7 @@ class ForceKernel {
   // Each listed pair's force in the last evaluation (per slot; touching = 0: no contact).
   std::vector<double> pair_force_x_, pair_force_y_, pair_cross_, pair_couple_;
   std::vector<unsigned char> pair_touching_;
-  std::vector<double> pair_mass_, pair_root_mass_;  // per slot: m* and sqrt(m*) (a law with a dashpot)
+  std::vector<double> pair_root_mass_;  // per slot: sqrt(m*) (a law with a dashpot)
   // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
   std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
   std::vector<std::size_t> flagged_in_block_;                     // grains after(i) flagged, block by block

@@ -38,7 +38,7 @@ struct DrumWall {
     const double spin_speed = grain_radius * spin - radius * angular_velocity;
     const double sx = vx + spin_speed * ny;
     const double sy = vy - spin_speed * nx;
-    return {radius - d - grain_radius, nx, ny, vn, sx - vn * nx, sy - vn * ny, mass, std::sqrt(mass)};
+    return {radius - d - grain_radius, nx, ny, vn, sx - vn * nx, sy - vn * ny, std::sqrt(mass)};
   }
   // How fast the contact normal -x/|x| turns as the grain's centre moves: the angle of n is the
   // centre's polar angle plus pi, so (x v_y - y v_x) / |x|^2 (= -v . t / |x|; the wall's own
