@@ -96,33 +96,34 @@ std::size_t update_grains(std::size_t n, Update&& update) {
   }
 }
 
+// Inside a parallel region: each(blocks[k], k) for the calling thread's blocks, every threads-th
+// one from its own number. OpenMP may start fewer threads than asked (OMP_THREAD_LIMIT,
+// OMP_DYNAMIC, a call from inside another parallel region): every block is still done, by one
+// thread, and a result indexed by k is still merged in order.
+template <class Each>
+void this_threads_blocks(const std::vector<Block>& blocks, Each&& each) {
+  const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+  for (std::size_t k = thread; k < blocks.size(); k += threads) each(blocks[k], k);
+}
+
 // Runs first(blocks[k], k) for every k, a barrier, then second(blocks[k], k) for every k, on up to
-// `team` threads; a thread does the same blocks in both passes. OpenMP may start fewer threads
-// than asked (OMP_THREAD_LIMIT, OMP_DYNAMIC, a call from inside another parallel region): each
-// thread then takes every threads-th block, so every block is still done, and a result indexed
-// by k is still merged in order.
+// `team` threads; a thread does the same blocks in both passes.
 template <class First, class Second>
 void in_block_passes(int team, const std::vector<Block>& blocks, First&& first, Second&& second) {
 #pragma omp parallel num_threads(team)
   {
-    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t k = thread; k < blocks.size(); k += threads) first(blocks[k], k);
+    this_threads_blocks(blocks, first);
 #pragma omp barrier
-    for (std::size_t k = thread; k < blocks.size(); k += threads) second(blocks[k], k);
+    this_threads_blocks(blocks, second);
   }
 }
 
-// Runs each(blocks[k], k) for every k on up to `team` threads (each thread every threads-th block,
-// as in in_block_passes).
+// Runs each(blocks[k], k) for every k on up to `team` threads.
 template <class Each>
 void in_blocks(int team, const std::vector<Block>& blocks, Each&& each) {
 #pragma omp parallel num_threads(team)
-  {
-    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t k = thread; k < blocks.size(); k += threads) each(blocks[k], k);
-  }
+  this_threads_blocks(blocks, each);
 }
 
 // The threads every later parallel region of this process uses (drumdem run --threads).
