@@ -205,22 +205,11 @@ class ForceKernel {
       }
     };
 
-    // A pair's first grain, read once for its row: as far as the compiler knows, every store to
-    // the sums may alias the grains' arrays, so a pair reading grain i from memory would load
-    // its values again after each pair of the row.
-    struct FirstGrain {
-      int i;
-      double x, y, vx, vy, omega, radius, inverse_inertia;
-    };
-    const auto first_grain = [&](int i) {
-      return FirstGrain{i, x[i], y[i], vx[i], vy[i], omega[i], radius[i], inverse_inertia_of[i]};
-    };
-    // The force of the listed pair (a.i, j) into p; false when the two do not interact.
-    const auto pair_force = [&](const FirstGrain& a, int j, std::size_t slot, ContactEvents& events, PairForce& p) {
-      const int i = a.i;
-      const double dx = a.x - x[j], dy = a.y - y[j];
+    // The force of the listed pair (i, j) into p; false when the two do not interact.
+    const auto pair_force = [&](int i, int j, std::size_t slot, ContactEvents& events, PairForce& p) {
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
       const double d2 = dx * dx + dy * dy;
-      const double radii = a.radius + radius[j];
+      const double radii = radius[i] + radius[j];
       const double interaction = radii + reach;
       if (d2 >= interaction * interaction) {
         if constexpr (GrainLaw::has_state)
@@ -228,28 +217,28 @@ class ForceKernel {
         return false;
       }
       if (d2 == 0.0) [[unlikely]] {
-        events.fault_at(i, j, -radii, std::min(a.radius, radius[j]));
+        events.fault_at(i, j, -radii, std::min(radius[i], radius[j]));
         return false;
       }
       const double d = std::sqrt(d2);
       const double inverse_d = 1.0 / d;
       const double nx = dx * inverse_d, ny = dy * inverse_d;
       const double gap = d - radii;
-      if (gap < -watch_fraction * std::min(a.radius, radius[j])) [[unlikely]]
-        events.overlap(i, j, gap, std::min(a.radius, radius[j]), now, settings_.overlap_fault_fraction);
-      const double dvx = a.vx - vx[j], dvy = a.vy - vy[j];
+      if (gap < -watch_fraction * std::min(radius[i], radius[j])) [[unlikely]]
+        events.overlap(i, j, gap, std::min(radius[i], radius[j]), now, settings_.overlap_fault_fraction);
+      const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
       const double vn = dvx * nx + dvy * ny;
       // The spin part of the contact point's relative velocity, (R_i w_i + R_j w_j) t.
-      const double spin_speed = a.radius * a.omega + radius[j] * omega[j];
+      const double spin_speed = radius[i] * omega[i] + radius[j] * omega[j];
       // Slip of the contact point (MODEL.md §2) minus its normal part (which is vn).
       const double ux = dvx + spin_speed * ny - vn * nx;
       const double uy = dvy - spin_speed * nx - vn * ny;
       ContactGeometry c{gap, nx, ny, vn, ux, uy};
       if constexpr (GrainLaw::needs_effective_mass) c.root_effective_mass = pair_root_mass[slot];
       if constexpr (GrainLaw::needs_rolling_kinematics) {
-        c.rolling_rate = a.omega - omega[j];
-        c.rolling_radius = a.radius * radius[j] / radii;
-        c.rolling_inertia = 1.0 / (a.inverse_inertia + inverse_inertia_of[j]);
+        c.rolling_rate = omega[i] - omega[j];
+        c.rolling_radius = radius[i] * radius[j] / radii;
+        c.rolling_inertia = 1.0 / (inverse_inertia_of[i] + inverse_inertia_of[j]);
       }
       if constexpr (GrainLaw::needs_frame_rate) c.frame_rate = (dvy * nx - dvx * ny) * inverse_d;
       const ContactForce f = evaluate_keeping(grain_law_, c, pair_state_, slot, advance, keep);
@@ -270,23 +259,17 @@ class ForceKernel {
     // its pairs as the walk does and reading its crossing pairs' forces from their slots in their
     // place. So every grain's sums take the walk's terms in the walk's order: the same bits, and
     // in grain order the crossing pairs are few (neighbours have nearby indices).
-    // Grain i's sums are held in registers through its row (sum_x, sum_y, sum_torque): no other
-    // row adds to them meanwhile (every partner is > i, and the rows before have added theirs),
-    // so each sum takes the same terms in the same order.
-    struct RowSums {
-      double x, y, torque;
-    };
-    const auto add_pair = [&](const FirstGrain& a, int j, const PairForce& p, RowSums& sums) {
-      sums.x += p.x;
-      sums.y += p.y;
+    const auto add_pair = [&](int i, int j, const PairForce& p) {
+      fx[i] += p.x;
+      fy[i] += p.y;
       fx[j] -= p.x;
       fy[j] -= p.y;
       if constexpr (GrainLaw::has_tangential_force) {
-        sums.torque -= a.radius * p.cross;
+        torque[i] -= radius[i] * p.cross;
         torque[j] -= radius[j] * p.cross;
       }
       if constexpr (GrainLaw::has_couple) {
-        sums.torque += p.couple;
+        torque[i] += p.couple;
         torque[j] -= p.couple;
       }
     };
@@ -295,32 +278,26 @@ class ForceKernel {
       PairForce p;
       for (std::size_t row = block.begin; row < block.end; ++row) {
         const int i = static_cast<int>(row);
-        const FirstGrain a = first_grain(i);
-        RowSums sums{fx[i], fy[i], torque[i]};
         neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
           if (!crossing || static_cast<std::size_t>(j) < block.end) {
-            if (pair_force(a, j, slot, events, p)) add_pair(a, j, p, sums);
+            if (pair_force(i, j, slot, events, p)) add_pair(i, j, p);
             return;
           }
           if (!touching[slot]) return;
-          sums.x += pair_force_x[slot];
-          sums.y += pair_force_y[slot];
-          if constexpr (GrainLaw::has_tangential_force) sums.torque -= a.radius * pair_cross[slot];
-          if constexpr (GrainLaw::has_couple) sums.torque += pair_couple[slot];
+          fx[i] += pair_force_x[slot];
+          fy[i] += pair_force_y[slot];
+          if constexpr (GrainLaw::has_tangential_force) torque[i] -= radius[i] * pair_cross[slot];
+          if constexpr (GrainLaw::has_couple) torque[i] += pair_couple[slot];
         });
-        fx[i] = sums.x;
-        fy[i] = sums.y;
-        torque[i] = sums.torque;
       }
     };
     // The pairs from the block's rows to later blocks, into their slots.
     const auto crossing_pairs = [&](Block block, std::size_t k, ContactEvents& events) {
       PairForce p;
       for (const int i : crossing_rows_[k]) {
-        const FirstGrain a = first_grain(i);
         neighbours_.for_each_partner(i, [&](int j, std::size_t slot) {
           if (static_cast<std::size_t>(j) < block.end) return;
-          const bool touches = pair_force(a, j, slot, events, p);
+          const bool touches = pair_force(i, j, slot, events, p);
           touching[slot] = touches ? 1 : 0;
           if (!touches) return;
           pair_force_x[slot] = p.x;
