@@ -79,6 +79,17 @@ Outcome run_drum(const Scene& s, double skin_fraction, int steps, int threads = 
   return out;
 }
 
+// Two runs' grains (positions, velocities, spins) and contact springs, bit for bit.
+void expect_same_grains_and_springs(const Outcome& a, const Outcome& b) {
+  BOOST_TEST(a.grains.x == b.grains.x);
+  BOOST_TEST(a.grains.vx == b.grains.vx);
+  BOOST_TEST(a.grains.omega == b.grains.omega);
+  BOOST_TEST(a.history.first == b.history.first);
+  BOOST_TEST(a.history.second == b.history.second);
+  BOOST_TEST(a.history.pair_values == b.history.pair_values);
+  BOOST_TEST(a.history.wall_values == b.history.wall_values);
+}
+
 const std::vector<std::pair<std::string, double>> stateful_laws{{"cundall-strack", 0.0}, {"cundall-strack", 0.1}};
 
 }  // namespace
@@ -94,13 +105,7 @@ BOOST_DATA_TEST_CASE(the_skin_does_not_change_a_bit_with_contact_history, boost:
                                 << " (0.5 R); contacts with history: " << thin.history.pairs());
   BOOST_TEST(thin.builds > 2 * thick.builds);
   BOOST_TEST(thin.history.pairs() > 40u);  // measured 73-85: the falling pile is in contact, there is history to lose
-  BOOST_TEST(thin.grains.x == thick.grains.x);
-  BOOST_TEST(thin.grains.vx == thick.grains.vx);
-  BOOST_TEST(thin.grains.omega == thick.grains.omega);
-  BOOST_TEST(thin.history.first == thick.history.first);
-  BOOST_TEST(thin.history.second == thick.history.second);
-  BOOST_TEST(thin.history.pair_values == thick.history.pair_values);
-  BOOST_TEST(thin.history.wall_values == thick.history.wall_values);
+  expect_same_grains_and_springs(thin, thick);
   BOOST_TEST(thin.history.fields == (law == 0 ? std::vector<std::string>{"tangential_spring"}
                                               : std::vector<std::string>{"tangential_spring", "rolling_moment"}));
 }
@@ -126,13 +131,7 @@ BOOST_DATA_TEST_CASE(the_skin_does_not_change_a_bit_through_re_sorts_on_threads,
         if (skin == 0.05) BOOST_TEST(other.builds > 2 * reference.builds);
         BOOST_TEST(other.sorts == reference.sorts);
         BOOST_TEST(other.grains.id == reference.grains.id);
-        BOOST_TEST(other.grains.x == reference.grains.x);
-        BOOST_TEST(other.grains.vx == reference.grains.vx);
-        BOOST_TEST(other.grains.omega == reference.grains.omega);
-        BOOST_TEST(other.history.first == reference.history.first);
-        BOOST_TEST(other.history.second == reference.history.second);
-        BOOST_TEST(other.history.pair_values == reference.history.pair_values);
-        BOOST_TEST(other.history.wall_values == reference.history.wall_values);
+        expect_same_grains_and_springs(other, reference);
       }
     }
 }
