@@ -34,14 +34,18 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
     bands_.push_back({static_cast<std::size_t>(first), static_cast<std::size_t>(row)});
   }
   found_.resize(bands_.size());
+  found_count_.resize(bands_.size());
   in_blocks(team, bands_, [&](Block band, std::size_t k) {
     const int row_begin = static_cast<int>(band.begin), row_end = static_cast<int>(band.end);
     // About half of the candidates are listed, in no pattern a branch predictor could learn, so
     // each candidate is written to the next free place and the place advances only when it is
     // listed: no branch (room for every candidate is made first). A listed pair is written as
     // (a << 32 | b << 1 | in contact now), the last bit for contacts_before().
+    // The buffer only grows: resizing it down to what was found and up again at the next build
+    // would write zeros over the room each build (48 MB at a million grains).
     std::vector<std::int64_t>& pending = found_[k];
-    pending.resize(grid_.candidate_pairs(row_begin, row_end) + 1);
+    const std::size_t room = grid_.candidate_pairs(row_begin, row_end) + 1;
+    if (pending.size() < room) pending.resize(room);
     std::size_t found = 0;
     std::int64_t* next = pending.data();
     grid_.for_each_candidate_pair_from_rows(row_begin, row_end, [&](int i, int j) {
@@ -52,15 +56,18 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
           (static_cast<std::int64_t>(a) << 32) | (static_cast<std::int64_t>(b) << 1) | (d2 < contact * contact ? 1 : 0);
       found += d2 < listed * listed ? 1 : 0;
     });
-    pending.resize(found);
+    found_count_[k] = found;
   });
   std::vector<int> count(n + 1, 0);
   contacts_before_.assign(n + 1, 0);
-  for (const auto& pending : found_)
-    for (const std::int64_t p : pending) {
-      ++count[static_cast<std::size_t>(p >> 32) + 1];
-      contacts_before_[static_cast<std::size_t>(p >> 32) + 1] += static_cast<int>(p & 1);
-    }
+  const auto each_found = [&](auto&& take) {
+    for (std::size_t k = 0; k < found_.size(); ++k)
+      std::for_each(found_[k].begin(), found_[k].begin() + static_cast<std::ptrdiff_t>(found_count_[k]), take);
+  };
+  each_found([&](std::int64_t p) {
+    ++count[static_cast<std::size_t>(p >> 32) + 1];
+    contacts_before_[static_cast<std::size_t>(p >> 32) + 1] += static_cast<int>(p & 1);
+  });
   start_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     start_[i + 1] = start_[i] + count[i + 1];
@@ -69,11 +76,10 @@ void NeighbourList::build(const Grains& g, double reach, double max_radius, doub
   partner_.resize(static_cast<std::size_t>(start_[n]));
   std::vector<int>& cursor = count;  // reuse as fill cursors
   std::copy(start_.begin(), start_.end() - 1, cursor.begin());
-  for (const auto& pending : found_)
-    for (const std::int64_t p : pending) {
-      const int a = static_cast<int>(p >> 32), b = static_cast<int>((p & 0xffffffff) >> 1);
-      partner_[cursor[a]++] = b;
-    }
+  each_found([&](std::int64_t p) {
+    const int a = static_cast<int>(p >> 32), b = static_cast<int>((p & 0xffffffff) >> 1);
+    partner_[cursor[a]++] = b;
+  });
   // Each grain has a handful of partners: sorting each short run (by insertion: a call to
   // std::sort per row cost more than the sorting) puts them in canonical order.
   for_each_grain(n, [&](std::size_t i) {

@@ -127,8 +127,10 @@ class NeighbourList {
   std::vector<int> contacts_before_;                    // contacts_before()
   std::vector<double> x_at_build_, y_at_build_;
   std::vector<Block> bands_;  // bands of cell rows, one per thread of a build
-  // Per band: the pairs found during a build, as (i << 32 | j << 1 | in contact).
-  std::vector<std::vector<std::int64_t>> found_;
+  // Per band: the pairs found during a build, as (i << 32 | j << 1 | in contact), in the first
+  // found_count_[band] places.
+  std::vector<std::vector<std::int64_t>> found_;  // each holds room for every candidate of its band
+  std::vector<std::size_t> found_count_;          // how many of found_[band] a build listed
   double reach_ = -1, skin_ = -1;
   std::uint64_t builds_ = 0;
 };
