@@ -270,6 +270,52 @@ BOOST_AUTO_TEST_CASE(the_pairs_masses_follow_the_grains_when_they_are_re_sorted)
   use_threads(1);
 }
 
+// The same for a re-sort that leaves every grain within the list's skin of where it was at the
+// last build: two touching grains of unequal masses swap places, each moving by less than
+// R_i + R_j, under a skin of 4 R_max (a displacement limit of 2 R_max). The displacement test
+// alone would keep the old list, whose pairs still cover every contact, but whose slots of the
+// two grains hold the masses of the pairs before the swap: the re-sort itself must rebuild it.
+BOOST_AUTO_TEST_CASE(a_re_sort_rebuilds_the_list_even_within_its_skin) {
+  const Grains before = random_grains(300, 0.01, 12);
+  const double widest = max_radius(before);
+  int first = -1, second = -1;  // the first touching pair of unequal masses
+  for (const auto& [i, j] : brute_force_pairs(before, 0.0))
+    if (before.mass[i] != before.mass[j]) {
+      first = i, second = j;
+      break;
+    }
+  BOOST_TEST_REQUIRE(first >= 0);
+  GrainOrder swap(before.size());
+  for (std::size_t k = 0; k < swap.size(); ++k) swap[k] = static_cast<int>(k);
+  std::swap(swap[first], swap[second]);
+  Grains after = before;
+  reorder(after, swap);
+  BOOST_TEST_REQUIRE(std::hypot(after.x[first] - before.x[first], after.y[first] - before.y[first]) < 2 * widest);
+  for (const FrictionModel model : {FrictionModel::coulomb_slip, FrictionModel::cundall_strack}) {
+    Scene s = pair_scene(0.5, 0.6, 0.0);
+    s.contact.friction_model = model;
+    s.grains.resize(1);
+    s.grains[0].radius = widest;
+    s.grains[0].mass = 4e-6;
+    with_force_kernel(s, [&](auto& kernel) {
+      auto settings = kernel.settings();
+      settings.skin_fraction = 4.0;
+      std::decay_t<decltype(kernel)> wide(kernel.grain_law(), kernel.wall_law(), settings);
+      auto fresh = wide;
+      Accelerations old_order, kept, fresh_kernel;
+      wide.compute(before, Evaluation::trial(0.0), old_order);
+      wide.grains_reordered(swap);
+      wide.compute(after, Evaluation::trial(0.0), kept);
+      fresh.compute(after, Evaluation::trial(0.0), fresh_kernel);
+      BOOST_TEST(wide.neighbours().builds() == 2u, friction_model_key(model));
+      BOOST_TEST(kept.ax == fresh_kernel.ax, friction_model_key(model));
+      BOOST_TEST(kept.ay == fresh_kernel.ay, friction_model_key(model));
+      BOOST_TEST(kept.alpha == fresh_kernel.alpha, friction_model_key(model));
+      return 0;
+    });
+  }
+}
+
 // Every dashpot that reads m* must say so, or the kernel hands it 0 (effect_traits.hpp).
 static_assert(ContactLaw<LinearDashpot, Frictionless, NoCohesion>::needs_effective_mass);
 static_assert(ContactLaw<ClippedLinearDashpot, Frictionless, NoCohesion>::needs_effective_mass);
