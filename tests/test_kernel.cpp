@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -228,6 +229,43 @@ BOOST_AUTO_TEST_CASE(one_kernel_on_another_thread_count_between_builds_gives_the
   });
 }
 
+// What a kernel that has evaluated `before` gives once the grains are re-sorted by `order`
+// (grains_reordered), beside what a fresh kernel gives on the re-sorted grains: the dashpot
+// scene of the pair tests, with the given friction model and skin (the kernel's own if none),
+// on the threads in use.
+struct AfterReSort {
+  Accelerations kept, fresh;
+  std::uint64_t builds = 0;  // of the kernel that was told of the re-sort
+  std::size_t pairs_before = 0, pairs_after = 0;
+};
+AfterReSort after_re_sort(const Grains& before, const GrainOrder& order, FrictionModel model,
+                          std::optional<double> skin_fraction = std::nullopt) {
+  Grains after = before;
+  reorder(after, order);
+  Scene s = pair_scene(0.5, 0.6, 0.0);
+  s.contact.friction_model = model;
+  s.grains.resize(1);
+  s.grains[0].radius = max_radius(before);
+  s.grains[0].mass = 4e-6;
+  AfterReSort out;
+  with_force_kernel(s, [&](auto& kernel) {
+    auto settings = kernel.settings();
+    if (skin_fraction) settings.skin_fraction = *skin_fraction;
+    std::decay_t<decltype(kernel)> told(kernel.grain_law(), kernel.wall_law(), settings);
+    auto fresh = told;
+    Accelerations old_order;
+    told.compute(before, Evaluation::trial(0.0), old_order);
+    out.pairs_before = told.neighbours().pairs();
+    told.grains_reordered(order);
+    told.compute(after, Evaluation::trial(0.0), out.kept);
+    fresh.compute(after, Evaluation::trial(0.0), out.fresh);
+    out.builds = told.neighbours().builds();
+    out.pairs_after = told.neighbours().pairs();
+    return 0;
+  });
+  return out;
+}
+
 // A law with a dashpot reads each listed pair's m* and sqrt(m*) from what the kernel kept at
 // the list's build. Re-sorting the grains rebuilds the list with as many pairs as before, but
 // with other grains, of other masses, in most slots: the kernel that has evaluated the old order
@@ -238,33 +276,17 @@ BOOST_AUTO_TEST_CASE(the_pairs_masses_follow_the_grains_when_they_are_re_sorted)
   const Grains before = random_grains(300, 0.01, 12);
   GrainOrder reversed(before.size());
   for (std::size_t k = 0; k < reversed.size(); ++k) reversed[k] = static_cast<int>(before.size() - 1 - k);
-  Grains after = before;
-  reorder(after, reversed);
   const std::size_t threshold = parallel_grains;
   parallel_grains = 1;
   for (const FrictionModel model : {FrictionModel::coulomb_slip, FrictionModel::cundall_strack})
     for (const int threads : {1, 2}) {
-      Scene s = pair_scene(0.5, 0.6, 0.0);
-      s.contact.friction_model = model;
-      s.grains.resize(1);
-      s.grains[0].radius = max_radius(before);
-      s.grains[0].mass = 4e-6;
       use_threads(threads);
-      with_force_kernel(s, [&](auto& kernel) {
-        auto fresh = kernel;
-        Accelerations old_order, kept, fresh_kernel;
-        kernel.compute(before, Evaluation::trial(0.0), old_order);
-        const std::size_t pairs = kernel.neighbours().pairs();
-        kernel.grains_reordered(reversed);
-        kernel.compute(after, Evaluation::trial(0.0), kept);
-        fresh.compute(after, Evaluation::trial(0.0), fresh_kernel);
-        BOOST_TEST_REQUIRE(kernel.neighbours().builds() == 2u);
-        BOOST_TEST_REQUIRE(kernel.neighbours().pairs() == pairs);  // the same count: only the grains in the slots moved
-        BOOST_TEST(kept.ax == fresh_kernel.ax, friction_model_key(model) << ", " << threads << " threads");
-        BOOST_TEST(kept.ay == fresh_kernel.ay, friction_model_key(model) << ", " << threads << " threads");
-        BOOST_TEST(kept.alpha == fresh_kernel.alpha, friction_model_key(model) << ", " << threads << " threads");
-        return 0;
-      });
+      const AfterReSort r = after_re_sort(before, reversed, model);
+      BOOST_TEST_REQUIRE(r.builds == 2u);
+      BOOST_TEST_REQUIRE(r.pairs_after == r.pairs_before);  // the same count: only the grains in the slots moved
+      BOOST_TEST(r.kept.ax == r.fresh.ax, friction_model_key(model) << ", " << threads << " threads");
+      BOOST_TEST(r.kept.ay == r.fresh.ay, friction_model_key(model) << ", " << threads << " threads");
+      BOOST_TEST(r.kept.alpha == r.fresh.alpha, friction_model_key(model) << ", " << threads << " threads");
     }
   parallel_grains = threshold;
   use_threads(1);
@@ -288,31 +310,14 @@ BOOST_AUTO_TEST_CASE(a_re_sort_rebuilds_the_list_even_within_its_skin) {
   GrainOrder swap(before.size());
   for (std::size_t k = 0; k < swap.size(); ++k) swap[k] = static_cast<int>(k);
   std::swap(swap[first], swap[second]);
-  Grains after = before;
-  reorder(after, swap);
-  BOOST_TEST_REQUIRE(std::hypot(after.x[first] - before.x[first], after.y[first] - before.y[first]) < 2 * widest);
+  // Each of the two moves by their distance, under R_i + R_j <= 2 R_max.
+  BOOST_TEST_REQUIRE(std::hypot(before.x[second] - before.x[first], before.y[second] - before.y[first]) < 2 * widest);
   for (const FrictionModel model : {FrictionModel::coulomb_slip, FrictionModel::cundall_strack}) {
-    Scene s = pair_scene(0.5, 0.6, 0.0);
-    s.contact.friction_model = model;
-    s.grains.resize(1);
-    s.grains[0].radius = widest;
-    s.grains[0].mass = 4e-6;
-    with_force_kernel(s, [&](auto& kernel) {
-      auto settings = kernel.settings();
-      settings.skin_fraction = 4.0;
-      std::decay_t<decltype(kernel)> wide(kernel.grain_law(), kernel.wall_law(), settings);
-      auto fresh = wide;
-      Accelerations old_order, kept, fresh_kernel;
-      wide.compute(before, Evaluation::trial(0.0), old_order);
-      wide.grains_reordered(swap);
-      wide.compute(after, Evaluation::trial(0.0), kept);
-      fresh.compute(after, Evaluation::trial(0.0), fresh_kernel);
-      BOOST_TEST(wide.neighbours().builds() == 2u, friction_model_key(model));
-      BOOST_TEST(kept.ax == fresh_kernel.ax, friction_model_key(model));
-      BOOST_TEST(kept.ay == fresh_kernel.ay, friction_model_key(model));
-      BOOST_TEST(kept.alpha == fresh_kernel.alpha, friction_model_key(model));
-      return 0;
-    });
+    const AfterReSort r = after_re_sort(before, swap, model, 4.0);
+    BOOST_TEST(r.builds == 2u, friction_model_key(model));
+    BOOST_TEST(r.kept.ax == r.fresh.ax, friction_model_key(model));
+    BOOST_TEST(r.kept.ay == r.fresh.ay, friction_model_key(model));
+    BOOST_TEST(r.kept.alpha == r.fresh.alpha, friction_model_key(model));
   }
 }
 
