@@ -10,6 +10,7 @@ add_library(drumdem_core
   core/grain_order.cpp
   physics/cell_grid.cpp
   physics/neighbour_list.cpp
+  physics/thread_team.cpp
   physics/kernel_factory.cpp
   io/atomic_file.cpp
   io/frame_writer.cpp

@@ -1,7 +1,8 @@
 # The threaded kernel under ThreadSanitizer (label tsan; scripts/tsan.sh), only in a DRUMDEM_TSAN
-# build with clang++: its OpenMP runtime, libomp, tells TSan about its barriers and tasks through
-# the Archer tool (libarcher, OMP_TOOL_LIBRARIES); libgomp (g++) tells it nothing, and every
-# barrier would be reported as a race. The kernel's check is linked against drumdem_core only
+# build with clang++. The kernel's threads are its own team (physics/thread_team.hpp: std::thread
+# and std::atomic, which TSan sees as they are); the Archer tool (libarcher, OMP_TOOL_LIBRARIES)
+# would tell TSan about libomp's barriers for any OpenMP region (libgomp, g++'s, tells it
+# nothing, and every barrier would be reported as a race). The kernel's check is linked against drumdem_core only
 # (tests/tsan_kernel.cpp); the study's check runs the drumdem binary. A TSan build is these two
 # checks alone: the other tests are the release and ASan builds'.
 if(DRUMDEM_TSAN)
@@ -41,7 +42,8 @@ endif()
 # ctest runs two tests at once (-j2 on two cores) and most of them start drumdem, which threads
 # on every core: OpenMP threads that spin at each barrier while another process holds the core
 # (libgomp's default wait policy) made the thread tests 3x slower when two ran together (118 s
-# for three of them, 37 s with PASSIVE, measured 2026-12-18). Threads sleep at a barrier in tests.
+# for three of them, 37 s with PASSIVE, measured 2026-12-18). Threads sleep at a barrier in tests
+# (the kernel's own thread team, physics/thread_team.hpp, reads the same variable).
 set(drumdem_test_environment OMP_WAIT_POLICY=PASSIVE)
 add_library(drumdem_test_main OBJECT test_main.cpp)
 target_link_libraries(drumdem_test_main PRIVATE Boost::unit_test_framework)
@@ -79,6 +81,12 @@ drumdem_test(test_bad_input unit test_main.cpp test_bad_input.cpp)
 drumdem_test(test_readers unit test_main.cpp test_readers.cpp)
 drumdem_test(test_richardson unit test_main.cpp test_richardson.cpp)
 drumdem_test(test_static_friction unit test_main.cpp test_static_friction.cpp)
+# g++ 12 warns -Wrestrict inside libstdc++'s std::string (char_traits.h) where it inlines
+# Boost.Test's names of the data-driven cases here: GCC's bug 105329, a false positive, which
+# appeared once ForceKernel::compute was flattened (its inlining moves the unit's other choices).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(test_static_friction.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+endif()
 drumdem_test(test_threads unit test_main.cpp test_threads.cpp)
 drumdem_test(test_claims unit test_main.cpp test_claims.cpp)
 drumdem_test(test_grain_order unit test_main.cpp test_grain_order.cpp)

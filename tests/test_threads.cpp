@@ -13,6 +13,7 @@
 #include "physics/kernel_factory.hpp"
 #include "physics/neighbour_list.hpp"
 #include "physics/parallel.hpp"
+#include "physics/thread_team.hpp"
 #include "scene/initial_state.hpp"
 #include "test_support.hpp"
 
@@ -20,6 +21,10 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
 #include <set>
 #include <thread>
 #include <utility>
@@ -284,23 +289,110 @@ BOOST_AUTO_TEST_CASE(the_parallel_helpers_spread_their_work_over_the_threads_the
   BOOST_TEST(team_size(parallel_grains - 1) == 1);  // too few grains to repay a team
 
   const std::vector<Block> blocks = {{0, 10}, {10, 20}, {20, 30}, {30, 40}};
-  std::vector<int> first_on(blocks.size(), -1), firsts_seen(blocks.size(), 0);
+  std::vector<std::thread::id> first_on(blocks.size()), second_on(blocks.size());
+  std::vector<int> firsts_seen(blocks.size(), 0);
   std::vector<std::atomic<int>> first_done(blocks.size());
   in_block_passes(
       2, blocks,
       [&](const Block&, std::size_t k) {
         // Long enough that a thread without the barrier would reach its second pass first.
         std::this_thread::sleep_for(std::chrono::milliseconds(20 * static_cast<int>(k % 2 == 0)));
-        first_on[k] = omp_get_thread_num();
+        first_on[k] = std::this_thread::get_id();
         first_done[k].store(1, std::memory_order_relaxed);
       },
       [&](const Block&, std::size_t k) {
+        second_on[k] = std::this_thread::get_id();
         for (const auto& done : first_done) firsts_seen[k] += done.load(std::memory_order_relaxed);
       });
   use_threads(1);
-  BOOST_TEST(std::count(first_on.begin(), first_on.end(), 0) == 2);
-  BOOST_TEST(std::count(first_on.begin(), first_on.end(), 1) == 2);
+  // Two threads, two blocks each, the caller's among them, and each block's two passes on one.
+  BOOST_TEST(threads_in(first_on).size() == 2u);
+  BOOST_TEST(std::count(first_on.begin(), first_on.end(), std::this_thread::get_id()) == 2);
+  BOOST_TEST((first_on == second_on));
   for (std::size_t k = 0; k < blocks.size(); ++k) BOOST_TEST(firsts_seen[k] == 4, "block " << k);
+}
+
+// The team behind those helpers (physics/thread_team.hpp): each loop runs its body once on each
+// thread it reports, the caller as thread 0; a loop started inside a loop, or by a second caller
+// while one runs, is done whole by its caller alone; the team follows a change of thread count;
+// and workers that have gone to sleep (after 0.2 s without a loop) wake for the next one. A
+// worker never woken would hang the loop: a watchdog then ends the test at once (ctest would wait
+// 25 minutes).
+BOOST_AUTO_TEST_CASE(the_thread_team_runs_each_thread_once_and_wakes_its_sleeping_workers) {
+  using namespace drumdem;
+  std::mutex watched;
+  std::condition_variable finished;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock<std::mutex> lock(watched);
+    if (!finished.wait_for(lock, std::chrono::seconds(60), [&] { return done; })) {
+      std::fprintf(stderr, "the thread team's test: no progress in 60 s (a worker never woken?)\n");
+      std::abort();
+    }
+  });
+  ThreadTeam& team = ThreadTeam::shared();
+  // Each loop's calls: (thread, threads) with their std::thread ids.
+  struct Call {
+    int thread, threads;
+    std::thread::id on;
+  };
+  const auto one_loop = [&](int asked) {
+    std::vector<Call> calls(16, Call{-1, -1, {}});
+    std::atomic<int> count{0};
+    team.run(asked, [&](int thread, int threads) {
+      calls[static_cast<std::size_t>(thread)] = {thread, threads, std::this_thread::get_id()};
+      count.fetch_add(1);
+    });
+    calls.resize(static_cast<std::size_t>(count.load()));
+    return calls;
+  };
+  const auto expect_a_full_team = [&](const std::vector<Call>& calls, int threads, const std::string& what) {
+    BOOST_TEST_REQUIRE(calls.size() == static_cast<std::size_t>(threads), what);
+    std::set<std::thread::id> ids;
+    for (std::size_t t = 0; t < calls.size(); ++t) {
+      BOOST_TEST(calls[t].thread == static_cast<int>(t), what);
+      BOOST_TEST(calls[t].threads == threads, what);
+      ids.insert(calls[t].on);
+    }
+    BOOST_TEST(ids.size() == calls.size(), what << ": each call on a thread of its own");
+    BOOST_TEST((calls[0].on == std::this_thread::get_id()), what << ": thread 0 is the caller");
+  };
+  for (const int threads : {2, 3, 2, 1}) expect_a_full_team(one_loop(threads), threads, std::to_string(threads));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // every worker asleep
+  expect_a_full_team(one_loop(2), 2, "after a sleep");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<Call> inner;
+  team.run(2, [&](int thread, int) {
+    if (thread != 0) return;
+    team.run(2, [&](int t, int threads) { inner.push_back({t, threads, std::this_thread::get_id()}); });
+  });
+  expect_a_full_team(inner, 1, "a loop inside a loop");
+
+  // Two callers at once, 2000 loops each: every loop complete, on however many threads it got.
+  std::atomic<int> incomplete{0}, shared_loops{0};
+  const auto caller = [&] {
+    for (int loop = 0; loop < 2000; ++loop) {
+      std::atomic<int> calls{0};
+      int given = 0;
+      team.run(2, [&](int thread, int threads) {
+        if (thread == 0) given = threads;
+        calls.fetch_add(1);
+      });
+      if (calls.load() != given) incomplete.fetch_add(1);
+      if (given == 2) shared_loops.fetch_add(1);
+    }
+  };
+  std::thread other(caller);
+  caller();
+  other.join();
+  BOOST_TEST(incomplete.load() == 0);
+  BOOST_TEST(shared_loops.load() > 0);  // the team did run some of them
+  {
+    std::lock_guard<std::mutex> lock(watched);
+    done = true;
+  }
+  finished.notify_one();
+  watchdog.join();
 }
 
 // OpenMP may give the kernel fewer threads than it asks for; the blocks it planned for the

@@ -2,7 +2,7 @@
 // the laws that keep state with a contact (Cundall-Strack static friction with rolling resistance
 // and cohesion; slip-only friction with cohesion) step the 400-grain small drum with every loop
 // sent through the threaded passes, after a trial evaluation, re-sorted into cell order every 7
-// steps, on 1, 2 and 3 threads (checked: OpenMP gave that many, and the re-sorts moved grains);
+// steps, on 1, 2 and 3 threads (checked: the team gave that many, and the re-sorts moved grains);
 // the grains and the contact history must come out bit for bit the same. Any race TSan sees is
 // fatal (halt_on_error). Its own small program, linked against drumdem_core only and with one
 // kernel type per law instantiated here, so the TSan build takes a few minutes instead of the whole
@@ -19,6 +19,7 @@
 #include "integrators/position_leapfrog.hpp"
 #include "physics/kernel_factory.hpp"
 #include "physics/parallel.hpp"
+#include "physics/thread_team.hpp"
 #include "scene/initial_state.hpp"
 #include "scene/scene.hpp"
 
@@ -30,7 +31,7 @@ struct Outcome {
   Grains grains;
   ContactHistory history;
   bool keeps_history;  // the law has state with a contact
-  int team;            // the threads OpenMP gave the run
+  int team;            // the threads the team gave the run
   int sorts;           // re-sorts that moved grains
 };
 
@@ -62,11 +63,9 @@ std::vector<Outcome> run(const Scene& scene, int settle_steps, int steps, const 
     PositionLeapfrog scheme = settling;
     use_threads(threads);
     int team = 0, sorts = 0;
-#pragma omp parallel
-    {
-#pragma omp single
-      team = omp_get_num_threads();
-    }
+    ThreadTeam::shared().run(omp_get_max_threads(), [&](int thread, int threads) {
+      if (thread == 0) team = threads;
+    });
     // A trial evaluation (the predicted schemes' start) on the threads: it must leave the
     // contacts' state as it found it.
     Accelerations trial;
@@ -112,8 +111,9 @@ int check(const std::string& name, const std::vector<Override>& law) {
   int failures = 0;
   for (std::size_t k = 0; k < runs.size(); ++k)
     if (runs[k].team != static_cast<int>(k) + 1 || runs[k].sorts == 0) {
-      std::printf("tsan_kernel: %s: asked for %zu threads, OpenMP gave %d, %d re-sorts: the check would see nothing\n",
-                  name.c_str(), k + 1, runs[k].team, runs[k].sorts);
+      std::printf(
+          "tsan_kernel: %s: asked for %zu threads, the team gave %d, %d re-sorts: the check would see nothing\n",
+          name.c_str(), k + 1, runs[k].team, runs[k].sorts);
       ++failures;
     }
   for (std::size_t k = 1; k < runs.size(); ++k) {

@@ -134,9 +134,16 @@ class ForceKernel {
   // its walk; on one thread the whole walk comes before the first after(i). An after(i) that
   // returns bool folds a check into the update (the run's per-step fault check): compute returns
   // how many grains it flagged, an integer summed block by block, so the same on any threads.
+  //
+  // [[gnu::flatten]] inlines every call inside compute into it, whatever GCC's inliner would
+  // decide. compute is large (the pair force, the walks, the passes, the wall, the updates), and
+  // past its growth limits the inliner had called small pieces out of line, differently for each
+  // law and with each change to compute's size: a build with a few timing stamps added, and the
+  // first build of the thread team, ran one thread at half speed for that alone (perf: the
+  // slip-only friction called out of line, 32 % of the samples; README, Throughput).
   template <class BeforeGrain = NoGrainUpdate, class AfterGrain = NoGrainUpdate>
-  std::size_t compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc, BeforeGrain&& before = {},
-                      AfterGrain&& after = {}) {
+  [[gnu::flatten]] std::size_t compute(const Grains& g, const Evaluation& evaluation, Accelerations& acc,
+                                       BeforeGrain&& before = {}, AfterGrain&& after = {}) {
     const std::size_t n = g.size();
     acc.size_to(n);
     ++evaluations_;

@@ -1,13 +1,18 @@
 #pragma once
-// The threads of the force kernel and of the integrators' per-grain updates (OpenMP). Every
-// parallel loop splits grains (or a grain's pairs) into contiguous blocks, and every sum is made
-// by one thread in a fixed order (a grain sums its own forces; see physics/force_kernel.hpp), so
-// no result depends on the number of threads: 1, 2, 3 or 8 threads give the same bits.
+// The threads of the force kernel and of the integrators' per-grain updates (the team of
+// physics/thread_team.hpp; OpenMP only for its thread count and `omp simd`). Every parallel loop
+// splits grains (or a grain's pairs) into contiguous blocks, and every sum is made by one thread
+// in a fixed order (a grain sums its own forces; see physics/force_kernel.hpp), so no result
+// depends on the number of threads: 1, 2, 3 or 8 threads give the same bits.
 #include <omp.h>
+
+#include <algorithm>
 
 #include <cstddef>
 #include <type_traits>
 #include <vector>
+
+#include "physics/thread_team.hpp"
 
 namespace drumdem {
 
@@ -53,14 +58,23 @@ std::size_t update_block(Block block, Update&& update) {
     return 0;
   }
 }
+// The part of [0, n) that thread `thread` of `threads` takes in a loop split evenly.
+inline Block share_of(std::size_t n, int thread, int threads) {
+  const auto t = static_cast<std::size_t>(thread), team = static_cast<std::size_t>(threads);
+  return {n * t / team, n * (t + 1) / team};
+}
+
 // Calls each_grain(i) for i in [0, n), on the process's threads when n is large enough. A loop too
-// small for threads never enters OpenMP at all: even a region with if(false) costs libgomp a team
-// allocation and a futex, which a 20-grain verification case would pay every step.
+// small for threads never wakes the team: a 20-grain verification case would pay its start and
+// join every step.
 template <class EachGrain>
 void for_each_grain(std::size_t n, EachGrain&& each_grain) {
   if (parallel_for(n)) {
-#pragma omp parallel for simd schedule(static)
-    for (std::size_t i = 0; i < n; ++i) each_grain(i);
+    ThreadTeam::shared().run(omp_get_max_threads(), [&](int thread, int threads) {
+      const Block share = share_of(n, thread, threads);
+#pragma omp simd
+      for (std::size_t i = share.begin; i < share.end; ++i) each_grain(i);
+    });
   } else {
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) each_grain(i);
@@ -73,8 +87,20 @@ template <class IsCounted>
 std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
   std::size_t count = 0;
   if (parallel_for(n)) {
-#pragma omp parallel for simd schedule(static) reduction(+ : count)
-    for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
+    // One count per thread, each on a cache line of its own (threads writing neighbouring words
+    // would pass the line back and forth).
+    struct alignas(64) Count {
+      std::size_t value = 0;
+    };
+    std::vector<Count> counts(static_cast<std::size_t>(omp_get_max_threads()));
+    ThreadTeam::shared().run(omp_get_max_threads(), [&](int thread, int threads) {
+      const Block share = share_of(n, thread, threads);
+      std::size_t mine = 0;
+#pragma omp simd reduction(+ : mine)
+      for (std::size_t i = share.begin; i < share.end; ++i) mine += is_counted(i) ? 1 : 0;
+      counts[static_cast<std::size_t>(thread)].value = mine;
+    });
+    for (const Count& c : counts) count += c.value;
   } else {
 #pragma omp simd reduction(+ : count)
     for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
@@ -96,34 +122,32 @@ std::size_t update_grains(std::size_t n, Update&& update) {
   }
 }
 
-// Inside a parallel region: each(blocks[k], k) for the calling thread's blocks, every threads-th
-// one from its own number. OpenMP may start fewer threads than asked (OMP_THREAD_LIMIT,
-// OMP_DYNAMIC, a call from inside another parallel region): every block is still done, by one
-// thread, and a result indexed by k is still merged in order.
+// Inside a loop of the team: each(blocks[k], k) for the blocks of thread `thread` of `threads`,
+// every threads-th one from its own number. The team may give fewer threads than asked
+// (OMP_THREAD_LIMIT, a loop already running): every block is still done, by one thread, and a
+// result indexed by k is still merged in order.
 template <class Each>
-void this_threads_blocks(const std::vector<Block>& blocks, Each&& each) {
-  const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-  const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-  for (std::size_t k = thread; k < blocks.size(); k += threads) each(blocks[k], k);
+void this_threads_blocks(const std::vector<Block>& blocks, int thread, int threads, Each&& each) {
+  for (auto k = static_cast<std::size_t>(thread); k < blocks.size(); k += static_cast<std::size_t>(threads))
+    each(blocks[k], k);
 }
 
 // Runs first(blocks[k], k) for every k, a barrier, then second(blocks[k], k) for every k, on up to
 // `team` threads; a thread does the same blocks in both passes.
 template <class First, class Second>
 void in_block_passes(int team, const std::vector<Block>& blocks, First&& first, Second&& second) {
-#pragma omp parallel num_threads(team)
-  {
-    this_threads_blocks(blocks, first);
-#pragma omp barrier
-    this_threads_blocks(blocks, second);
-  }
+  ThreadTeam& threads_of = ThreadTeam::shared();
+  threads_of.run(team, [&](int thread, int threads) {
+    this_threads_blocks(blocks, thread, threads, first);
+    threads_of.barrier(threads);
+    this_threads_blocks(blocks, thread, threads, second);
+  });
 }
 
 // Runs each(blocks[k], k) for every k on up to `team` threads.
 template <class Each>
 void in_blocks(int team, const std::vector<Block>& blocks, Each&& each) {
-#pragma omp parallel num_threads(team)
-  this_threads_blocks(blocks, each);
+  ThreadTeam::shared().run(team, [&](int thread, int threads) { this_threads_blocks(blocks, thread, threads, each); });
 }
 
 // The threads every later parallel region of this process uses (drumdem run --threads).
