@@ -326,8 +326,10 @@ BOOST_AUTO_TEST_CASE(the_thread_team_runs_each_thread_once_and_wakes_its_sleepin
   std::thread watchdog([&] {
     std::unique_lock<std::mutex> lock(watched);
     if (!finished.wait_for(lock, std::chrono::seconds(60), [&] { return done; })) {
+      // _Exit, not abort: Boost.Test catches SIGABRT and goes on to exit normally, where the
+      // team's destructor would wait for the same sleeping worker.
       std::fprintf(stderr, "the thread team's test: no progress in 60 s (a worker never woken?)\n");
-      std::abort();
+      std::_Exit(EXIT_FAILURE);
     }
   });
   ThreadTeam& team = ThreadTeam::shared();
