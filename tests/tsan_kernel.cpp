@@ -63,7 +63,7 @@ std::vector<Outcome> run(const Scene& scene, int settle_steps, int steps, const 
     PositionLeapfrog scheme = settling;
     use_threads(threads);
     int team = 0, sorts = 0;
-    ThreadTeam::shared().run(omp_get_max_threads(), [&](int thread, int threads) {
+    ThreadTeam::shared().run(team_size(pile.size()), [&](int thread, int threads) {
       if (thread == 0) team = threads;
     });
     // A trial evaluation (the predicted schemes' start) on the threads: it must leave the

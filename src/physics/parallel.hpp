@@ -64,47 +64,42 @@ inline Block share_of(std::size_t n, int thread, int threads) {
   return {n * t / team, n * (t + 1) / team};
 }
 
+// Runs each_share(share, thread) on the team's threads, [0, n) split evenly between them.
+template <class EachShare>
+void in_even_shares(std::size_t n, EachShare&& each_share) {
+  ThreadTeam::shared().run(team_size(n),
+                           [&](int thread, int threads) { each_share(share_of(n, thread, threads), thread); });
+}
+
 // Calls each_grain(i) for i in [0, n), on the process's threads when n is large enough. A loop too
 // small for threads never wakes the team: a 20-grain verification case would pay its start and
 // join every step.
 template <class EachGrain>
 void for_each_grain(std::size_t n, EachGrain&& each_grain) {
-  if (parallel_for(n)) {
-    ThreadTeam::shared().run(omp_get_max_threads(), [&](int thread, int threads) {
-      const Block share = share_of(n, thread, threads);
-#pragma omp simd
-      for (std::size_t i = share.begin; i < share.end; ++i) each_grain(i);
-    });
-  } else {
-#pragma omp simd
-    for (std::size_t i = 0; i < n; ++i) each_grain(i);
-  }
+  const auto each = [&](std::size_t i) { each_grain(i); };
+  if (parallel_for(n))
+    in_even_shares(n, [&](Block share, int) { update_block(share, each); });
+  else
+    update_block(Block{0, n}, each);
 }
 
 // How many i in [0, n) satisfy is_counted(i), on the process's threads when n is large enough
 // (an integer sum: the same whatever the threads).
 template <class IsCounted>
 std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
+  const auto counted = [&](std::size_t i) -> bool { return is_counted(i); };
+  if (!parallel_for(n)) return update_block(Block{0, n}, counted);
+  // One count per thread, each on a cache line of its own. The vector is allocated per call: a
+  // few tens of nanoseconds against the tens of microseconds of a loop worth threads.
+  struct alignas(64) Count {
+    std::size_t value = 0;
+  };
+  std::vector<Count> counts(static_cast<std::size_t>(team_size(n)));
+  in_even_shares(n, [&](Block share, int thread) {
+    counts[static_cast<std::size_t>(thread)].value = update_block(share, counted);
+  });
   std::size_t count = 0;
-  if (parallel_for(n)) {
-    // One count per thread, each on a cache line of its own (threads writing neighbouring words
-    // would pass the line back and forth).
-    struct alignas(64) Count {
-      std::size_t value = 0;
-    };
-    std::vector<Count> counts(static_cast<std::size_t>(omp_get_max_threads()));
-    ThreadTeam::shared().run(omp_get_max_threads(), [&](int thread, int threads) {
-      const Block share = share_of(n, thread, threads);
-      std::size_t mine = 0;
-#pragma omp simd reduction(+ : mine)
-      for (std::size_t i = share.begin; i < share.end; ++i) mine += is_counted(i) ? 1 : 0;
-      counts[static_cast<std::size_t>(thread)].value = mine;
-    });
-    for (const Count& c : counts) count += c.value;
-  } else {
-#pragma omp simd reduction(+ : count)
-    for (std::size_t i = 0; i < n; ++i) count += is_counted(i) ? 1 : 0;
-  }
+  for (const Count& c : counts) count += c.value;
   return count;
 }
 
