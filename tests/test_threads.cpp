@@ -10,6 +10,7 @@
 #include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "physics/block_shares.hpp"
 #include "physics/kernel_factory.hpp"
 #include "physics/neighbour_list.hpp"
 #include "physics/parallel.hpp"
@@ -21,6 +22,7 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -97,17 +99,20 @@ struct UnfusedKernel {
 
 struct StepsTaken {
   drumdem::Grains grains;
-  std::uint64_t builds = 0;       // of the neighbour list
-  std::uint64_t flagged = 0;      // grains the steps' own check flagged, summed over the steps
-  std::uint64_t flagged_now = 0;  // the same check run on every grain after each step
+  std::uint64_t builds = 0;                  // of the neighbour list
+  std::uint64_t flagged = 0;                 // grains the steps' own check flagged, summed over the steps
+  std::uint64_t flagged_now = 0;             // the same check run on every grain after each step
+  std::vector<drumdem::Block> first_blocks;  // the kernel's blocks in the first step
 };
 
 // The small drum settled for 0.05 s, then 400 steps of Scheme on `threads` threads with every loop
 // threaded, its updates fused into the kernel's passes or run as loops of their own, each step
 // checking its grains as a run does (integrators/simulation.cpp) with a check that any update of a
-// grain may change: the parity of the last bits of its x, vx and omega.
+// grain may change: the parity of the last bits of its x, vx and omega. The kernel's blocks are
+// cut from `shares` when given (else from equal shares), which then follow the measured times.
 template <class Scheme>
-StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fused, int threads) {
+StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fused, int threads,
+                            const std::vector<double>& shares = {}) {
   using namespace drumdem;
   auto settled = settled_small_drum(law, "0.05", "100");
   const Scene& scene = settled.first;
@@ -126,6 +131,7 @@ StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fuse
     KernelSettings narrow = scene_kernel.settings();
     narrow.skin_fraction = 0.2;
     std::decay_t<decltype(scene_kernel)> kernel(scene_kernel.grain_law(), scene_kernel.wall_law(), narrow);
+    if (!shares.empty()) kernel.block_shares().set(shares);
     UnfusedKernel<std::decay_t<decltype(kernel)>> unfused{kernel};
     Scheme scheme;
     const double dt = scene.integrator.dt;
@@ -133,6 +139,7 @@ StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fuse
       scheme.start(g, k, 0.0);
       for (int step = 0; step < 400; ++step) {
         taken.flagged += scheme.step(g, k, step * dt, dt, last_bit_set);
+        if (step == 0) taken.first_blocks = kernel.blocks();
         for (std::size_t i = 0; i < g.size(); ++i) taken.flagged_now += last_bit_set(i) ? 1 : 0;
       }
     };
@@ -209,6 +216,76 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(a_schemes_updates_fused_into_the_kernels_passes_gi
         BOOST_TEST(fused.flagged < 400u * 200u * 3u / 4u);
       }
     }
+}
+
+// The kernel cuts its blocks from each thread's measured speed (physics/block_shares.hpp), so two
+// runs of one scene on the same threads are cut differently: no bit may depend on the cut. Cuts
+// far from even, which then follow the times through the list's rebuilds, against one thread.
+BOOST_AUTO_TEST_CASE(a_cut_of_the_blocks_far_from_even_changes_no_bit) {
+  using drumdem::PositionLeapfrog;
+  const std::vector<std::pair<int, std::vector<double>>> cuts = {
+      {2, {0.15, 0.85}}, {2, {0.85, 0.15}}, {3, {0.6, 0.1, 0.3}}};
+  for (const auto& law : laws) {
+    const StepsTaken one = small_drum_steps<PositionLeapfrog>(law, true, 1);
+    const StepsTaken even = small_drum_steps<PositionLeapfrog>(law, true, 2);
+    for (const auto& [threads, shares] : cuts) {
+      BOOST_TEST_CONTEXT(law[0].key << ", " << threads << " threads, first share " << shares[0]) {
+        const StepsTaken cut = small_drum_steps<PositionLeapfrog>(law, true, threads, shares);
+        BOOST_TEST(same_bits(one.grains, cut.grains));
+        BOOST_TEST(cut.builds >= 3u, cut.builds << " builds");
+        // The first block is cut from its share: smaller than the even cut's for a share under a
+        // half, larger for one over (the cost is not spread evenly over the grains).
+        BOOST_TEST_REQUIRE(cut.first_blocks.size() == static_cast<std::size_t>(threads));
+        BOOST_TEST_REQUIRE(even.first_blocks.size() == 2u);
+        BOOST_TEST((shares[0] < 0.5) == (cut.first_blocks[0].end < even.first_blocks[0].end),
+                   cut.first_blocks[0].end << " grains in the first block, " << even.first_blocks[0].end
+                                           << " in the even cut's");
+        BOOST_TEST(cut.first_blocks[0].end != even.first_blocks[0].end);
+      }
+    }
+  }
+}
+
+// The shares themselves: a block that took longer gets a smaller share, equal times leave them
+// where they are, the same blocks timed over many steps (between two rebuilds of the list) pull
+// the shares to the equal-time cut and not past it, and a time that cannot be a measurement
+// changes nothing.
+BOOST_AUTO_TEST_CASE(the_threads_shares_follow_their_blocks_times) {
+  using drumdem::BlockShares;
+  BlockShares s;
+  s.reset(2);
+  s.cut();
+  const auto steps = [&](std::vector<double> seconds, int count) {
+    for (int k = 0; k < count; ++k) s.follow_times(seconds);
+  };
+  steps({1e-5, 1e-5}, 50);
+  BOOST_TEST(s.shares()[0] == 0.5, boost::test_tools::tolerance(1e-12));
+  // Thread 1 runs at 0.8 of thread 0's speed: blocks cut at 0.5 and timed for 400 steps settle the
+  // shares at 1/1.8 and 0.8/1.8, where those two threads take equal times.
+  const std::vector<double> even = s.cut();
+  steps({even[0] / 1.0, even[1] / 0.8}, 400);
+  BOOST_TEST(s.shares()[0] == 1.0 / 1.8, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(s.shares()[1] == 0.8 / 1.8, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(s.shares()[0] + s.shares()[1] == 1.0, boost::test_tools::tolerance(1e-12));
+  // Cut there, the two threads take equal times: nothing moves.
+  const std::vector<double> settled = s.cut();
+  steps({settled[0] / 1.0, settled[1] / 0.8}, 100);
+  BOOST_TEST(s.shares()[0] == settled[0], boost::test_tools::tolerance(1e-9));
+  const std::vector<double> before = s.shares();
+  steps({0.0, 1e-5}, 1);
+  steps({std::nan(""), 1e-5}, 1);
+  steps({1e-5, 1e-5, 1e-5}, 1);  // another number of blocks
+  BOOST_TEST((s.shares() == before));
+  // One step's preemption (a thread away for 4 ms in a 30-us block) moves the share by `follow`
+  // of the way at most; a thread that stays slow keeps the floor (within the 0.3 % that the
+  // shares' rescaling to a sum of 1 takes off it).
+  s.reset(2);
+  s.cut();
+  s.follow_times({4e-3, 3e-5});
+  BOOST_TEST(s.shares()[0] > 0.5 * (1.0 - BlockShares::follow) - 1e-12);
+  steps({1.0, 1e-9}, 2000);
+  BOOST_TEST(s.shares()[0] >= 0.99 * BlockShares::least_of_equal / 2.0);
+  BOOST_TEST(s.shares()[0] < 1.01 * BlockShares::least_of_equal / 2.0);
 }
 
 // The test above would pass as well if compute_between always took its fallback: a ForceKernel

@@ -13,6 +13,7 @@
 // open by a committed evaluation has its state zeroed, so a pair that leaves the list has none
 // to lose, and the result does not depend on the skin or on when the list was rebuilt.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -26,6 +27,7 @@
 
 #include "core/grain_order.hpp"
 #include "core/grains.hpp"
+#include "physics/block_shares.hpp"
 #include "physics/cell_grid.hpp"
 #include "physics/contact_history.hpp"
 #include "physics/contact_law.hpp"
@@ -350,6 +352,7 @@ class ForceKernel {
       split_into_blocks(static_cast<std::size_t>(team), n);
       const std::size_t blocks = pair_blocks_.size();
       flagged_in_block_.assign(blocks, 0);
+      block_seconds_.assign(blocks, 0.0);
       in_block_passes(
           team, pair_blocks_,
           [&](Block block, std::size_t k) {
@@ -357,13 +360,16 @@ class ForceKernel {
             crossing_pairs(block, k, pair_events_[k]);
           },
           [&](Block block, std::size_t k) {
+            const auto started = std::chrono::steady_clock::now();
             zero_sums(block);
             from_earlier_blocks(block, k);
             walk(block, walk_events_[k], true);
             finish(block, wall_events_[k]);
             flagged_in_block_[k] = update_block(block, after);
+            block_seconds_[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
           });
       for (std::size_t k = 0; k < blocks; ++k) pair_events_[k].merge_canonically(walk_events_[k]);
+      shares_.follow_times(block_seconds_);
     } else {
       keep_pair_masses(Block{0, n});
       zero_sums(Block{0, n});
@@ -462,6 +468,8 @@ class ForceKernel {
   const NeighbourList& neighbours() const { return neighbours_; }
   // The blocks of grains of the last evaluation on more than one thread, one per thread.
   const std::vector<Block>& blocks() const { return pair_blocks_; }
+  // The threads' shares of those blocks (a test may set them: no result depends on them).
+  BlockShares& block_shares() { return shares_; }
 
   // The contacts' state as it stands after the last committed evaluation: the pairs with a
   // non-zero state, in canonical order, and every grain's wall state (for a checkpoint).
@@ -630,23 +638,30 @@ class ForceKernel {
     return *std::partition_point(Grain(0), Grain(n + 1), [&](std::size_t i) { return cost_before(i) < cost; });
   }
 
-  // The grains cut into `team` blocks of equal cost (above): a pile and the grains still falling
-  // onto it have very different numbers of pairs, and the pairs at the bottom of a pile are in
-  // contact where those of its flowing layer are often only listed. Per block also the rows with
+  // The grains cut into `count` blocks, each of its thread's share of the cost (above; the shares
+  // follow each thread's measured time, physics/block_shares.hpp): a pile and the grains still
+  // falling onto it have very different numbers of pairs, and the pairs at the bottom of a pile
+  // are in contact where those of its flowing layer are often only listed. Per block also the rows with
   // a pair reaching a later block and the grains that are the second grain of a pair from an
   // earlier one. All of it follows from the list alone, so it is redone only when the list is
   // rebuilt: each evaluation then visits the few crossing rows and grains instead of testing every
   // grain.
-  void split_into_blocks(std::size_t team, std::size_t n) {
-    if (blocks_of_build_ == neighbours_.builds() && pair_blocks_.size() == team) return;
+  void split_into_blocks(std::size_t count, std::size_t n) {
+    if (blocks_of_build_ == neighbours_.builds() && pair_blocks_.size() == count) return;
     blocks_of_build_ = neighbours_.builds();
-    pair_blocks_.resize(team);
-    crossing_rows_.resize(team);
-    crossed_grains_.resize(team);
-    const std::size_t cost = cost_before(n);
-    for (std::size_t t = 0; t < team; ++t) {
-      const Block block{t == 0 ? 0 : first_grain_from_cost(cost * t / team, n),
-                        t + 1 == team ? n : first_grain_from_cost(cost * (t + 1) / team, n)};
+    pair_blocks_.resize(count);
+    crossing_rows_.resize(count);
+    crossed_grains_.resize(count);
+    if (shares_.shares().size() != count) shares_.reset(count);
+    const std::vector<double>& shares = shares_.cut();
+    const double cost = static_cast<double>(cost_before(n));
+    const auto cost_at = [&](double share) { return static_cast<std::size_t>(cost * std::min(share, 1.0)); };
+    double before = 0.0;  // the shares of the blocks before block t
+    for (std::size_t t = 0; t < count; ++t) {
+      const double up_to = before + shares[t];
+      const Block block{t == 0 ? 0 : first_grain_from_cost(cost_at(before), n),
+                        t + 1 == count ? n : first_grain_from_cost(cost_at(up_to), n)};
+      before = up_to;
       pair_blocks_[t] = block;
       crossing_rows_[t].clear();
       crossed_grains_[t].clear();
@@ -674,6 +689,8 @@ class ForceKernel {
   // Per block, in block order: the cross pairs (threads), the walk's pairs, the wall.
   std::vector<ContactEvents> pair_events_, walk_events_, wall_events_;
   std::vector<std::size_t> flagged_in_block_;                     // grains after(i) flagged, block by block
+  std::vector<double> block_seconds_;                             // the time of each block's second pass
+  BlockShares shares_;                                            // the threads' shares of the cost
   std::vector<Block> pair_blocks_;                                // the blocks of grains, each walked by one thread
   std::vector<std::vector<int>> crossing_rows_, crossed_grains_;  // per block (split_into_blocks)
   std::uint64_t blocks_of_build_ = std::numeric_limits<std::uint64_t>::max();  // the list build they follow
