@@ -10,10 +10,9 @@
 #include <vector>
 
 #include "core/grain_order.hpp"
-#include "integrators/integrators.hpp"
+#include "integrators/scene_stepper.hpp"
 #include "integrators/stability.hpp"
 #include "physics/cell_grid.hpp"
-#include "physics/kernel_factory.hpp"
 #include "scene/derived.hpp"
 #include "scene/initial_state.hpp"
 
@@ -38,10 +37,6 @@ namespace {
 
 std::atomic<bool> stop_flag{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be async-signal-safe");
-
-double specific_kinetic_energy(const Grains& g, std::size_t i) {
-  return 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.inertia[i] * g.inverse_mass[i] * g.omega[i] * g.omega[i]);
-}
 
 // Index of the grain with the smallest id among those is_bad flags, or -1 (the smallest id, so
 // that the grain named does not depend on the order the grains are kept in). Serial: it runs only
@@ -84,16 +79,15 @@ std::string suggestion(const Scene& scene, const Grains& grains, bool overlap) {
   return s.str();
 }
 
-template <class Integrator, class Kernel>
-SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator, Kernel& kernel,
-                           SimulationObserver& observer, const ResumeState* resume) {
+SimulationReport time_loop(const Scene& scene, Grains& g, SceneStepper& stepper, SimulationObserver& observer,
+                           const ResumeState* resume) {
   using clock = std::chrono::steady_clock;
   if (g.id.size() != g.size() || !ids_are_a_permutation(g.id))
     throw std::invalid_argument("simulate: the grains' ids are not 0 to n - 1, each once (core/grains.hpp)");
   SimulationReport report;
-  report.integrator = Integrator::name;
-  report.velocity_feeding = Integrator::velocity_feeding;
-  report.force_evaluations_per_step = Integrator::force_evaluations_per_step;
+  report.integrator = stepper.scheme().name;
+  report.velocity_feeding = stepper.scheme().velocity_feeding;
+  report.force_evaluations_per_step = stepper.scheme().force_evaluations_per_step;
 
   const double dt = scene.integrator.dt;
   const std::uint64_t steps = total_steps(scene);
@@ -115,52 +109,46 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
   const auto write_frame = [&](double time) { observer.frame(in_id_order(g, frame_copy), next_frame++, time); };
   if (resume) {
     next_frame = resume->frames_written;
-    integrator.acc = resume->carried;
-    kernel.restore_history(resume->history, g.size(), resume->step);
-    kernel.carry_largest_overlap(resume->largest_overlap);
+    stepper.carried() = resume->carried;
+    stepper.restore_history(resume->history, g.size(), resume->step);
+    stepper.carry_largest_overlap(resume->largest_overlap);
   } else {
     write_frame(0.0);
-    integrator.start(g, kernel, 0.0);
+    stepper.start(g, 0.0);
   }
   std::uint64_t next_frame_step = next_frame < frames ? step_of_frame(scene, next_frame) : steps + 1;
   auto checkpoint = [&](std::uint64_t step) {
     const double wall = earlier_wall + std::chrono::duration<double>(clock::now() - started).count();
-    const ContactHistory history = kernel.history();
-    observer.checkpoint({g, integrator.acc, step, static_cast<double>(step) * dt, next_frame,
-                         earlier_evaluations + kernel.evaluations(), wall, energy_bound, history,
-                         kernel.largest_overlap()});
+    const ContactHistory history = stepper.history();
+    observer.checkpoint({g, stepper.carried(), step, static_cast<double>(step) * dt, next_frame,
+                         earlier_evaluations + stepper.evaluations(), wall, energy_bound, history,
+                         stepper.largest_overlap()});
     last_checkpoint = clock::now();
   };
   report.steps = report.started_at_step = first_step - 1;
   if (!resume) checkpoint(0);  // a run always has a checkpoint to fall back on
 
-  // A grain whose state is not finite, that left the drum, or whose kinetic energy passed the
-  // runaway bound (a NaN fails both comparisons). The scheme runs it on each grain in the pass
-  // that ends its step, so the check opens no parallel loop of its own.
-  const auto left_or_ran_away = [&](std::size_t i) -> bool {
-    const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    return !(r2 < limit2) | !(specific_kinetic_energy(g, i) < energy_bound);
-  };
+  const LeftOrRanAway left_or_ran_away{&g, limit2, energy_bound};
   for (std::uint64_t step = first_step; step <= steps; ++step) {
     const double t = static_cast<double>(step - 1) * dt;
-    const std::size_t flagged = integrator.step(g, kernel, t, dt, left_or_ran_away);
+    const std::size_t flagged = stepper.step(g, t, dt, left_or_ran_away);
     const double now = static_cast<double>(step) * dt;
 
     const int bad = flagged ? first_bad_grain(g, left_or_ran_away) : -1;
-    if (bad >= 0 || kernel.fault()) [[unlikely]] {
+    if (bad >= 0 || stepper.fault()) [[unlikely]] {
       StepFault f;
       f.step = step;
       f.time = now;
       std::ostringstream s;
       s.precision(6);
-      if (kernel.fault()) {
-        const ContactFault& c = *kernel.fault();
+      if (stepper.fault()) {
+        const ContactFault& c = *stepper.fault();
         f.grain = c.grain;
         f.partner = c.partner;
         s << "step " << step << " (t = " << now << " s): grain " << c.grain << " overlaps "
           << (c.partner < 0 ? std::string("the drum wall") : "grain " + std::to_string(c.partner)) << " by "
-          << (-c.gap / c.radius * 100.0)
-          << "% of its radius (allowed: " << kernel.settings().overlap_fault_fraction * 100.0 << "%)";
+          << (-c.gap / c.radius * 100.0) << "% of its radius (allowed: " << stepper.overlap_fault_fraction() * 100.0
+          << "%)";
       } else {
         f.grain = g.id[static_cast<std::size_t>(bad)];
         const bool finite = std::isfinite(g.x[bad]) && std::isfinite(g.y[bad]) && std::isfinite(g.vx[bad]) &&
@@ -178,7 +166,7 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
         s << ", at (" << g.x[bad] << ", " << g.y[bad] << ") with velocity (" << g.vx[bad] << ", " << g.vy[bad]
           << ") and spin " << g.omega[bad];
       }
-      f.what = s.str() + suggestion(scene, in_id_order(g, frame_copy), kernel.fault().has_value());
+      f.what = s.str() + suggestion(scene, in_id_order(g, frame_copy), stepper.fault().has_value());
       report.fault = f;
       report.steps = step;
       break;
@@ -188,11 +176,11 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
     // in memory, before this step's frame and checkpoint (a resumed run then holds the same
     // order as the uninterrupted one, which is what keeps it bit for bit).
     if (scene.run.sort_every && step % scene.run.sort_every == 0) {
-      const GrainOrder order = kernel.cell_order(g);
+      const GrainOrder order = stepper.cell_order(g);
       if (!is_identity(order)) {
         reorder(g, order);
-        reorder(integrator.acc, order);
-        kernel.grains_reordered(order);
+        reorder(stepper.carried(), order);
+        stepper.grains_reordered(order);
         ++report.grain_sorts;
       }
     }
@@ -223,9 +211,9 @@ SimulationReport time_loop(const Scene& scene, Grains& g, Integrator& integrator
       report.wall_seconds > 0 ? static_cast<double>(steps_now) * static_cast<double>(g.size()) / report.wall_seconds
                               : 0.0;
   report.wall_seconds += earlier_wall;
-  report.force_evaluations = earlier_evaluations + kernel.evaluations();
+  report.force_evaluations = earlier_evaluations + stepper.evaluations();
   report.frames = next_frame;
-  report.largest_overlap = kernel.largest_overlap();
+  report.largest_overlap = stepper.largest_overlap();
   return report;
 }
 
@@ -280,13 +268,8 @@ double runaway_energy_bound(const Scene& scene, const Grains& g) {
 }
 
 SimulationReport simulate(const Scene& scene, Grains& grains, SimulationObserver& observer, const ResumeState* resume) {
-  AnyIntegrator integrator = make_integrator(scene.integrator.scheme);
-  return std::visit(
-      [&](auto& scheme) {
-        return with_force_kernel(
-            scene, [&](auto& kernel) { return time_loop(scene, grains, scheme, kernel, observer, resume); });
-      },
-      integrator);
+  const std::unique_ptr<SceneStepper> stepper = make_scene_stepper(scene);
+  return time_loop(scene, grains, *stepper, observer, resume);
 }
 
 }  // namespace drumdem

@@ -7,9 +7,11 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <string>
 
 #include "core/grain_order.hpp"
 #include "integrators/integrators.hpp"
+#include "integrators/scene_stepper.hpp"
 #include "integrators/simulation.hpp"
 #include "physics/kernel_factory.hpp"
 #include "physics/parallel.hpp"
@@ -651,13 +653,11 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all
     return std::pair{g.mass[0] * g.vx[0] + g.mass[1] * g.vx[1], g.mass[0] * g.vy[0] + g.mass[1] * g.vy[1]};
   };
   const auto [px0, py0] = momentum();
-  with_force_kernel(s, [&](auto& kernel) {
-    Scheme scheme;
-    scheme.start(g, kernel, 0.0);
-    for (int step = 0; step < 3000; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
-    BOOST_TEST(kernel.evaluations() >= 3000u);
-    return 0;
-  });
+  s.integrator.scheme = Scheme::name;
+  const auto stepper = make_scene_stepper(s);
+  stepper->start(g, 0.0);
+  for (int step = 0; step < 3000; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {&g});
+  BOOST_TEST(stepper->evaluations() >= 3000u);
   const auto [px, py] = momentum();
   BOOST_TEST(std::abs(g.vx[0] - 0.15) > 1e-3);  // they did interact
   BOOST_TEST(std::abs(px - px0) < 1e-12 * std::abs(px0));
@@ -669,15 +669,16 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(declared_force_evaluations_are_what_the_kernel_cou
   s.grains = {{.x = -6e-4, .vx = 0.1, .radius = 5e-4, .mass = 4e-6},
               {.x = 6e-4, .vx = -0.1, .radius = 5e-4, .mass = 4e-6}};
   Grains g = initial_grains(s);
-  with_force_kernel(s, [&](auto& kernel) {
-    Scheme scheme;
-    scheme.start(g, kernel, 0.0);
-    BOOST_TEST(kernel.evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start));
-    for (int step = 0; step < 250; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
-    BOOST_TEST(kernel.evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start +
-                                                                  250 * Scheme::force_evaluations_per_step));
-    return 0;
-  });
+  s.integrator.scheme = Scheme::name;
+  const auto stepper = make_scene_stepper(s);
+  BOOST_TEST(stepper->scheme().name == std::string(Scheme::name));
+  stepper->start(g, 0.0);
+  BOOST_TEST(stepper->evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start));
+  for (int step = 0; step < 250; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {&g});
+  BOOST_TEST(stepper->evaluations() ==
+             static_cast<std::uint64_t>(Scheme::force_evaluations_at_start + 250 * Scheme::force_evaluations_per_step));
+  BOOST_TEST(stepper->scheme().force_evaluations_at_start == Scheme::force_evaluations_at_start);
+  BOOST_TEST(stepper->scheme().force_evaluations_per_step == Scheme::force_evaluations_per_step);
 }
 
 BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {

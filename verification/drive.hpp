@@ -6,8 +6,9 @@
 // is called after the last step with the contact state the kernel holds.
 // Compiled once (verification/drive.cpp): the callbacks are std::function, so that each check's
 // lambda does not instantiate every scheme x force kernel again (it did: seven catalogue files
-// took 4 minutes of the build's 16 of CPU, 2026-12-18). One call per step costs nothing beside
-// the force evaluation it follows.
+// took 4 minutes of the build's 16 of CPU, 2026-12-18), and the steps are the run's own
+// SceneStepper (integrators/scene_stepper.hpp), compiled once for runs and checks alike. One call
+// per step costs nothing beside the force evaluation it follows.
 #include <functional>
 
 #include "physics/contact_history.hpp"

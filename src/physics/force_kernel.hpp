@@ -29,6 +29,7 @@
 #include "core/grains.hpp"
 #include "physics/block_shares.hpp"
 #include "physics/cell_grid.hpp"
+#include "physics/contact_fault.hpp"
 #include "physics/contact_history.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/effects/drum_wall.hpp"
@@ -39,15 +40,6 @@
 #include "physics/parallel.hpp"
 
 namespace drumdem {
-
-// The first contact, in one evaluation, whose overlap went beyond the allowed fraction of the
-// smaller radius, or whose centres coincided. partner = -1 is the drum wall.
-struct ContactFault {
-  int grain = -1;
-  int partner = -1;
-  double gap = 0;     // m
-  double radius = 0;  // the smaller radius, m
-};
 
 // What one pass over a block met in one evaluation: its first fault and its largest overlap.
 struct ContactEvents {

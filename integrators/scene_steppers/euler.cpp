@@ -1,0 +1,10 @@
+// The Euler scheme over each of the 24 contact laws, compiled on its own so that the schemes
+// build in parallel (integrators/scene_stepper.hpp).
+#include "integrators/euler.hpp"
+#include "integrators/scene_stepper_of.hpp"
+
+namespace drumdem {
+
+template std::unique_ptr<SceneStepper> scene_stepper_of<Euler>(const Scene& scene);
+
+}  // namespace drumdem
