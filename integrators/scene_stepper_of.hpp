@@ -41,11 +41,18 @@ class SchemeOverKernel final : public SceneStepper {
   Kernel kernel_;
 };
 
+// The stepper is made inside the visit and handed out through `made`, not as the visit's result:
+// clang 14 does not instantiate the virtual functions of a class first built inside the lambda
+// whose return type with_force_kernel deduces from it (the visitor's), and the link then misses
+// every SchemeOverKernel<...>::step (CI's clang build, 2026-12-25; g++ 12 compiles both forms).
 template <class Scheme>
 std::unique_ptr<SceneStepper> scene_stepper_of(const Scene& scene) {
-  return with_force_kernel(scene, [](auto& kernel) -> std::unique_ptr<SceneStepper> {
-    return std::make_unique<SchemeOverKernel<Scheme, std::decay_t<decltype(kernel)>>>(std::move(kernel));
+  std::unique_ptr<SceneStepper> made;
+  with_force_kernel(scene, [&](auto& kernel) {
+    made = std::make_unique<SchemeOverKernel<Scheme, std::decay_t<decltype(kernel)>>>(std::move(kernel));
+    return 0;
   });
+  return made;
 }
 
 }  // namespace drumdem

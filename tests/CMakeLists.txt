@@ -87,7 +87,8 @@ drumdem_test(test_static_friction unit test_main.cpp test_static_friction.cpp)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(test_static_friction.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 endif()
-drumdem_test(test_threads unit test_main.cpp test_threads.cpp)
+drumdem_test(test_threads unit test_main.cpp test_threads.cpp small_drum_steps_euler_trapezoid.cpp
+             small_drum_steps_leapfrogs.cpp small_drum_steps_predicted_leapfrogs.cpp)
 drumdem_test(test_claims unit test_main.cpp test_claims.cpp)
 drumdem_test(test_grain_order unit test_main.cpp test_grain_order.cpp)
 # Slip-only runs (every scheme, a cohesive and a two-grain run) stay bit-identical to the stored

@@ -687,12 +687,10 @@ BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
   s.drum = DrumSpec{0.05, 30.0};
   s.grains = {{.y = -0.05 + 5e-4 + 1e-6, .radius = 5e-4, .mass = 4e-6}};
   s.integrator.dt = 5e-6;
+  s.integrator.scheme = PositionLeapfrog::name;
   Grains g = initial_grains(s);
-  with_force_kernel(s, [&](auto& kernel) {
-    PositionLeapfrog scheme;
-    for (int step = 0; step < 10000; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
-    return 0;
-  });
+  const auto stepper = make_scene_stepper(s);
+  for (int step = 0; step < 10000; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {&g});
   // Counter-clockwise rotation drags the grain towards +x and up the wall.
   BOOST_TEST(g.x[0] > 1e-3);
   BOOST_TEST(g.y[0] > -0.05 + 5e-4);

@@ -5,6 +5,7 @@
 
 #include "run_comparison.hpp"
 #include "small_drum_pile.hpp"
+#include "small_drum_steps.hpp"
 
 #include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
@@ -86,73 +87,6 @@ drumdem::Grains small_drum_after(const std::string& scheme, const std::vector<dr
   use_threads(1);
   BOOST_TEST_REQUIRE(!report.fault);
   return g;
-}
-
-// Forwards compute() alone: compute_between then runs a scheme's updates as loops of their own.
-template <class Kernel>
-struct UnfusedKernel {
-  Kernel& kernel;
-  void compute(const drumdem::Grains& g, const drumdem::Evaluation& e, drumdem::Accelerations& a) {
-    kernel.compute(g, e, a);
-  }
-};
-
-struct StepsTaken {
-  drumdem::Grains grains;
-  std::uint64_t builds = 0;                  // of the neighbour list
-  std::uint64_t flagged = 0;                 // grains the steps' own check flagged, summed over the steps
-  std::uint64_t flagged_now = 0;             // the same check run on every grain after each step
-  std::vector<drumdem::Block> first_blocks;  // the kernel's blocks in the first step
-};
-
-// The small drum settled for 0.05 s, then 400 steps of Scheme on `threads` threads with every loop
-// threaded, its updates fused into the kernel's passes or run as loops of their own, each step
-// checking its grains as a run does (integrators/simulation.cpp) with a check that any update of a
-// grain may change: the parity of the last bits of its x, vx and omega. The kernel's blocks are
-// cut from `shares` when given (else from equal shares), which then follow the measured times.
-template <class Scheme>
-StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fused, int threads,
-                            const std::vector<double>& shares = {}) {
-  using namespace drumdem;
-  auto settled = settled_small_drum(law, "0.05", "100");
-  const Scene& scene = settled.first;
-  Grains& g = settled.second;
-  const std::size_t threshold = parallel_grains;
-  parallel_grains = 1;
-  use_threads(threads);
-  StepsTaken taken;
-  const auto last_bit_set = [&](std::size_t i) -> bool {
-    return ((std::bit_cast<std::uint64_t>(g.x[i]) ^ std::bit_cast<std::uint64_t>(g.vx[i]) ^
-             std::bit_cast<std::uint64_t>(g.omega[i])) &
-            1u) != 0;
-  };
-  taken.builds = with_force_kernel(scene, [&](auto& scene_kernel) {
-    // A narrower skin than the kernel's own, so that the list is rebuilt a few times in 400 steps.
-    KernelSettings narrow = scene_kernel.settings();
-    narrow.skin_fraction = 0.2;
-    std::decay_t<decltype(scene_kernel)> kernel(scene_kernel.grain_law(), scene_kernel.wall_law(), narrow);
-    if (!shares.empty()) kernel.block_shares().set(shares);
-    UnfusedKernel<std::decay_t<decltype(kernel)>> unfused{kernel};
-    Scheme scheme;
-    const double dt = scene.integrator.dt;
-    const auto run = [&](auto& k) {
-      scheme.start(g, k, 0.0);
-      for (int step = 0; step < 400; ++step) {
-        taken.flagged += scheme.step(g, k, step * dt, dt, last_bit_set);
-        if (step == 0) taken.first_blocks = kernel.blocks();
-        for (std::size_t i = 0; i < g.size(); ++i) taken.flagged_now += last_bit_set(i) ? 1 : 0;
-      }
-    };
-    if (fused)
-      run(kernel);
-    else
-      run(unfused);
-    return kernel.neighbour_builds();
-  });
-  parallel_grains = threshold;
-  use_threads(1);
-  taken.grains = g;
-  return taken;
 }
 
 bool same_bits(const drumdem::Grains& a, const drumdem::Grains& b) {
