@@ -31,7 +31,9 @@ inline void drift(Grains& g, double h) {
 }
 
 // A check of a grain at the end of a step that flags none: a step taken without the run's fault
-// check (integrators/simulation.cpp), as the verification cases and the stability probes take it.
+// check (integrators/simulation.cpp), as the stability probes, the reference comparisons, the
+// benchmark and the kernel's tests take it (the verification's drive and the two-grain collision
+// step through the run's SceneStepper, with the check's bounds at infinity).
 struct NoGrainFlagged {
   bool operator()(std::size_t) const { return false; }
 };

@@ -1,11 +1,12 @@
 #pragma once
 // A scene's integrator driving the scene's force kernel, behind one interface that is not a
-// template: make_scene_stepper picks both from the scene once, and every loop over steps (the
-// run's time loop, the verification's drive, the two-grain collision) calls it. The schemes x
-// contact laws it composes (6 x 24) are compiled once, one translation unit per scheme
+// template: make_scene_stepper picks both from the scene once, and the run's time loop, the
+// verification's drive and the two-grain collision step through it (the reference solvers, the
+// benchmark and the kernel's own tests still visit the kernel themselves). The schemes x contact
+// laws it composes (6 x 24) are compiled once, one translation unit per scheme
 // (integrators/scene_steppers/), instead of again in each of those loops: each had instantiated
-// all 144 and took 4-5 minutes of the build's CPU (2026-12-25, README, Build time). A virtual call
-// per step costs nothing beside the step it makes (tens of microseconds for a thousand grains).
+// all 144, 4-5 minutes of the build's CPU each (README, Tests: the CI's time). A virtual call per
+// step costs nothing beside the step it makes (tens of microseconds for a thousand grains).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -27,19 +28,25 @@ inline double specific_kinetic_energy(const Grains& g, std::size_t i) {
   return 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.inertia[i] * g.inverse_mass[i] * g.omega[i] * g.omega[i]);
 }
 
-// The run's check of a grain at the end of each step: its state is not finite, it left the drum,
-// or its kinetic energy passed the runaway bound (a NaN fails both comparisons). The scheme runs
-// it on each grain in the pass that ends its step, so it opens no parallel loop of its own. With
-// the default bounds it flags a non-finite grain only: a step taken without the run's check (the
-// verification cases), whose count is not read.
-struct LeftOrRanAway {
-  const Grains* grains = nullptr;
-  double radius_squared = std::numeric_limits<double>::infinity();  // m^2, of the drum
+// The bounds of the run's check of each grain at the end of a step: the drum's radius squared and
+// the runaway kinetic energy. The defaults, infinite, flag a grain whose state is not finite (or
+// whose r^2 or energy overflows): a step taken without the run's check (the verification cases),
+// whose count is not read.
+struct GrainBounds {
+  double radius_squared = std::numeric_limits<double>::infinity();  // m^2
   double energy_bound = std::numeric_limits<double>::infinity();    // J/kg
+};
+
+// The run's check of a grain at the end of each step: its state is not finite, it left the drum,
+// or its kinetic energy passed the runaway bound (a NaN fails both comparisons). The schemes run
+// it on each grain in the pass that ends their step (the two predicted leapfrogs in a pass of its
+// own, after their last update).
+struct LeftOrRanAway {
+  const Grains& grains;
+  GrainBounds bounds;
   bool operator()(std::size_t i) const {
-    const Grains& g = *grains;
-    const double r2 = g.x[i] * g.x[i] + g.y[i] * g.y[i];
-    return !(r2 < radius_squared) | !(specific_kinetic_energy(g, i) < energy_bound);
+    const double r2 = grains.x[i] * grains.x[i] + grains.y[i] * grains.y[i];
+    return !(r2 < bounds.radius_squared) | !(specific_kinetic_energy(grains, i) < bounds.energy_bound);
   }
 };
 
@@ -57,9 +64,9 @@ class SceneStepper {
   virtual const SchemeFacts& scheme() const = 0;
 
   // The scheme's start (the evaluations before its first step) and one step from t to t + dt,
-  // which returns how many grains `check` flagged at its end.
+  // which returns how many of the grains LeftOrRanAway{g, bounds} flagged at its end.
   virtual void start(Grains& g, double t) = 0;
-  virtual std::size_t step(Grains& g, double t, double dt, const LeftOrRanAway& check) = 0;
+  virtual std::size_t step(Grains& g, double t, double dt, const GrainBounds& bounds) = 0;
   // The accelerations the scheme carries from one step into the next (a checkpoint holds them).
   virtual Accelerations& carried() = 0;
 

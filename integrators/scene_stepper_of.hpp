@@ -17,8 +17,8 @@ class SchemeOverKernel final : public SceneStepper {
 
   const SchemeFacts& scheme() const override { return facts_; }
   void start(Grains& g, double t) override { scheme_.start(g, kernel_, t); }
-  std::size_t step(Grains& g, double t, double dt, const LeftOrRanAway& check) override {
-    return scheme_.step(g, kernel_, t, dt, check);
+  std::size_t step(Grains& g, double t, double dt, const GrainBounds& bounds) override {
+    return scheme_.step(g, kernel_, t, dt, LeftOrRanAway{g, bounds});
   }
   Accelerations& carried() override { return scheme_.acc; }
 

@@ -128,10 +128,11 @@ SimulationReport time_loop(const Scene& scene, Grains& g, SceneStepper& stepper,
   report.steps = report.started_at_step = first_step - 1;
   if (!resume) checkpoint(0);  // a run always has a checkpoint to fall back on
 
-  const LeftOrRanAway left_or_ran_away{&g, limit2, energy_bound};
+  const GrainBounds bounds{limit2, energy_bound};
+  const LeftOrRanAway left_or_ran_away{g, bounds};
   for (std::uint64_t step = first_step; step <= steps; ++step) {
     const double t = static_cast<double>(step - 1) * dt;
-    const std::size_t flagged = stepper.step(g, t, dt, left_or_ran_away);
+    const std::size_t flagged = stepper.step(g, t, dt, bounds);
     const double now = static_cast<double>(step) * dt;
 
     const int bad = flagged ? first_bad_grain(g, left_or_ran_away) : -1;

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "core/grain_order.hpp"
+#include "integrators/integrators.hpp"
 #include "integrators/settling.hpp"
 #include "integrators/simulation.hpp"
 #include "io/checkpoint.hpp"
@@ -115,6 +116,51 @@ BOOST_AUTO_TEST_CASE(a_shuffled_pile_re_sorted_every_7_steps_runs_as_the_pile_in
   BOOST_TEST(dx < 1e-15);
   BOOST_TEST(dv < 1e-14);
   BOOST_TEST(dw < 1e-11);
+}
+
+// Every scheme's carried accelerations follow the grains through a re-sort: the time loop reorders
+// them with the grains (integrators/simulation.cpp). Velocity leapfrog and the two predicted
+// leapfrogs read them in their next step, so a re-sort that left them behind would hand each grain
+// another grain's acceleration; Euler, the trapezoid and position leapfrog recompute them before
+// reading them (for those three this is the re-sort test above with slip-only friction). The same
+// shuffled pile re-sorted every 7 steps against the pile in id order, 1 ms, slip-only friction.
+// Measured (2026-12-25): at most 3.5e-18 m, 2.3e-14 m/s and 2.0e-11 rad/s (velocity leapfrog; the
+// other five 6e-20 to 4e-19 m, 1e-17 to 4e-15 m/s, 2e-14 to 3e-12 rad/s). The shuffled pile never
+// re-sorted is printed beside as the floor of the sums' order: the same for five schemes, but for
+// velocity leapfrog 1000 times smaller than its re-sorted difference (2.8e-17 m/s, 2.3e-14 rad/s),
+// which is not explained yet (the README's closing notes). A carried acceleration left in the old
+// order moves them by far more (the mutation carried-not-reordered-with-the-grains). The bounds:
+// 1e-15 m, 1e-12 m/s and 1e-9 rad/s, about 40 times the largest measured.
+BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_carries_its_accelerations_through_a_re_sort, Scheme,
+                              alternatives_of<AnyIntegrator>::type) {
+  const Grains pile = settled_small_drum({{"run.sort_every", "0"}}, "0.1", "10").second;
+  const std::vector<Override> plain = {{"integrator.scheme", Scheme::name}, {"run.sort_every", "0"}};
+  const std::vector<Override> sorting = {{"integrator.scheme", Scheme::name}, {"run.sort_every", "7"}};
+  NoFrames none;
+  Grains a = pile;
+  const SimulationReport ra = simulate(load_scene_from_string(small_drum_scene("0.001", "1000"), plain), a, none);
+  Grains b = pile;
+  reorder(b, shuffled_order(b.size(), 11));
+  const SimulationReport rb = simulate(load_scene_from_string(small_drum_scene("0.001", "1000"), sorting), b, none);
+  // The roundoff floor: the shuffled pile never re-sorted, back in id order.
+  Grains c = pile;
+  reorder(c, shuffled_order(c.size(), 11));
+  const SimulationReport rc = simulate(load_scene_from_string(small_drum_scene("0.001", "1000"), plain), c, none);
+  BOOST_TEST_REQUIRE(!ra.fault);
+  BOOST_TEST_REQUIRE(!rb.fault);
+  BOOST_TEST_REQUIRE(!rc.fault);
+  BOOST_TEST(rb.grain_sorts >= 1u);
+  BOOST_TEST(b.id == a.id, boost::test_tools::per_element());
+  const double dx = std::max(largest_difference(a.x, b.x), largest_difference(a.y, b.y));
+  const double dv = std::max(largest_difference(a.vx, b.vx), largest_difference(a.vy, b.vy));
+  const double dw = largest_difference(a.omega, b.omega);
+  BOOST_TEST_MESSAGE(Scheme::name << ": largest differences " << dx << " m, " << dv << " m/s, " << dw
+                                  << " rad/s; never re-sorted " << largest_difference(a.x, c.x) << " m, "
+                                  << largest_difference(a.vx, c.vx) << " m/s, " << largest_difference(a.omega, c.omega)
+                                  << " rad/s");
+  BOOST_TEST(dx < 1e-15);
+  BOOST_TEST(dv < 1e-12);
+  BOOST_TEST(dw < 1e-9);
 }
 
 // A checkpoint keeps the memory order (the ids beside the grains) and refuses ids that are not

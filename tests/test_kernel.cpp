@@ -656,7 +656,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_is_conserved_for_a_free_pair, Scheme, all
   s.integrator.scheme = Scheme::name;
   const auto stepper = make_scene_stepper(s);
   stepper->start(g, 0.0);
-  for (int step = 0; step < 3000; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {&g});
+  for (int step = 0; step < 3000; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {});
   BOOST_TEST(stepper->evaluations() >= 3000u);
   const auto [px, py] = momentum();
   BOOST_TEST(std::abs(g.vx[0] - 0.15) > 1e-3);  // they did interact
@@ -674,11 +674,12 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(declared_force_evaluations_are_what_the_kernel_cou
   BOOST_TEST(stepper->scheme().name == std::string(Scheme::name));
   stepper->start(g, 0.0);
   BOOST_TEST(stepper->evaluations() == static_cast<std::uint64_t>(Scheme::force_evaluations_at_start));
-  for (int step = 0; step < 250; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {&g});
+  for (int step = 0; step < 250; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {});
   BOOST_TEST(stepper->evaluations() ==
              static_cast<std::uint64_t>(Scheme::force_evaluations_at_start + 250 * Scheme::force_evaluations_per_step));
   BOOST_TEST(stepper->scheme().force_evaluations_at_start == Scheme::force_evaluations_at_start);
   BOOST_TEST(stepper->scheme().force_evaluations_per_step == Scheme::force_evaluations_per_step);
+  BOOST_TEST(stepper->scheme().velocity_feeding == std::string(Scheme::velocity_feeding));
 }
 
 BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
@@ -690,7 +691,7 @@ BOOST_AUTO_TEST_CASE(grain_on_the_rotating_wall_is_dragged_along) {
   s.integrator.scheme = PositionLeapfrog::name;
   Grains g = initial_grains(s);
   const auto stepper = make_scene_stepper(s);
-  for (int step = 0; step < 10000; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {&g});
+  for (int step = 0; step < 10000; ++step) stepper->step(g, step * s.integrator.dt, s.integrator.dt, {});
   // Counter-clockwise rotation drags the grain towards +x and up the wall.
   BOOST_TEST(g.x[0] > 1e-3);
   BOOST_TEST(g.y[0] > -0.05 + 5e-4);

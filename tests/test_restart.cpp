@@ -3,13 +3,17 @@
 #include <boost/test/unit_test.hpp>
 
 #include "run_comparison.hpp"
+#include "small_drum_pile.hpp"
 
 #include <chrono>
+#include <optional>
 #include <random>
 
 #include <nlohmann/json.hpp>
 
 #include "core/grain_order.hpp"
+#include "integrators/integrators.hpp"
+#include "integrators/simulation.hpp"
 #include "io/checkpoint.hpp"
 
 namespace {
@@ -55,6 +59,55 @@ const std::string settling_scene = [] {
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(restart)
+
+// Every scheme continues from a checkpoint held in memory (the LoopState the time loop hands its
+// observer) to the bits of the run never stopped: the grains, the scheme's carried accelerations
+// (read in the next step by velocity leapfrog and the two predicted leapfrogs), the contacts'
+// springs (static friction and rolling resistance), re-sorted every 7 steps before and after the
+// checkpoint, and the largest overlap. 400 steps of the settled small drum, resumed from step 200.
+BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_resumes_from_its_checkpoint_to_the_same_bits, Scheme,
+                              alternatives_of<drumdem::AnyIntegrator>::type) {
+  using namespace drumdem;
+  const std::vector<Override> law = {{"contact.friction_model", "cundall-strack"}, {"rolling.friction", "0.1"}};
+  const Grains pile = settled_small_drum(law, "0.1", "10").second;
+  std::vector<Override> sets = law;
+  sets.push_back({"integrator.scheme", Scheme::name});
+  sets.push_back({"run.sort_every", "7"});
+  const Scene scene = load_scene_from_string(small_drum_scene("0.002", "1000"), sets);  // a frame every 200 steps
+
+  // Keeps the checkpoint of step 200 as a resume would read it back.
+  struct KeepStep200 : SimulationObserver {
+    std::optional<ResumeState> kept;
+    Grains grains;
+    void frame(const Grains&, int, double) override {}
+    void checkpoint(const LoopState& s) override {
+      if (s.step != 200) return;
+      kept = ResumeState{s.step,         s.frames_written, s.force_evaluations, s.wall_seconds,
+                         s.energy_bound, s.carried,        s.history,           s.largest_overlap};
+      grains = s.grains;
+    }
+  } observer;
+  Grains straight = pile;
+  const SimulationReport whole = simulate(scene, straight, observer);
+  BOOST_TEST_REQUIRE(!whole.fault);
+  BOOST_TEST_REQUIRE(observer.kept.has_value());
+  BOOST_TEST(!observer.kept->history.empty());  // the springs are part of what is carried
+
+  NoFrames none;
+  Grains resumed = observer.grains;
+  const SimulationReport rest = simulate(scene, resumed, none, &*observer.kept);
+  BOOST_TEST_REQUIRE(!rest.fault);
+  BOOST_TEST(rest.started_at_step == 200u);
+  BOOST_TEST(resumed.id == straight.id, boost::test_tools::per_element());
+  BOOST_TEST(resumed.x == straight.x);
+  BOOST_TEST(resumed.y == straight.y);
+  BOOST_TEST(resumed.vx == straight.vx);
+  BOOST_TEST(resumed.vy == straight.vy);
+  BOOST_TEST(resumed.omega == straight.omega);
+  BOOST_TEST(rest.force_evaluations == whole.force_evaluations);
+  BOOST_TEST(rest.largest_overlap.fraction == whole.largest_overlap.fraction);
+  BOOST_TEST(rest.largest_overlap.grain == whole.largest_overlap.grain);
+}
 
 BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and_is_byte_identical,
                      *boost::unit_test::label("integration")) {

@@ -42,7 +42,7 @@ CollisionOutcome collide(const CollisionSetup& s) {
   auto gap_of = [&] { return (g.x[1] - g.x[0]) - 2.0 * s.radius; };
 
   const std::unique_ptr<SceneStepper> stepper = make_scene_stepper(scene);
-  const LeftOrRanAway unchecked{&g};
+  const GrainBounds finite_only;  // the run's check without its bounds; its count is not read
   stepper->start(g, 0.0);
   const int end_step = s.in_contact_only ? static_cast<int>(std::lround(0.5 * contact.collision_time() / dt))
                                          : static_cast<int>(20 * contact.collision_time() / dt) + 100;
@@ -54,7 +54,7 @@ CollisionOutcome collide(const CollisionSetup& s) {
   double previous_overlap = std::max(0.0, -previous_gap);
   if (s.in_contact_only) t_on = 0.0;
   for (int step = 1; step <= end_step; ++step) {
-    stepper->step(g, (step - 1) * dt, dt, unchecked);
+    stepper->step(g, (step - 1) * dt, dt, finite_only);
     const double t = step * dt;
     const double gap = gap_of();
     if (s.record_trace) {

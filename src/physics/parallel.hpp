@@ -89,8 +89,9 @@ template <class IsCounted>
 std::size_t count_grains(std::size_t n, IsCounted&& is_counted) {
   const auto counted = [&](std::size_t i) -> bool { return is_counted(i); };
   if (!parallel_for(n)) return update_block(Block{0, n}, counted);
-  // One count per thread, each on a cache line of its own. The vector is allocated per call: a
-  // few tens of nanoseconds against the tens of microseconds of a loop worth threads.
+  // One count per thread, each on a cache line of its own. The vector is allocated per call: one
+  // small heap allocation (not timed here) against the tens of microseconds of a loop worth
+  // threads.
   struct alignas(64) Count {
     std::size_t value = 0;
   };
