@@ -128,7 +128,7 @@ BOOST_AUTO_TEST_CASE(a_shuffled_pile_re_sorted_every_7_steps_runs_as_the_pile_in
 // other five 6e-20 to 4e-19 m, 1e-17 to 4e-15 m/s, 2e-14 to 3e-12 rad/s). The shuffled pile never
 // re-sorted is printed beside as the floor of the sums' order: the same for five schemes, but for
 // velocity leapfrog 1000 times smaller than its re-sorted difference (2.8e-17 m/s, 2.3e-14 rad/s),
-// which is not explained yet (the README's closing notes). A carried acceleration left in the old
+// which is not explained yet (left open in the 2026-12-25 closing note). A carried acceleration left in the old
 // order moves them by far more (the mutation carried-not-reordered-with-the-grains). The bounds:
 // 1e-15 m, 1e-12 m/s and 1e-9 rad/s, about 40 times the largest measured.
 BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_carries_its_accelerations_through_a_re_sort, Scheme,
