@@ -126,10 +126,15 @@ BOOST_AUTO_TEST_CASE(a_shuffled_pile_re_sorted_every_7_steps_runs_as_the_pile_in
 // shuffled pile re-sorted every 7 steps against the pile in id order, 1 ms, slip-only friction.
 // Measured (2026-12-25): at most 3.5e-18 m, 2.3e-14 m/s and 2.0e-11 rad/s (velocity leapfrog; the
 // other five 6e-20 to 4e-19 m, 1e-17 to 4e-15 m/s, 2e-14 to 3e-12 rad/s). The shuffled pile never
-// re-sorted is printed beside as the floor of the sums' order: the same for five schemes, but for
-// velocity leapfrog 1000 times smaller than its re-sorted difference (2.8e-17 m/s, 2.3e-14 rad/s),
-// which is not explained yet (left open in the 2026-12-25 closing note). A carried acceleration left in the old
-// order moves them by far more (the mutation carried-not-reordered-with-the-grains). The bounds:
+// re-sorted is printed beside as the floor of the sums' order. Velocity leapfrog's re-sorted
+// difference is 1000 times that floor here, but it is the same for six shuffles (every shuffle is
+// put into the same cell order at step 7), while the floor moves with the shuffle, from 1.4e-17 to
+// 8.4e-16 m/s; and the differences come in a few fixed sizes (the trapezoid's are 3.7e-15 or
+// 2.6e-14 m/s, re-sorted or not, by shuffle): which points to roundoff deciding one threshold (a
+// contact's onset or friction's switch; not traced to its pair), not an error the re-sort adds. A
+// carried acceleration left in the old
+// order moves them by 3e-7 m, 1e-3 m/s and 3 rad/s (the mutation
+// carried-not-reordered-with-the-grains). The bounds:
 // 1e-15 m, 1e-12 m/s and 1e-9 rad/s, about 40 times the largest measured.
 BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_carries_its_accelerations_through_a_re_sort, Scheme,
                               alternatives_of<AnyIntegrator>::type) {
