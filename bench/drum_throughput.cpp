@@ -2,6 +2,7 @@
 // pile has formed: grain-steps per second for every integrator, without and with cohesion, and
 // for each friction law; and against size (drum_size: 4k to 1M grains, from the fills, in fill order,
 // shuffled, and shuffled then sorted into cell order).
+// Each compiles its kernels for the laws it runs alone (OnlyLaws; physics/kernel_factory.hpp).
 // The second argument of each benchmark is the kernel's thread count (physics/parallel.hpp); drum_size's
 // third is the grains' memory order.
 #include <benchmark/benchmark.h>
@@ -74,7 +75,7 @@ void drum_steps(benchmark::State& state) {
   use_threads(static_cast<int>(state.range(1)));
   const Scene& scene = thesis_scene(cohesive);
   Grains grains = settled_pile(cohesive);
-  with_force_kernel(scene, [&](auto& kernel) {
+  with_force_kernel_among<OnlyLaws<laws::Thesis, laws::ThesisCohesive>>(scene, [&](auto& kernel) {
     Scheme scheme;
     scheme.start(grains, kernel, 0.0);
     double t = 0;
@@ -102,16 +103,17 @@ void friction_laws(benchmark::State& state) {
   }
   if (law == 2) scene.rolling.friction = 0.1;
   Grains grains = settled_pile(false);
-  with_force_kernel(scene, [&](auto& kernel) {
-    PositionLeapfrog scheme;
-    double t = 0;
-    for (auto _ : state) {
-      scheme.step(grains, kernel, t, scene.integrator.dt);
-      t += scene.integrator.dt;
-    }
-    count_list_use(state, kernel, grains);
-    return 0;
-  });
+  with_force_kernel_among<OnlyLaws<laws::Thesis, laws::StaticFriction, laws::StaticFrictionRolling>>(
+      scene, [&](auto& kernel) {
+        PositionLeapfrog scheme;
+        double t = 0;
+        for (auto _ : state) {
+          scheme.step(grains, kernel, t, scene.integrator.dt);
+          t += scene.integrator.dt;
+        }
+        count_list_use(state, kernel, grains);
+        return 0;
+      });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grains.size()));
   state.SetLabel(std::string(law == 0   ? "slip-only Coulomb"
                              : law == 1 ? "Cundall-Strack"
@@ -141,7 +143,7 @@ void drum_size(benchmark::State& state) {
     reorder(grains, shuffled);
   }
   double listed = 0;
-  with_force_kernel(scene, [&](auto& kernel) {
+  with_force_kernel_among<OnlyLaws<laws::Thesis>>(scene, [&](auto& kernel) {
     if (memory_order == 2) {  // as a run re-sorts (integrators/simulation.cpp)
       const GrainOrder order = kernel.cell_order(grains);
       reorder(grains, order);

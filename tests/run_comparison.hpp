@@ -6,8 +6,11 @@
 
 #include "test_support.hpp"
 
-// Every file of a straight run's frames/ and frames.pvd, compared byte for byte.
-inline void expect_same_frames(const fs::path& straight, const fs::path& other, int frames = 101) {
+inline nlohmann::json manifest(const fs::path& run) { return nlohmann::json::parse(slurp(run / "run.json")); }
+
+// Every file of a straight run's frames/ and frames.pvd, compared byte for byte, and the largest
+// overlap its run.json reports (a resume carries it from the checkpoint).
+inline void expect_same_run(const fs::path& straight, const fs::path& other, int frames = 101) {
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(straight / "frames")) {
     const fs::path twin = other / "frames" / entry.path().filename();
@@ -20,6 +23,5 @@ inline void expect_same_frames(const fs::path& straight, const fs::path& other, 
   int files = 0;
   for (const auto& entry : fs::directory_iterator(other / "frames")) files += entry.is_regular_file();
   BOOST_TEST(files == compared);  // nothing extra, no temporary left behind
+  BOOST_TEST(manifest(straight)["largest_overlap"].dump() == manifest(other)["largest_overlap"].dump());
 }
-
-inline nlohmann::json manifest(const fs::path& run) { return nlohmann::json::parse(slurp(run / "run.json")); }

@@ -1,17 +1,28 @@
 #pragma once
 // The steps of a scheme on the small drum, fused into the kernel's passes or not, for the thread
 // tests (tests/test_threads.cpp). Declared here and compiled in tests/small_drum_steps_*.cpp, two
-// schemes a file: each instantiates its schemes over all 24 contact laws twice, and in one file
-// the thread tests had been the build's last and longest compile (353 s of a 967-s fresh build,
-// alone on one core at the end, 2026-12-25).
+// schemes a file, over the thread tests' two laws alone (thread_test_laws): in one file and over
+// all 24 laws, these had been the build's last and longest compile (353 s of a 967-s fresh build,
+// alone on one core at the end, 2026-12-25), and 380 CPU-s in three.
 #include <cstdint>
 #include <vector>
 
 #include "core/grains.hpp"
 #include "physics/evaluation.hpp"
+#include "physics/kernel_factory.hpp"
 #include "physics/parallel.hpp"
 #include "scene/scene.hpp"
 #include "test_support.hpp"
+
+// The laws the thread tests run, as scene settings on the small drum and as the kernels compiled
+// for them (the same two, in the same order: a law missing from the types stops its test).
+inline const std::vector<std::vector<drumdem::Override>> thread_test_laws = {
+    {{"cohesion.bond", "10"}, {"cohesion.range", "5e-4"}},  // slip-only Coulomb with cohesion
+    {{"contact.friction_model", "cundall-strack"}, {"rolling.friction", "0.1"}},
+};
+using ThreadTestLaws = drumdem::OnlyLaws<drumdem::laws::ThesisCohesive, drumdem::laws::StaticFrictionRolling>;
+// The small drum's own law (restitution 0.9, slip-only friction 0.6).
+using SmallDrumLaw = drumdem::OnlyLaws<drumdem::laws::Thesis>;
 
 // Forwards compute() alone: compute_between then runs a scheme's updates as loops of their own.
 template <class Kernel>

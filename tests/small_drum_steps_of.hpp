@@ -23,7 +23,7 @@ StepsTaken small_drum_steps(const std::vector<drumdem::Override>& law, bool fuse
              std::bit_cast<std::uint64_t>(g.omega[i])) &
             1u) != 0;
   };
-  taken.builds = with_force_kernel(scene, [&](auto& scene_kernel) {
+  taken.builds = with_force_kernel_among<ThreadTestLaws>(scene, [&](auto& scene_kernel) {
     // A narrower skin than the kernel's own, so that the list is rebuilt a few times in 400 steps.
     KernelSettings narrow = scene_kernel.settings();
     narrow.skin_fraction = 0.2;

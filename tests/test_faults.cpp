@@ -78,7 +78,7 @@ void expect_recorded_and_resumable(const StraightRun& straight, const fs::path& 
   BOOST_TEST(done["resumes"][0]["from_step"] == last);
   BOOST_TEST(done["resumes"][0]["time_loop_from_step"] == last);
   BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
-  expect_same_frames(straight.dir, dir, frames);
+  expect_same_run(straight.dir, dir, frames);
 }
 
 }  // namespace
@@ -125,7 +125,7 @@ BOOST_AUTO_TEST_CASE(sigkill_during_a_checkpoint_rename_keeps_the_previous_one_a
     BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
     BOOST_TEST(manifest(dir)["resumes"][0]["from_step"] == kept.step);
     BOOST_TEST(!fs::exists(dir / "checkpoint.bin.tmp"));
-    expect_same_frames(straight.dir, dir, frames);
+    expect_same_run(straight.dir, dir, frames);
   }
 }
 
@@ -140,7 +140,7 @@ BOOST_AUTO_TEST_CASE(sigkill_during_a_frame_rename_leaves_no_truncated_frame, *b
   const Result resumed = run_drumdem("run --resume " + dir.string() + " --quiet --no-snapshot");
   BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
   BOOST_TEST(manifest(dir)["resumes"][0]["from_step"] == kept.step);
-  expect_same_frames(straight.dir, dir, frames);  // the temporary is gone too
+  expect_same_run(straight.dir, dir, frames);  // the temporary is gone too
 }
 
 BOOST_AUTO_TEST_CASE(a_directory_that_stops_taking_files_is_recorded_in_run_json_and_resumable,

@@ -199,19 +199,31 @@ BOOST_AUTO_TEST_CASE(the_checkpoint_keeps_the_grains_memory_order_and_refuses_fo
 
 // A fault names grains by id whatever order they are kept in, in the small drum's fill in id
 // order and shuffled: grain 123 put across the drum wall (the kernel's wall fault), grain 40 put
-// onto grain 77 (a pair fault), and grains 150, 30, 90, 12 and 177 given a NaN velocity (the time
-// loop's state check, which names the smallest id among the grains gone bad in that step: 12).
+// onto grain 77 (a pair fault), grains 150, 30, 90, 12 and 177 given a NaN velocity (the time
+// loop's state check, which names the smallest id among the grains gone bad in that step: 12),
+// and the fill's highest grain sent up so fast that one step takes it through the wall (the same
+// check: it left the drum, its half-step position, where position leapfrog evaluates the forces,
+// touching nothing).
 BOOST_AUTO_TEST_CASE(a_fault_names_the_same_grains_whatever_their_memory_order) {
   const Scene scene = load_scene_from_string(small_drum_scene("0.001", "1000"));
-  for (const int fault : {0, 1, 2}) {
+  for (const int fault : {0, 1, 2, 3}) {
     Grains fill = initial_grains(scene);
+    const std::size_t top = static_cast<std::size_t>(std::max_element(fill.y.begin(), fill.y.end()) - fill.y.begin());
     if (fault == 0) {
       fill.x[123] = 0.012;  // the drum's radius
     } else if (fault == 1) {
       fill.x[40] = fill.x[77] + 0.05 * fill.radius[77];
       fill.y[40] = fill.y[77];
-    } else {
+    } else if (fault == 2) {
       for (const int k : {150, 30, 90, 12, 177}) fill.vx[k] = std::nan("");
+    } else {
+      const double drum = scene.drum->radius, travel = 1.5 * (drum - fill.y[top]);
+      fill.vy[top] = travel / scene.integrator.dt;
+      const double half_y = fill.y[top] + travel / 2;
+      const double widest = *std::max_element(fill.radius.begin(), fill.radius.end());
+      BOOST_TEST_REQUIRE(std::hypot(fill.x[top], half_y) < drum - fill.radius[top]);
+      for (std::size_t j = 0; j < fill.size(); ++j)
+        if (j != top) BOOST_TEST_REQUIRE(std::hypot(fill.x[top] - fill.x[j], half_y - fill.y[j]) > 2 * widest);
     }
     NoFrames none;
     Grains in_order = fill, shuffled = fill;
@@ -229,6 +241,11 @@ BOOST_AUTO_TEST_CASE(a_fault_names_the_same_grains_whatever_their_memory_order) 
         BOOST_TEST(
             (std::min(b.fault->grain, b.fault->partner) == 40 && std::max(b.fault->grain, b.fault->partner) == 77));
       if (fault == 2) BOOST_TEST(contains(b.fault->what, "grain 12 has a non-finite state"));
+      if (fault == 3) {
+        BOOST_TEST(b.fault->grain == static_cast<int>(top));
+        BOOST_TEST(b.fault->step == 1u);
+        BOOST_TEST(contains(b.fault->what, "grain " + std::to_string(top) + " left the drum"));
+      }
     }
   }
 }

@@ -7,7 +7,9 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "core/grain_order.hpp"
 #include "integrators/integrators.hpp"
@@ -21,6 +23,16 @@
 using namespace drumdem;
 
 namespace {
+
+// The laws these tests compile their kernels for (OnlyLaws, physics/kernel_factory.hpp): each of a
+// dashpot, slip-only friction and cohesion, off and on (third_law_holds_for_every_effect), and
+// static friction with a dashpot.
+using KernelTestLaws = OnlyLaws<
+    ContactLaw<NoDamping, Frictionless, NoCohesion>, ContactLaw<NoDamping, Frictionless, QuadraticWellCohesion>,
+    ContactLaw<NoDamping, CoulombSlipFriction, NoCohesion>,
+    ContactLaw<NoDamping, CoulombSlipFriction, QuadraticWellCohesion>,
+    ContactLaw<LinearDashpot, Frictionless, NoCohesion>, ContactLaw<LinearDashpot, Frictionless, QuadraticWellCohesion>,
+    laws::Thesis, laws::ThesisCohesive, laws::StaticFriction>;
 
 Scene pair_scene(double restitution, double friction, double bond) {
   Scene s;
@@ -214,7 +226,7 @@ BOOST_AUTO_TEST_CASE(one_kernel_on_another_thread_count_between_builds_gives_the
   const auto same = [](const Accelerations& a, const Accelerations& b) {
     return a.ax == b.ax && a.ay == b.ay && a.alpha == b.alpha;
   };
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
     Accelerations one, many;
     auto serial = kernel;
     serial.compute(g, Evaluation::trial(0.0), one);
@@ -250,7 +262,7 @@ AfterReSort after_re_sort(const Grains& before, const GrainOrder& order, Frictio
   s.grains[0].radius = max_radius(before);
   s.grains[0].mass = 4e-6;
   AfterReSort out;
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
     auto settings = kernel.settings();
     if (skin_fraction) settings.skin_fraction = *skin_fraction;
     std::decay_t<decltype(kernel)> told(kernel.grain_law(), kernel.wall_law(), settings);
@@ -409,7 +421,7 @@ BOOST_AUTO_TEST_CASE(the_blocks_of_a_threaded_evaluation_hold_equal_costs) {
   s.grains[0].radius = max_radius(g);
   s.grains[0].mass = 4e-6;
   const std::size_t threshold = parallel_grains;
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
     using Kernel = std::decay_t<decltype(kernel)>;
     Accelerations acc;
     kernel.compute(g, Evaluation::trial(0.0), acc);
@@ -466,7 +478,7 @@ BOOST_AUTO_TEST_CASE(cells_grow_with_the_cohesion_range_only_when_cohesion_is_on
   s.grains = {{.radius = 5e-4, .mass = 4e-6}, {.x = 1.2e-3, .radius = 5e-4, .mass = 4e-6}};
   Grains g = initial_grains(s);
   auto side = [&](const Scene& scene) {
-    return with_force_kernel(scene, [&](auto& kernel) {
+    return with_force_kernel_among<KernelTestLaws>(scene, [&](auto& kernel) {
       Accelerations a;
       kernel.compute(g, Evaluation::trial(0.0), a);
       return kernel.neighbours().grid().cell_side();
@@ -488,7 +500,7 @@ BOOST_AUTO_TEST_CASE(third_law_holds_for_every_effect) {
         s.grains.resize(1);
         s.grains[0].radius = max_radius(g);
         s.grains[0].mass = 4e-6;
-        with_force_kernel(s, [&](auto& kernel) {
+        with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
           Accelerations a;
           kernel.compute(g, Evaluation::trial(0.0), a);
           double px = 0, py = 0, scale = 0;
@@ -505,6 +517,27 @@ BOOST_AUTO_TEST_CASE(third_law_holds_for_every_effect) {
       }
 }
 
+// A visitor compiled for a few laws (OnlyLaws) gets the kernel of the scene's law when it is among
+// them, and otherwise an error that names the law the scene asks for: never another law's kernel.
+BOOST_AUTO_TEST_CASE(a_visitor_compiled_for_a_few_laws_runs_those_and_refuses_any_other) {
+  const auto grain_law_is_thesis = [](auto& kernel) {
+    return std::is_same_v<std::decay_t<decltype(kernel.grain_law())>, laws::Thesis>;
+  };
+  using ThesisOrStatic = OnlyLaws<laws::StaticFriction, laws::Thesis>;
+  BOOST_TEST(with_force_kernel_among<ThesisOrStatic>(pair_scene(0.9, 0.6, 0.0), grain_law_is_thesis));
+  Scene s = pair_scene(0.9, 0.6, 0.0);
+  s.contact.friction_model = FrictionModel::cundall_strack;
+  BOOST_TEST(!with_force_kernel_among<ThesisOrStatic>(s, grain_law_is_thesis));
+  s.rolling.friction = 0.1;
+  BOOST_CHECK_EXCEPTION(with_force_kernel_among<ThesisOrStatic>(s, grain_law_is_thesis), std::invalid_argument,
+                        [](const std::invalid_argument& e) {
+                          const std::string what = e.what();
+                          BOOST_TEST_MESSAGE(what);
+                          return what.find("damping: linear dashpot; friction: cundall-strack") != std::string::npos &&
+                                 what.find("rolling: rolling resistance (EPSD") != std::string::npos;
+                        });
+}
+
 BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   // i at +x spinning counter-clockwise against j at -x, overlapping: the slip of i's contact
   // point is along -y, so friction on i points +y and its torque slows the spin; j, pushed
@@ -514,7 +547,7 @@ BOOST_AUTO_TEST_CASE(friction_torque_sign) {
   s.grains = {{.x = (2 * r - overlap) / 2, .omega = 40.0, .radius = r, .mass = m},
               {.x = -(2 * r - overlap) / 2, .radius = r, .mass = m}};
   Grains g = initial_grains(s);
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
     Accelerations a;
     kernel.compute(g, Evaluation::trial(0.0), a);
     const double fn = 200.0 * overlap;
@@ -622,7 +655,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(start_up_evaluations_are_trials_and_each_step_comm
               {.x = 6e-4, .vx = -0.1, .radius = 5e-4, .mass = 4e-6}};
   Grains g = initial_grains(s);
   const double dt = s.integrator.dt;
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
     RecordingKernel<std::decay_t<decltype(kernel)>> recorder{kernel, {}};
     Scheme scheme;
     scheme.start(g, recorder, 0.0);
@@ -715,7 +748,7 @@ BOOST_AUTO_TEST_CASE(neighbour_skin_does_not_change_a_single_bit) {
   };
   auto run = [&](double skin_fraction) {
     Outcome out{initial_grains(s), {}, 0};
-    with_force_kernel(s, [&](auto& kernel) {
+    with_force_kernel_among<KernelTestLaws>(s, [&](auto& kernel) {
       auto settings = kernel.settings();
       settings.skin_fraction = skin_fraction;
       std::decay_t<decltype(kernel)> tuned(kernel.grain_law(), kernel.wall_law(), settings);

@@ -15,6 +15,7 @@
 #include "integrators/integrators.hpp"
 #include "integrators/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "scene/initial_state.hpp"
 
 namespace {
 
@@ -109,6 +110,65 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_resumes_from_its_checkpoint_to_the_sa
   BOOST_TEST(rest.largest_overlap.grain == whole.largest_overlap.grain);
 }
 
+// The largest overlap of the steps before a checkpoint is carried by it: two grains meet head-on
+// at 0.75 m/s in the first 100 steps (about 15% of a radius at the deepest, past the watch
+// threshold of half the fault fraction) and part for good, and the run resumed from step 400 reports
+// that collision's overlap, as the run never stopped does, not none.
+BOOST_AUTO_TEST_CASE(a_resumed_run_reports_the_largest_overlap_of_the_steps_before_its_checkpoint) {
+  using namespace drumdem;
+  const Scene scene = load_scene_from_string(R"(
+name = "one collision"
+gravity = 0
+[contact]
+stiffness = 200.0
+restitution = 0.9
+[integrator]
+dt = 5e-6
+[run]
+duration = 0.004
+fps = 500
+[[grains]]
+x = -0.00055
+y = 0
+vx = 0.375
+radius = 5e-4
+mass = 4e-6
+[[grains]]
+x = 0.00055
+y = 0
+vx = -0.375
+radius = 5e-4
+mass = 4e-6
+)");
+  struct KeepStep400 : SimulationObserver {
+    std::optional<ResumeState> kept;
+    Grains grains;
+    void frame(const Grains&, int, double) override {}
+    void checkpoint(const LoopState& s) override {
+      if (s.step != 400) return;
+      kept = ResumeState{s.step,         s.frames_written, s.force_evaluations, s.wall_seconds,
+                         s.energy_bound, s.carried,        s.history,           s.largest_overlap};
+      grains = s.grains;
+    }
+  } observer;
+  Grains straight = initial_grains(scene);
+  const SimulationReport whole = simulate(scene, straight, observer);
+  BOOST_TEST_REQUIRE(!whole.fault);
+  BOOST_TEST_REQUIRE(observer.kept.has_value());
+  BOOST_TEST(whole.largest_overlap.fraction > 0.12);
+  BOOST_TEST(whole.largest_overlap.fraction < 0.15);
+  BOOST_TEST(whole.largest_overlap.time < 100 * 5e-6);
+  NoFrames none;
+  Grains resumed = observer.grains;
+  const SimulationReport rest = simulate(scene, resumed, none, &*observer.kept);
+  BOOST_TEST_REQUIRE(!rest.fault);
+  BOOST_TEST(rest.started_at_step == 400u);
+  BOOST_TEST(rest.largest_overlap.fraction == whole.largest_overlap.fraction);
+  BOOST_TEST(rest.largest_overlap.grain == whole.largest_overlap.grain);
+  BOOST_TEST(rest.largest_overlap.partner == whole.largest_overlap.partner);
+  BOOST_TEST(rest.largest_overlap.time == whole.largest_overlap.time);
+}
+
 BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and_is_byte_identical,
                      *boost::unit_test::label("integration")) {
   const fs::path scene = write_scene("settling-drum", settling_scene);
@@ -142,7 +202,7 @@ BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and
       BOOST_TEST(interrupted["steps"] > 0);  // a time-loop interruption, resumed below like any other
       const Result resumed = run_drumdem("run --resume " + cut.string() + " --quiet --no-snapshot");
       BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
-      expect_same_frames(straight, cut, 31);
+      expect_same_run(straight, cut, 31);
       continue;
     }
     ++in_settling;
@@ -160,7 +220,7 @@ BOOST_AUTO_TEST_CASE(sigint_while_the_fill_settles_then_resume_settles_again_and
     BOOST_TEST((finished.contains("resumes") && finished["resumes"][0].contains("from_stage")));
     BOOST_TEST(finished["force_evaluations"] == manifest(straight)["force_evaluations"]);
     BOOST_TEST(!drumdem::read_checkpoint(drumdem::checkpoint_path(cut)).settling_pending);
-    expect_same_frames(straight, cut, 31);
+    expect_same_run(straight, cut, 31);
   }
   BOOST_TEST(in_settling >= 2, "only " << in_settling << " of the signals landed inside the settling");
 }
@@ -189,7 +249,7 @@ BOOST_AUTO_TEST_CASE(sigint_at_a_random_step_then_resume_is_byte_identical, *boo
   BOOST_TEST(done["resumes"][0]["from_step"] == stopped_at);
   BOOST_TEST(done["resumes"][0]["time_loop_from_step"] == stopped_at);
   BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
-  expect_same_frames(straight.dir, cut);
+  expect_same_run(straight.dir, cut);
 }
 
 BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identical,
@@ -218,7 +278,7 @@ BOOST_AUTO_TEST_CASE(sigkill_leaves_no_truncated_file_and_resume_is_byte_identic
   BOOST_TEST(done["resumes"][0]["from_step"] == checkpoint.step);
   BOOST_TEST(done["resumes"][0]["time_loop_from_step"] == checkpoint.step);
   BOOST_TEST(done["force_evaluations"] == manifest(straight.dir)["force_evaluations"]);
-  expect_same_frames(straight.dir, killed);
+  expect_same_run(straight.dir, killed);
 }
 
 namespace {
@@ -252,7 +312,7 @@ BOOST_AUTO_TEST_CASE(sigint_and_sigkill_at_instants_spread_over_the_whole_proces
   auto check = [&](const Result& stop, const fs::path& cut, const std::string& signal) {
     BOOST_TEST_MESSAGE("SIG" << signal << ": " << stop.output);
     if (contains(stop.output, "exit 0")) {  // the signal came after the run had ended
-      expect_same_frames(straight, cut, 31);
+      expect_same_run(straight, cut, 31);
       return;
     }
     BOOST_TEST_REQUIRE(contains(stop.output, signal == "INT" ? "exit 4" : "exit 137"), stop.output);
@@ -265,7 +325,7 @@ BOOST_AUTO_TEST_CASE(sigint_and_sigkill_at_instants_spread_over_the_whole_proces
       const Result again =
           run_drumdem("run " + scene.string() + " --out " + cut.string() + " --force --quiet --no-snapshot");
       BOOST_TEST_REQUIRE(again.status == 0, again.output);
-      expect_same_frames(straight, cut, 31);
+      expect_same_run(straight, cut, 31);
       return;
     }
     const auto kept = drumdem::read_checkpoint(drumdem::checkpoint_path(cut));
@@ -277,7 +337,7 @@ BOOST_AUTO_TEST_CASE(sigint_and_sigkill_at_instants_spread_over_the_whole_proces
     BOOST_TEST(finished["resumes"][0]["from_step"] == kept.step);
     if (!kept.settling_pending) BOOST_TEST(finished["resumes"][0]["time_loop_from_step"] == kept.step);
     BOOST_TEST(finished["force_evaluations"] == straight_evaluations);
-    expect_same_frames(straight, cut, 31);
+    expect_same_run(straight, cut, 31);
   };
   // In the settling: at a random instant of it, SIGINT and SIGKILL in turn, until two of each
   // landed there (a busy machine can stretch the process past them).

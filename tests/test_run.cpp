@@ -169,6 +169,15 @@ mass = 4e-6
   BOOST_TEST(first_line(out / "frames/index.csv") == "frame,time,file");
   BOOST_TEST(contains(slurp(out / "frames/index.csv"), "frame_000000.csv"));
   BOOST_TEST(first_line(out / "frames/frame_000000.csv") == "id,x,y,vx,vy,omega,radius");
+  BOOST_TEST(contains(r.output, "% of its radius (allowed: 20%)"));
+  // The limit is the scene's: at half a radius the same collision runs further and says so (the
+  // grains would overlap by four radii at the dashpot-free closest approach, 20 m/s x sqrt(m/2k)).
+  const fs::path looser = scratch("violent-out-looser");
+  const Result later =
+      run_drumdem("run " + scene.string() + " --out " + looser.string() + " --set contact.overlap_fault_fraction=0.5");
+  BOOST_TEST(later.status == 3, later.output);
+  BOOST_TEST(contains(later.output, "% of its radius (allowed: 50%)"), later.output);
+  BOOST_TEST(nlohmann::json::parse(slurp(looser / "run.json"))["fault"]["step"].get<int>() > step);
 }
 
 // [grains] from = FRAME starts a run from an earlier run's frame: its frame 0 is that frame, byte

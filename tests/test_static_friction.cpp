@@ -21,6 +21,10 @@ namespace {
 
 using namespace drumdem;
 
+// Every scene here has a dashpot (restitution 0.9), and one of these friction laws: its kernels are
+// compiled for them alone.
+using FrictionTestLaws = OnlyLaws<laws::Thesis, laws::StaticFriction, laws::StaticFrictionRolling>;
+
 // A 150-grain drum at 60 rpm with the requested friction model (and rolling resistance).
 Scene drum_with(const std::string& model, double rolling) {
   Scene s;
@@ -54,7 +58,7 @@ Outcome run_drum(const Scene& s, double skin_fraction, int steps, int threads = 
   const std::size_t threshold = parallel_grains;
   parallel_grains = 1;
   use_threads(threads);
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<FrictionTestLaws>(s, [&](auto& kernel) {
     auto settings = kernel.settings();
     settings.skin_fraction = skin_fraction;
     std::decay_t<decltype(kernel)> tuned(kernel.grain_law(), kernel.wall_law(), settings);
@@ -151,7 +155,7 @@ BOOST_AUTO_TEST_CASE(static_friction_moves_the_grains_differently_from_slip_only
 BOOST_AUTO_TEST_CASE(a_trial_evaluation_leaves_the_contact_history_untouched) {
   const Scene s = drum_with("cundall-strack", 0.1);
   Grains g = initial_grains(s);
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<FrictionTestLaws>(s, [&](auto& kernel) {
     VelocityLeapfrog scheme;
     scheme.start(g, kernel, 0.0);
     for (int step = 0; step < 3000; ++step) scheme.step(g, kernel, step * s.integrator.dt, s.integrator.dt);
@@ -189,7 +193,7 @@ BOOST_AUTO_TEST_CASE(the_rolling_couple_between_two_grains_matches_its_closed_fo
   s.grains = {{-(r - overlap / 2), 0, 0, 0, w, r, m, 0.5}, {r - overlap / 2, 0, 0, 0, -w, r, m, 0.5}};
   Grains g = initial_grains(s);
   Accelerations a;
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<FrictionTestLaws>(s, [&](auto& kernel) {
     kernel.compute(g, Evaluation::step(0.0, dt, 1.0, dt, 0.5), a);
     return 0;
   });
@@ -221,7 +225,7 @@ BOOST_AUTO_TEST_CASE(the_wall_rolling_couple_uses_the_spin_relative_to_the_turni
     with.rolling = {rolling, zeta_r};
     Grains g = initial_grains(with);
     Accelerations a;
-    with_force_kernel(with, [&](auto& kernel) {
+    with_force_kernel_among<FrictionTestLaws>(with, [&](auto& kernel) {
       kernel.compute(g, Evaluation::step(0.0, dt, 1.0, dt, 0.5), a);
       return 0;
     });
@@ -249,7 +253,7 @@ BOOST_AUTO_TEST_CASE(a_grain_leaving_the_wall_leaves_no_wall_spring) {
   s.integrator.dt = 5e-6;
   s.grains = {{0, -(drum - r - 1e-6), 0.02, -0.1, 0, r, m, 0.5}};
   Grains g = initial_grains(s);
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<FrictionTestLaws>(s, [&](auto& kernel) {
     VelocityLeapfrog scheme;
     scheme.start(g, kernel, 0.0);
     bool touched = false, loaded = false;
@@ -325,7 +329,7 @@ BOOST_AUTO_TEST_CASE(a_history_of_another_law_is_refused_by_the_kernel) {
   h.first = {0};
   h.second = {1};
   h.pair_values = {1e-7, 1e-9};
-  with_force_kernel(s, [&](auto& kernel) {
+  with_force_kernel_among<FrictionTestLaws>(s, [&](auto& kernel) {
     BOOST_CHECK_EXCEPTION(
         kernel.restore_history(h, 150, 10), std::invalid_argument, [](const std::invalid_argument& e) {
           return contains(e.what(),
@@ -377,7 +381,7 @@ BOOST_AUTO_TEST_CASE(a_run_with_contact_history_resumes_byte_identical_after_sig
       const auto finished = manifest(cut);
       BOOST_TEST(finished["resumes"][0]["time_loop_from_step"] == kept.step);
       BOOST_TEST(finished["force_evaluations"] == evaluations);
-      expect_same_frames(straight, cut, 51);
+      expect_same_run(straight, cut, 51);
     }
   }
   BOOST_TEST(resumed_with_history >= 4);

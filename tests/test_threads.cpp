@@ -61,10 +61,8 @@ void expect_thread_count_invisible(const std::string& scene, const std::string& 
   const fs::path one = thesis_run(scene, sets, 1, name);
   for (const int threads : {2, 3}) {
     const fs::path many = thesis_run(scene, sets, threads, name);
-    expect_same_frames(one, many, 6);
+    expect_same_run(one, many, 6);
     BOOST_TEST(state_in(one) == state_in(many), threads << " threads");
-    BOOST_TEST(manifest(one)["largest_overlap"].dump() == manifest(many)["largest_overlap"].dump(),
-               threads << " threads");
   }
 }
 
@@ -93,11 +91,6 @@ bool same_bits(const drumdem::Grains& a, const drumdem::Grains& b) {
   return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.omega == b.omega;
 }
 
-const std::vector<std::vector<drumdem::Override>> laws = {
-    {{"cohesion.bond", "10"}, {"cohesion.range", "5e-4"}},  // slip-only Coulomb with cohesion
-    {{"contact.friction_model", "cundall-strack"}, {"rolling.friction", "0.1"}},
-};
-
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(threads)
@@ -120,7 +113,7 @@ BOOST_AUTO_TEST_CASE(cohesion_with_slip_only_friction_gives_the_same_frames_on_1
 // 100 and of 66-67 grains; with history, the springs follow their pairs across the blocks).
 BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_through_the_threaded_passes) {
   for (const auto& scheme : drumdem::integrator_names())
-    for (const auto& law : laws) {
+    for (const auto& law : thread_test_laws) {
       const drumdem::Grains one = small_drum_after(scheme, law, 1);
       for (const int threads : {2, 3})
         BOOST_TEST(same_bits(one, small_drum_after(scheme, law, threads)),
@@ -136,7 +129,7 @@ BOOST_AUTO_TEST_CASE(every_scheme_gives_the_same_bits_on_1_2_and_3_threads_throu
 // check of every grain after the step flags (about half the grains each step).
 BOOST_AUTO_TEST_CASE_TEMPLATE(a_schemes_updates_fused_into_the_kernels_passes_give_the_bits_of_their_own_loops, Scheme,
                               alternatives_of<drumdem::AnyIntegrator>::type) {
-  for (const auto& law : laws)
+  for (const auto& law : thread_test_laws)
     for (const int threads : {1, 2, 3}) {
       BOOST_TEST_CONTEXT(law[0].key << ", " << threads << " threads") {
         const StepsTaken unfused = small_drum_steps<Scheme>(law, false, threads);
@@ -159,7 +152,7 @@ BOOST_AUTO_TEST_CASE(a_cut_of_the_blocks_far_from_even_changes_no_bit) {
   using drumdem::PositionLeapfrog;
   const std::vector<std::pair<int, std::vector<double>>> cuts = {
       {2, {0.15, 0.85}}, {2, {0.85, 0.15}}, {3, {0.6, 0.1, 0.3}}};
-  for (const auto& law : laws) {
+  for (const auto& law : thread_test_laws) {
     const StepsTaken one = small_drum_steps<PositionLeapfrog>(law, true, 1);
     const StepsTaken even = small_drum_steps<PositionLeapfrog>(law, true, 2);
     for (const auto& [threads, shares] : cuts) {
@@ -229,7 +222,7 @@ BOOST_AUTO_TEST_CASE(a_force_kernel_runs_the_updates_inside_its_evaluation_and_a
   using namespace drumdem;
   const Scene scene = load_scene_from_string(small_drum_scene("0.05", "100"));
   Grains g = starting_grains(scene);
-  with_force_kernel(scene, [&](auto& kernel) {
+  with_force_kernel_among<SmallDrumLaw>(scene, [&](auto& kernel) {
     Accelerations acc;
     std::uint64_t before_saw = 99, after_saw = 99;
     const auto before = [&](std::size_t) { before_saw = kernel.evaluations(); };

@@ -3,7 +3,10 @@
 // (restitution 1 or not, clipping, mu = 0 or not, the friction model, rolling resistance,
 // cohesion on or off) picks an effect type, and std::visit hands the caller a kernel whose
 // contact law is that composition.
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -51,23 +54,82 @@ struct UnwrappedLaw {
   }
 };
 
-template <class Visitor, class Wrap = UnwrappedLaw>
-decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit, Wrap wrap = {}) {
+// Which grain laws (ContactLaw<Damping, Friction, Cohesion, Rolling>; the wall's follows) a visitor
+// is compiled for. A run, a study and the verification take every law a scene can ask for.
+struct EveryLaw {
+  template <class GrainLaw>
+  static constexpr bool offers = true;
+};
+// A test or a benchmark runs a few laws, and each law it compiles costs a kernel's compile time
+// (tens of CPU-seconds): with_force_kernel_among<OnlyLaws<...>> compiles those alone and refuses
+// a scene that asks for another.
+template <class FirstLaw, class... OtherLaws>
+struct OnlyLaws {
+  using first = FirstLaw;
+  template <class GrainLaw>
+  static constexpr bool offers = std::is_same_v<GrainLaw, FirstLaw> || (std::is_same_v<GrainLaw, OtherLaws> || ...);
+};
+
+// The laws tests and benchmarks name most, each with a dashpot (restitution < 1, not clipped).
+namespace laws {
+using Thesis = ContactLaw<LinearDashpot, CoulombSlipFriction, NoCohesion>;  // slip-only Coulomb
+using ThesisCohesive = ContactLaw<LinearDashpot, CoulombSlipFriction, QuadraticWellCohesion>;
+using StaticFriction = ContactLaw<LinearDashpot, CundallStrackFriction, NoCohesion>;  // Cundall-Strack
+using StaticFrictionRolling = ContactLaw<LinearDashpot, CundallStrackFriction, NoCohesion, EpsdRollingResistance>;
+}  // namespace laws
+
+// A law by its effects' names: "damping: linear dashpot; friction: none; cohesion: none; rolling: none".
+template <class Law>
+std::string law_name() {
+  return std::string("damping: ") + Law::damping_type::name + "; friction: " + Law::friction_type::name +
+         "; cohesion: " + Law::cohesion_type::name + "; rolling: " + Law::rolling_type::name;
+}
+
+template <class GrainLaw>
+using WallLawOf = ContactLaw<typename GrainLaw::damping_type, typename GrainLaw::friction_type, NoCohesion,
+                             typename GrainLaw::rolling_type>;
+
+template <class Offered, class Visitor, class Wrap = UnwrappedLaw>
+decltype(auto) with_force_kernel_among(const Scene& scene, Visitor&& visit, Wrap wrap = {}) {
   const EffectChoice choice = choose_effects(scene);
   const KernelSettings settings = kernel_settings(scene);
   const NormalSpring spring{scene.contact.stiffness};
-  return std::visit(
-      [&](auto damping, auto tangential, auto cohesion) -> decltype(auto) {
-        using Friction = decltype(tangential.friction);
-        using Rolling = decltype(tangential.rolling);
-        using Grain = ContactLaw<decltype(damping), Friction, decltype(cohesion), Rolling>;
-        using Wall = ContactLaw<decltype(damping), Friction, NoCohesion, Rolling>;
-        auto grain_law = wrap(Grain{spring, damping, tangential.friction, cohesion, tangential.rolling});
-        auto wall_law = wrap(Wall{spring, damping, tangential.friction, NoCohesion{}, tangential.rolling});
-        ForceKernel<decltype(grain_law), decltype(wall_law)> kernel(grain_law, wall_law, settings);
-        return visit(kernel);
-      },
-      choice.damping, choice.friction, choice.cohesion);
+  const auto build_and_visit = [&](auto damping, auto tangential, auto cohesion) -> decltype(auto) {
+    using Friction = decltype(tangential.friction);
+    using Rolling = decltype(tangential.rolling);
+    using Grain = ContactLaw<decltype(damping), Friction, decltype(cohesion), Rolling>;
+    auto grain_law = wrap(Grain{spring, damping, tangential.friction, cohesion, tangential.rolling});
+    auto wall_law = wrap(WallLawOf<Grain>{spring, damping, tangential.friction, NoCohesion{}, tangential.rolling});
+    ForceKernel<decltype(grain_law), decltype(wall_law)> kernel(grain_law, wall_law, settings);
+    return visit(kernel);
+  };
+  if constexpr (std::is_same_v<Offered, EveryLaw>) {
+    return std::visit(build_and_visit, choice.damping, choice.friction, choice.cohesion);
+  } else {
+    // Every alternative returns what the first offered law's kernel gets back from the visitor;
+    // the others only throw, and compile no kernel.
+    using First = typename Offered::first;
+    using FirstGrain = std::invoke_result_t<Wrap&, const First&>;
+    using FirstWall = std::invoke_result_t<Wrap&, const WallLawOf<First>&>;
+    using Result = decltype(visit(std::declval<ForceKernel<FirstGrain, FirstWall>&>()));
+    return std::visit(
+        [&](auto damping, auto tangential, auto cohesion) -> Result {
+          using Grain = ContactLaw<decltype(damping), decltype(tangential.friction), decltype(cohesion),
+                                   decltype(tangential.rolling)>;
+          if constexpr (Offered::template offers<Grain>)
+            return build_and_visit(damping, tangential, cohesion);
+          else
+            throw std::invalid_argument(
+                "this program compiles a few contact laws only, and the scene asks for another (" + law_name<Grain>() +
+                "); add it to the program's OnlyLaws");
+        },
+        choice.damping, choice.friction, choice.cohesion);
+  }
+}
+
+template <class Visitor, class Wrap = UnwrappedLaw>
+decltype(auto) with_force_kernel(const Scene& scene, Visitor&& visit, Wrap wrap = {}) {
+  return with_force_kernel_among<EveryLaw>(scene, std::forward<Visitor>(visit), wrap);
 }
 
 }  // namespace drumdem
