@@ -137,6 +137,21 @@ struct PointCost {
   double grains = 0;
 };
 
+// A note when the points that run at once hold more kernel threads in all than the machine has
+// cores (threads on a point below parallel_grains do not count: it runs on one): they then take
+// turns on the cores, and a thread that waits spins on a core another point needs. Empty when
+// they fit.
+std::string oversubscription_note(int jobs, int threads, double largest_grains) {
+  const int per_point = largest_grains >= static_cast<double>(parallel_grains) ? threads : 1;
+  const int cores = available_cores();
+  if (static_cast<long long>(jobs) * per_point <= cores) return "";
+  return "drumdem study: note: " + std::to_string(jobs) + " job(s) x " + std::to_string(per_point) + " thread(s) is " +
+         std::to_string(static_cast<long long>(jobs) * per_point) + " kernel threads on " + std::to_string(cores) +
+         " core(s): they will take turns on the cores, which costs wall time and changes no result; --jobs " +
+         std::to_string(std::max(1, cores / per_point)) + " or --threads " + std::to_string(std::max(1, cores / jobs)) +
+         " fits them, and OMP_WAIT_POLICY=PASSIVE keeps a waiting thread off the cores\n";
+}
+
 // How much faster than one thread --plan takes a run on `threads` to be, `jobs` runs sharing the
 // machine's cores (threads beyond a run's share of them add nothing; a scene below
 // parallel_grains runs on one thread whatever is asked).
@@ -520,10 +535,11 @@ int study_command(const StudyOptions& options) {
   const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
   const ParsedSceneFile scene_file(study.scene);
   if (options.plan) {
-    double total = 0, equivalent = 0;
+    double total = 0, equivalent = 0, largest = 0;
     for (const auto& p : study.points) {
       const PointCost cost = estimated_cost(study, scene_file, p);
       total += cost.grain_steps;
+      largest = std::max(largest, cost.grains);
       equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point, options.jobs);
       std::string settings;
       for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
@@ -538,6 +554,7 @@ int study_command(const StudyOptions& options) {
         threads_per_point, planning_grain_steps_per_second, planning_gain_per_extra_thread, parallel_grains,
         static_friction_step_cost, rolling_resistance_step_cost,
         study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
+    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest).c_str(), stdout);
     return exit_ok;
   }
   if (options.report_only) {
@@ -576,7 +593,12 @@ int study_command(const StudyOptions& options) {
   install_stop_handlers();
 
   std::vector<double> cost;
-  for (const auto& p : study.points) cost.push_back(estimated_cost(study, scene_file, p).slip_only_equivalent);
+  double largest = 0;
+  for (const auto& p : study.points) {
+    const PointCost estimate = estimated_cost(study, scene_file, p);
+    cost.push_back(estimate.slip_only_equivalent);
+    largest = std::max(largest, estimate.grains);
+  }
   const std::vector<int> owner = assign_ranks(cost, ranks.size());
   std::vector<const StudyPoint*> mine;
   for (const auto& p : study.points)
@@ -591,6 +613,8 @@ int study_command(const StudyOptions& options) {
                  study.name.c_str(), study.points.size(), study.configurations, study.seeds.size(), ranks.size(),
                  options.jobs, threads_per_point,
                  study.expected_run_time.empty() ? "" : (", expected " + study.expected_run_time).c_str());
+  if (!options.quiet && ranks.rank() == 0)
+    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest).c_str(), stderr);
 
   std::vector<std::optional<nlohmann::json>> results(mine.size());
   std::atomic<std::size_t> next{0};

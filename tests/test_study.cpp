@@ -205,6 +205,21 @@ BOOST_AUTO_TEST_CASE(plan_prices_threads_from_parallel_grains_up, *boost::unit_t
   BOOST_TEST(minutes("small-drum.toml", 1) == minutes("small-drum.toml", 2));
 }
 
+// Points that run at once with more kernel threads in all than the machine has cores get a note
+// naming the counts and what fits; a point below parallel_grains counts one thread (it runs on one).
+BOOST_AUTO_TEST_CASE(a_study_with_more_threads_at_once_than_cores_says_so, *boost::unit_test::label("unit")) {
+  const int cores = drumdem::available_cores();
+  const std::string all = std::to_string(cores), twice = std::to_string(2 * cores);
+  const Plan over = plan_of("thesis-drum.toml", "", "--jobs 2 --threads " + all);
+  BOOST_TEST(
+      contains(over.output, "2 job(s) x " + all + " thread(s) is " + twice + " kernel threads on " + all + " core(s)"),
+      over.output);
+  BOOST_TEST(contains(over.output, "--jobs 1 or --threads " + std::to_string(std::max(1, cores / 2)) + " fits them"),
+             over.output);
+  BOOST_TEST(!contains(plan_of("thesis-drum.toml", "", "--jobs 1 --threads " + all).output, "kernel threads on"));
+  BOOST_TEST(!contains(plan_of("small-drum.toml", "", "--jobs 1 --threads " + twice).output, "kernel threads on"));
+}
+
 BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection,
                      *boost::unit_test::label("integration")) {
   UninterruptedStudy s;
