@@ -131,11 +131,14 @@ BOOST_AUTO_TEST_CASE(a_shuffled_pile_re_sorted_every_7_steps_runs_as_the_pile_in
 // put into the same cell order at step 7), while the floor moves with the shuffle, from 1.4e-17 to
 // 8.4e-16 m/s; and the differences come in a few fixed sizes (the trapezoid's are 3.7e-15 or
 // 2.6e-14 m/s, re-sorted or not, by shuffle): which points to roundoff deciding one threshold (a
-// contact's onset or friction's switch; not traced to its pair), not an error the re-sort adds. A
-// carried acceleration left in the old
-// order moves them by 3e-7 m, 1e-3 m/s and 3 rad/s (the mutation
-// carried-not-reordered-with-the-grains). The bounds:
-// 1e-15 m, 1e-12 m/s and 1e-9 rad/s, about 40 times the largest measured.
+// contact's onset or friction's switch; not traced to its pair), not an error the re-sort adds.
+// Checked (2026-12-25, a variant not kept): the pile put in its step-0 cell order and never
+// re-sorted is as far from id order (velocity leapfrog 2.2e-14 m/s, 2.0e-11 rad/s), and the same
+// cell-ordered pile re-sorted every 7 steps (8 re-sorts that moved grains) is at most 7e-18 m/s and 7e-15
+// rad/s from it for every scheme: the difference is cell order's sums against id order's. A
+// carried acceleration left in the old order moves them by 3e-7 m, 1e-3 m/s and 3 rad/s (the
+// mutation carried-not-reordered-with-the-grains). The bounds: 1e-15 m, 1e-12 m/s and 1e-9 rad/s,
+// about 40 times the largest measured.
 BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_carries_its_accelerations_through_a_re_sort, Scheme,
                               alternatives_of<AnyIntegrator>::type) {
   const Grains pile = settled_small_drum({{"run.sort_every", "0"}}, "0.1", "10").second;
