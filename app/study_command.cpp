@@ -137,18 +137,23 @@ struct PointCost {
   double grains = 0;
 };
 
-// A note when the points that run at once hold more kernel threads in all than the machine has
-// cores (threads on a point below parallel_grains do not count: it runs on one): they then take
-// turns on the cores, and a thread that waits spins on a core another point needs. Empty when
-// they fit.
-std::string oversubscription_note(int jobs, int threads, double largest_grains) {
-  const int per_point = largest_grains >= static_cast<double>(parallel_grains) ? threads : 1;
-  const int cores = available_cores();
-  if (static_cast<long long>(jobs) * per_point <= cores) return "";
-  return "drumdem study: note: " + std::to_string(jobs) + " job(s) x " + std::to_string(per_point) + " thread(s) is " +
-         std::to_string(static_cast<long long>(jobs) * per_point) + " kernel threads on " + std::to_string(cores) +
-         " core(s): they will take turns on the cores, which costs wall time and changes no result; --jobs " +
-         std::to_string(std::max(1, cores / per_point)) + " or --threads " + std::to_string(std::max(1, cores / jobs)) +
+// A note when the points that run at once (at most `jobs` of `points`) hold more kernel threads in
+// all than the machine has cores (threads on a point below parallel_grains do not count: it runs on
+// one): they then take turns on the cores, and a thread that waits spins on a core another point
+// needs. It names the --threads (with these jobs) or --jobs (with these threads) that fit, or both
+// when neither alone does. Empty when they fit.
+std::string oversubscription_note(int jobs, int threads, double largest_grains, std::size_t points) {
+  const long long running = std::min<long long>(jobs, static_cast<long long>(std::max<std::size_t>(points, 1)));
+  const long long per_point = largest_grains >= static_cast<double>(parallel_grains) ? threads : 1;
+  const long long cores = available_cores();
+  if (running * per_point <= cores) return "";
+  std::string fits;
+  if (running <= cores) fits = "--threads " + std::to_string(cores / running);
+  if (per_point <= cores) fits += (fits.empty() ? "--jobs " : " or --jobs ") + std::to_string(cores / per_point);
+  if (fits.empty()) fits = "--jobs " + std::to_string(cores) + " --threads 1";
+  return "drumdem study: note: " + std::to_string(running) + " point(s) at once x " + std::to_string(per_point) +
+         " thread(s) is " + std::to_string(running * per_point) + " kernel threads on " + std::to_string(cores) +
+         " core(s): they will take turns on the cores, which costs wall time and changes no result; " + fits +
          " fits them, and OMP_WAIT_POLICY=PASSIVE keeps a waiting thread off the cores\n";
 }
 
@@ -554,7 +559,7 @@ int study_command(const StudyOptions& options) {
         threads_per_point, planning_grain_steps_per_second, planning_gain_per_extra_thread, parallel_grains,
         static_friction_step_cost, rolling_resistance_step_cost,
         study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
-    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest).c_str(), stdout);
+    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest, study.points.size()).c_str(), stdout);
     return exit_ok;
   }
   if (options.report_only) {
@@ -614,7 +619,7 @@ int study_command(const StudyOptions& options) {
                  options.jobs, threads_per_point,
                  study.expected_run_time.empty() ? "" : (", expected " + study.expected_run_time).c_str());
   if (!options.quiet && ranks.rank() == 0)
-    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest).c_str(), stderr);
+    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest, mine.size()).c_str(), stderr);
 
   std::vector<std::optional<nlohmann::json>> results(mine.size());
   std::atomic<std::size_t> next{0};

@@ -43,7 +43,7 @@ class SchemeOverKernel final : public SceneStepper {
 
 // The stepper is made inside the visit and handed out through `made`, not as the visit's result:
 // clang 14 does not instantiate the virtual functions of a class first built inside the lambda
-// whose return type with_force_kernel deduces from it (the visitor's), and the link then misses
+// whose return type with_force_kernel(_among) deduces from it (the visitor's), and the link then misses
 // every SchemeOverKernel<...>::step (CI's clang build, 2026-12-25; g++ 12 compiles both forms).
 template <class Scheme>
 std::unique_ptr<SceneStepper> scene_stepper_of(const Scene& scene) {

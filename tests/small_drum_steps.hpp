@@ -15,7 +15,8 @@
 #include "test_support.hpp"
 
 // The laws the thread tests run, as scene settings on the small drum and as the kernels compiled
-// for them (the same two, in the same order: a law missing from the types stops its test).
+// for them: a law in the settings and not in the types stops the fused-step tests (small_drum_steps
+// throws); the whole-run thread tests go through the run's own steppers, which compile every law.
 inline const std::vector<std::vector<drumdem::Override>> thread_test_laws = {
     {{"cohesion.bond", "10"}, {"cohesion.range", "5e-4"}},  // slip-only Coulomb with cohesion
     {{"contact.friction_model", "cundall-strack"}, {"rolling.friction", "0.1"}},

@@ -129,6 +129,32 @@ BOOST_AUTO_TEST_CASE(sigkill_during_a_checkpoint_rename_keeps_the_previous_one_a
   }
 }
 
+// A run killed after its largest overlap, resumed from its checkpoint file, reports that overlap in
+// run.json as the straight run does (the small drum's stays below the watch threshold, so the
+// comparison in expect_same_run holds there for none): the two grains of one_collision_scene meet
+// in the first 100 steps, and the run is killed at its fourth checkpoint's rename.
+BOOST_AUTO_TEST_CASE(a_run_killed_after_its_largest_overlap_reports_it_once_resumed,
+                     *boost::unit_test::label("integration")) {
+  const fs::path scene = write_scene("one-collision", one_collision_scene);
+  const fs::path straight = scratch("one-collision-straight");
+  const Result done = run_drumdem("run " + scene.string() + " --out " + straight.string() + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(done.status == 0, done.output);
+  const auto expected = manifest(straight)["largest_overlap"];
+  BOOST_TEST_REQUIRE(expected["fraction_of_radius"].is_number(), expected.dump());
+  BOOST_TEST(expected["fraction_of_radius"].get<double>() > 0.12);
+  const fs::path dir = scratch("one-collision-killed");
+  const Result r =
+      run_under_faults("DRUMDEM_FAULT_RENAME_MATCH=checkpoint.bin DRUMDEM_FAULT_KILL_AT_RENAME=4", scene, dir);
+  BOOST_TEST_REQUIRE(contains(r.output, "exit 137"), r.output);
+  const auto kept = drumdem::read_checkpoint(drumdem::checkpoint_path(dir));
+  BOOST_TEST(kept.step >= 100u);  // after the collision
+  BOOST_TEST(kept.step < 800u);
+  const Result resumed = run_drumdem("run --resume " + dir.string() + " --quiet --no-snapshot");
+  BOOST_TEST_REQUIRE(resumed.status == 0, resumed.output);
+  BOOST_TEST(manifest(dir)["resumes"][0]["from_step"] == kept.step);
+  BOOST_TEST(manifest(dir)["largest_overlap"].dump() == expected.dump());
+}
+
 BOOST_AUTO_TEST_CASE(sigkill_during_a_frame_rename_leaves_no_truncated_frame, *boost::unit_test::label("integration")) {
   StraightRun straight;
   const fs::path dir = scratch("killed-at-frame-rename");

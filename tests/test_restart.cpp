@@ -110,36 +110,12 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_resumes_from_its_checkpoint_to_the_sa
   BOOST_TEST(rest.largest_overlap.grain == whole.largest_overlap.grain);
 }
 
-// The largest overlap of the steps before a checkpoint is carried by it: two grains meet head-on
-// at 0.75 m/s in the first 100 steps (about 15% of a radius at the deepest, past the watch
-// threshold of half the fault fraction) and part for good, and the run resumed from step 400 reports
-// that collision's overlap, as the run never stopped does, not none.
+// The largest overlap of the steps before a checkpoint is carried by it: the two grains of
+// one_collision_scene (tests/run_comparison.hpp) meet in the first 100 steps and part, and the run
+// resumed from step 400 reports that collision's overlap, as the run never stopped does, not none.
 BOOST_AUTO_TEST_CASE(a_resumed_run_reports_the_largest_overlap_of_the_steps_before_its_checkpoint) {
   using namespace drumdem;
-  const Scene scene = load_scene_from_string(R"(
-name = "one collision"
-gravity = 0
-[contact]
-stiffness = 200.0
-restitution = 0.9
-[integrator]
-dt = 5e-6
-[run]
-duration = 0.004
-fps = 500
-[[grains]]
-x = -0.00055
-y = 0
-vx = 0.375
-radius = 5e-4
-mass = 4e-6
-[[grains]]
-x = 0.00055
-y = 0
-vx = -0.375
-radius = 5e-4
-mass = 4e-6
-)");
+  const Scene scene = load_scene_from_string(one_collision_scene, {{"run.fps", "500"}});
   struct KeepStep400 : SimulationObserver {
     std::optional<ResumeState> kept;
     Grains grains;
@@ -422,6 +398,7 @@ BOOST_AUTO_TEST_CASE(checkpoint_round_trip_keeps_every_bit) {
   c.grains.add(1.0 / 3.0, 2.0, 4.0, 5.0, -6.0, 4.5e-4, 4e-6, 0.4);
   c.carried.resize(2);
   c.carried.ax[1] = -9.81;
+  c.largest_overlap = {0.1 + 0.04, 1, -1, 1.0 / 7.0};
   const fs::path file = scratch("round-trip.bin");
   drumdem::write_checkpoint(file, c);
   const auto back = drumdem::read_checkpoint(file);
@@ -434,6 +411,10 @@ BOOST_AUTO_TEST_CASE(checkpoint_round_trip_keeps_every_bit) {
   BOOST_TEST(back.grains.inverse_inertia == c.grains.inverse_inertia);
   BOOST_TEST(std::signbit(back.grains.vy[0]));
   BOOST_TEST(back.carried.ax == c.carried.ax);
+  BOOST_TEST(back.largest_overlap.fraction == c.largest_overlap.fraction);
+  BOOST_TEST(back.largest_overlap.grain == 1);
+  BOOST_TEST(back.largest_overlap.partner == -1);
+  BOOST_TEST(back.largest_overlap.time == c.largest_overlap.time);
 }
 
 namespace {

@@ -170,6 +170,16 @@ mass = 4e-6
   BOOST_TEST(contains(slurp(out / "frames/index.csv"), "frame_000000.csv"));
   BOOST_TEST(first_line(out / "frames/frame_000000.csv") == "id,x,y,vx,vy,omega,radius");
   BOOST_TEST(contains(r.output, "% of its radius (allowed: 20%)"));
+  // The overlap reported is past the limit, and not by more than the last step could add: the
+  // grains close at 20 m/s, 1e-4 m a step, a fifth of a radius.
+  const auto reported = [](const std::string& output) {
+    const auto end = output.find("% of its radius");
+    const auto by = output.rfind(" by ", end);
+    BOOST_TEST_REQUIRE((end != std::string::npos && by != std::string::npos), output);
+    return std::stod(output.substr(by + 4, end - by - 4));
+  };
+  BOOST_TEST(reported(r.output) > 20.0);
+  BOOST_TEST(reported(r.output) < 40.0);
   // The limit is the scene's: at half a radius the same collision runs further and says so (the
   // grains would overlap by four radii at the dashpot-free closest approach, 20 m/s x sqrt(m/2k)).
   const fs::path looser = scratch("violent-out-looser");
@@ -177,6 +187,8 @@ mass = 4e-6
       run_drumdem("run " + scene.string() + " --out " + looser.string() + " --set contact.overlap_fault_fraction=0.5");
   BOOST_TEST(later.status == 3, later.output);
   BOOST_TEST(contains(later.output, "% of its radius (allowed: 50%)"), later.output);
+  BOOST_TEST(reported(later.output) > 50.0);
+  BOOST_TEST(reported(later.output) < 70.0);
   BOOST_TEST(nlohmann::json::parse(slurp(looser / "run.json"))["fault"]["step"].get<int>() > step);
 }
 

@@ -134,19 +134,21 @@ angle_global_deg = 1.0
 }
 
 namespace {
-// `drumdem study --plan` on a one-point study of 1000-s runs of `scene` without settling, `sets`
-// added to its [set] table: the grain-steps and the minutes it prints (and its output).
+// `drumdem study --plan` on a one-point study (one per seed of `seeds`) of 1000-s runs of `scene`
+// without settling, `sets` added to its [set] table: the grain-steps and the minutes it prints (and
+// its output).
 struct Plan {
   double grain_steps = 0, minutes = 0;
   std::string output;
 };
-Plan plan_of(const std::string& scene, const std::string& sets, const std::string& arguments) {
+Plan plan_of(const std::string& scene, const std::string& sets, const std::string& arguments,
+             const std::string& seeds = "[1]") {
   const std::string text = R"(
 name = "plan"
 scene = ")" + std::string(DRUMDEM_SOURCE_DIR) +
                            "/scenes/" + scene + R"("
 allow_coarse_dt = true
-seeds = [1]
+seeds = )" + seeds + R"(
 verification = "none"
 
 [set]
@@ -206,18 +208,31 @@ BOOST_AUTO_TEST_CASE(plan_prices_threads_from_parallel_grains_up, *boost::unit_t
 }
 
 // Points that run at once with more kernel threads in all than the machine has cores get a note
-// naming the counts and what fits; a point below parallel_grains counts one thread (it runs on one).
+// naming the counts and a --threads or --jobs that fits; a point below parallel_grains counts one
+// thread (it runs on one), and jobs beyond the points run none.
 BOOST_AUTO_TEST_CASE(a_study_with_more_threads_at_once_than_cores_says_so, *boost::unit_test::label("unit")) {
   const int cores = drumdem::available_cores();
   const std::string all = std::to_string(cores), twice = std::to_string(2 * cores);
-  const Plan over = plan_of("thesis-drum.toml", "", "--jobs 2 --threads " + all);
-  BOOST_TEST(
-      contains(over.output, "2 job(s) x " + all + " thread(s) is " + twice + " kernel threads on " + all + " core(s)"),
-      over.output);
-  BOOST_TEST(contains(over.output, "--jobs 1 or --threads " + std::to_string(std::max(1, cores / 2)) + " fits them"),
+  const std::string four_seeds = "[1, 2, 3, 4]";
+  const Plan over = plan_of("thesis-drum.toml", "", "--jobs 2 --threads " + all, four_seeds);
+  BOOST_TEST(contains(over.output, "2 point(s) at once x " + all + " thread(s) is " + twice + " kernel threads on " +
+                                       all + " core(s)"),
              over.output);
-  BOOST_TEST(!contains(plan_of("thesis-drum.toml", "", "--jobs 1 --threads " + all).output, "kernel threads on"));
-  BOOST_TEST(!contains(plan_of("small-drum.toml", "", "--jobs 1 --threads " + twice).output, "kernel threads on"));
+  if (cores >= 2)
+    BOOST_TEST(contains(over.output, "; --threads " + std::to_string(cores / 2) + " or --jobs 1 fits them"),
+               over.output);
+  const auto noted = [&](const std::string& scene, const std::string& arguments, const std::string& seeds) {
+    return contains(plan_of(scene, "", arguments, seeds).output, "kernel threads on");
+  };
+  BOOST_TEST(!noted("thesis-drum.toml", "--jobs 1 --threads " + all, four_seeds));
+  BOOST_TEST(!noted("thesis-drum.toml", "--jobs 2 --threads " + all, "[1]"));
+  BOOST_TEST(!noted("small-drum.toml", "--jobs 1 --threads " + twice, four_seeds));
+  // More jobs than cores, one thread each: only fewer jobs fit.
+  std::string seeds = "[1";
+  for (int k = 2; k <= cores + 1; ++k) seeds += ", " + std::to_string(k);
+  const Plan jobs =
+      plan_of("thesis-drum.toml", "", "--jobs " + std::to_string(cores + 1) + " --threads 1", seeds + "]");
+  BOOST_TEST(contains(jobs.output, "; --jobs " + all + " fits them"), jobs.output);
 }
 
 BOOST_AUTO_TEST_CASE(small_drum_study_writes_points_report_figures_and_a_dt_selection,

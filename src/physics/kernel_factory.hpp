@@ -89,15 +89,18 @@ template <class GrainLaw>
 using WallLawOf = ContactLaw<typename GrainLaw::damping_type, typename GrainLaw::friction_type, NoCohesion,
                              typename GrainLaw::rolling_type>;
 
+// The grain law of one alternative of each choice: what with_force_kernel_among compiles, and what
+// an OnlyLaws is asked whether it offers.
+template <class Damping, class Tangential, class Cohesion>
+using GrainLawOf = ContactLaw<Damping, decltype(Tangential::friction), Cohesion, decltype(Tangential::rolling)>;
+
 template <class Offered, class Visitor, class Wrap = UnwrappedLaw>
 decltype(auto) with_force_kernel_among(const Scene& scene, Visitor&& visit, Wrap wrap = {}) {
   const EffectChoice choice = choose_effects(scene);
   const KernelSettings settings = kernel_settings(scene);
   const NormalSpring spring{scene.contact.stiffness};
   const auto build_and_visit = [&](auto damping, auto tangential, auto cohesion) -> decltype(auto) {
-    using Friction = decltype(tangential.friction);
-    using Rolling = decltype(tangential.rolling);
-    using Grain = ContactLaw<decltype(damping), Friction, decltype(cohesion), Rolling>;
+    using Grain = GrainLawOf<decltype(damping), decltype(tangential), decltype(cohesion)>;
     auto grain_law = wrap(Grain{spring, damping, tangential.friction, cohesion, tangential.rolling});
     auto wall_law = wrap(WallLawOf<Grain>{spring, damping, tangential.friction, NoCohesion{}, tangential.rolling});
     ForceKernel<decltype(grain_law), decltype(wall_law)> kernel(grain_law, wall_law, settings);
@@ -109,19 +112,22 @@ decltype(auto) with_force_kernel_among(const Scene& scene, Visitor&& visit, Wrap
     // Every alternative returns what the first offered law's kernel gets back from the visitor;
     // the others only throw, and compile no kernel.
     using First = typename Offered::first;
-    using FirstGrain = std::invoke_result_t<Wrap&, const First&>;
-    using FirstWall = std::invoke_result_t<Wrap&, const WallLawOf<First>&>;
+    using FirstGrain = std::remove_cvref_t<std::invoke_result_t<Wrap&, const First&>>;
+    using FirstWall = std::remove_cvref_t<std::invoke_result_t<Wrap&, const WallLawOf<First>&>>;
     using Result = decltype(visit(std::declval<ForceKernel<FirstGrain, FirstWall>&>()));
     return std::visit(
         [&](auto damping, auto tangential, auto cohesion) -> Result {
-          using Grain = ContactLaw<decltype(damping), decltype(tangential.friction), decltype(cohesion),
-                                   decltype(tangential.rolling)>;
-          if constexpr (Offered::template offers<Grain>)
+          using Grain = GrainLawOf<decltype(damping), decltype(tangential), decltype(cohesion)>;
+          if constexpr (Offered::template offers<Grain>) {
+            // As std::visit requires of the unrestricted visit: one type from every law's kernel.
+            static_assert(std::is_same_v<decltype(build_and_visit(damping, tangential, cohesion)), Result>,
+                          "the visitor returns another type for this law's kernel than for the first one's");
             return build_and_visit(damping, tangential, cohesion);
-          else
+          } else {
             throw std::invalid_argument(
                 "this program compiles a few contact laws only, and the scene asks for another (" + law_name<Grain>() +
                 "); add it to the program's OnlyLaws");
+          }
         },
         choice.damping, choice.friction, choice.cohesion);
   }
