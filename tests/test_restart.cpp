@@ -6,6 +6,7 @@
 #include "small_drum_pile.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <random>
 
@@ -57,6 +58,21 @@ const std::string settling_scene = [] {
   return s;
 }();
 
+// Keeps the checkpoint of one step as a resume would read it back, and the grains of that step.
+struct KeepCheckpointOfStep : drumdem::SimulationObserver {
+  std::uint64_t step;
+  std::optional<drumdem::ResumeState> kept;
+  drumdem::Grains grains;
+  explicit KeepCheckpointOfStep(std::uint64_t of_step) : step(of_step) {}
+  void frame(const drumdem::Grains&, int, double) override {}
+  void checkpoint(const drumdem::LoopState& s) override {
+    if (s.step != step) return;
+    kept = drumdem::ResumeState{s.step,         s.frames_written, s.force_evaluations, s.wall_seconds,
+                                s.energy_bound, s.carried,        s.history,           s.largest_overlap};
+    grains = s.grains;
+  }
+};
+
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(restart)
@@ -76,18 +92,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_resumes_from_its_checkpoint_to_the_sa
   sets.push_back({"run.sort_every", "7"});
   const Scene scene = load_scene_from_string(small_drum_scene("0.002", "1000"), sets);  // a frame every 200 steps
 
-  // Keeps the checkpoint of step 200 as a resume would read it back.
-  struct KeepStep200 : SimulationObserver {
-    std::optional<ResumeState> kept;
-    Grains grains;
-    void frame(const Grains&, int, double) override {}
-    void checkpoint(const LoopState& s) override {
-      if (s.step != 200) return;
-      kept = ResumeState{s.step,         s.frames_written, s.force_evaluations, s.wall_seconds,
-                         s.energy_bound, s.carried,        s.history,           s.largest_overlap};
-      grains = s.grains;
-    }
-  } observer;
+  KeepCheckpointOfStep observer{200};
   Grains straight = pile;
   const SimulationReport whole = simulate(scene, straight, observer);
   BOOST_TEST_REQUIRE(!whole.fault);
@@ -116,17 +121,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(every_scheme_resumes_from_its_checkpoint_to_the_sa
 BOOST_AUTO_TEST_CASE(a_resumed_run_reports_the_largest_overlap_of_the_steps_before_its_checkpoint) {
   using namespace drumdem;
   const Scene scene = load_scene_from_string(one_collision_scene, {{"run.fps", "500"}});
-  struct KeepStep400 : SimulationObserver {
-    std::optional<ResumeState> kept;
-    Grains grains;
-    void frame(const Grains&, int, double) override {}
-    void checkpoint(const LoopState& s) override {
-      if (s.step != 400) return;
-      kept = ResumeState{s.step,         s.frames_written, s.force_evaluations, s.wall_seconds,
-                         s.energy_bound, s.carried,        s.history,           s.largest_overlap};
-      grains = s.grains;
-    }
-  } observer;
+  KeepCheckpointOfStep observer{400};
   Grains straight = initial_grains(scene);
   const SimulationReport whole = simulate(scene, straight, observer);
   BOOST_TEST_REQUIRE(!whole.fault);
