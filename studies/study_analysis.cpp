@@ -27,7 +27,7 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
         if (key == "integrator.dt")
           c.dt = value.number;
         else
-          c.family += (c.family.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + value.label;
+          c.family += (c.family.empty() ? "" : ", ") + setting_name(key, p.settings) + " " + value.label;
       }
       if (c.family.empty()) c.family = "all";
     }
@@ -511,7 +511,7 @@ std::map<std::string, std::vector<const Configuration*>> curves(const std::vecto
   for (const auto& c : configs) {
     std::string name;
     for (const auto& [key, label] : c.settings)
-      if (key != axis) name += (name.empty() ? "" : ", ") + key.substr(key.find('.') + 1) + " " + label;
+      if (key != axis) name += (name.empty() ? "" : ", ") + setting_name(key, c.settings) + " " + label;
     out[name.empty() ? "all" : name].push_back(&c);
   }
   for (auto& [name, members] : out)

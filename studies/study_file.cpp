@@ -76,6 +76,14 @@ std::vector<std::string> StudyPoint::overrides() const {
   return out;
 }
 
+std::string setting_name(const std::string& key, const std::vector<std::string>& swept_keys) {
+  const auto after_section = [](const std::string& k) { return k.substr(k.find('.') + 1); };
+  const std::string name = after_section(key);
+  for (const auto& other : swept_keys)
+    if (other != key && after_section(other) == name) return key;
+  return name;
+}
+
 bool Study::sweeps(const std::string& key) const {
   for (const auto& s : sweep)
     if (s.first == key) return true;

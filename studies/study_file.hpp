@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace drumdem {
@@ -59,6 +60,19 @@ struct Study {
   // refuses a key in both, so the order only fixes the text of the run's identity).
   std::vector<std::string> run_overrides(const StudyPoint& point) const;
 };
+
+// The name a report gives a swept key among the keys its configurations are swept in: the part
+// after the section ("rpm" for drum.rpm), or the whole key where another of them ends the same
+// way (contact.friction and rolling.friction, both "friction" otherwise). Point ids keep the short
+// part: they are the names of finished points on disk.
+std::string setting_name(const std::string& key, const std::vector<std::string>& swept_keys);
+template <class Value>
+std::string setting_name(const std::string& key, const std::vector<std::pair<std::string, Value>>& settings) {
+  std::vector<std::string> keys;
+  keys.reserve(settings.size());
+  for (const auto& setting : settings) keys.push_back(setting.first);
+  return setting_name(key, keys);
+}
 
 // Observables a study may name: the numeric keys of measurements.json, and "velocity_profile"
 // (the RMS difference of the rotating-frame profile from the reference's, m/s).

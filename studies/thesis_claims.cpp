@@ -701,7 +701,7 @@ std::vector<Model> models_of(const StudyAnalysis& analysis, const Scene& base) {
       else if (key == "rolling.friction")
         rolling_label = label;
       else if (key != "drum.rpm" && key != "cohesion.bond" && key != "contact.friction" && key != "integrator.dt")
-        others += ", " + key.substr(key.find('.') + 1) + " " + label;
+        others += ", " + setting_name(key, c.settings) + " " + label;
     }
     const std::string key = law + others + ", dt " + short_number(c.dt);
     if (!index.count(key)) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <ostream>
 #include <random>
+#include <set>
 #include <utility>
 
 #include "studies/richardson.hpp"
@@ -101,6 +102,30 @@ BOOST_AUTO_TEST_CASE(a_failed_seed_outweighs_a_pending_one, *boost::unit_test::l
     BOOST_TEST(drumdem::to_string(c.status) == "failed", c.index);
     BOOST_TEST(c.diagnostic == "a fault", c.index);
   }
+}
+
+// Two swept keys that end alike (contact.friction and rolling.friction) are named in full in a
+// family, so that a report's rows say which friction is which; a key unlike the others keeps its
+// short name. (Before, both were "friction": "friction 0.6, ..., friction 0.1".)
+BOOST_AUTO_TEST_CASE(a_family_names_two_swept_keys_that_end_alike_in_full, *boost::unit_test::label("unit")) {
+  const std::string text = std::string("name = \"laws\"\nscene = \"") + DRUMDEM_SOURCE_DIR +
+                           "/scenes/small-drum.toml\"\nallow_coarse_dt = true\nverification = \"none\"\n"
+                           "[set]\n\"contact.friction_model\" = \"cundall-strack\"\n"
+                           "[sweep]\n\"contact.friction\" = [0.6]\n\"rolling.friction\" = [0.0, 0.1]\n"
+                           "\"drum.rpm\" = [30.0]\n\"integrator.dt\" = [1e-5, 2e-5]\n"
+                           "[tolerance]\nangle_global_deg = 1.0\n";
+  const drumdem::Study study = drumdem::load_study_from_string(text, fs::path(DRUMDEM_SOURCE_DIR) / "studies/x.toml");
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points)
+    points.push_back(completed_point(p.settings.back().second.number, {{"angle_global_deg", 24.0}},
+                                     {{"angle_global_deg", 0.1}}, 1.0, 1e5));
+  const auto analysis = drumdem::analyse_study(study, points);
+  std::set<std::string> families;
+  for (const auto& c : analysis.configurations) families.insert(c.family);
+  const std::set<std::string> expected{"contact.friction 0.6, rpm 30, rolling.friction 0",
+                                       "contact.friction 0.6, rpm 30, rolling.friction 0.1"};
+  BOOST_TEST(families == expected, boost::test_tools::per_element());
+  BOOST_TEST(drumdem::setting_name("drum.rpm", std::vector<std::string>{"drum.rpm", "integrator.dt"}) == "rpm");
 }
 
 BOOST_AUTO_TEST_CASE(noiseless_power_laws_give_their_order_limit_and_coefficient_to_round_off) {
