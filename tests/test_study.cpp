@@ -91,6 +91,29 @@ struct UninterruptedStudy {
 
 BOOST_AUTO_TEST_SUITE(study)
 
+// Every study shipped in studies/ loads (its keys and sweeps, and every point's scene with its
+// overrides: load_study refuses a point whose scene is refused) and states what it costs. A
+// shipped study broken by a renamed scene key or a narrowed range would otherwise show only when
+// someone runs it.
+BOOST_AUTO_TEST_CASE(every_shipped_study_loads_and_states_its_run_time, *boost::unit_test::label("unit")) {
+  std::set<std::string> loaded;
+  for (const auto& e : fs::directory_iterator(fs::path(DRUMDEM_SOURCE_DIR) / "studies")) {
+    if (e.path().extension() != ".toml") continue;
+    const std::string name = e.path().filename().string();
+    try {
+      const drumdem::Study s = drumdem::load_study(e.path());
+      BOOST_TEST(!s.points.empty(), name);
+      BOOST_TEST(!s.expected_run_time.empty(), name << " gives no expected_run_time");
+      loaded.insert(name);
+    } catch (const std::exception& x) {
+      BOOST_ERROR(name << " is refused: " << x.what());
+    }
+  }
+  BOOST_TEST(loaded.count("thesis-section4.toml") == 1u);
+  BOOST_TEST(loaded.count("friction-rolling-dt-cohesive-stiff.toml") == 1u);
+  BOOST_TEST(loaded.size() >= 20u);
+}
+
 // [[sweep]] tables are a union of grids: rpm at two Bo, Bo at one rpm, sharing (30 rpm, Bo 0).
 // The shared configuration is run once, every point has a value for every key, and the study's
 // swept values are the union in order of appearance.
