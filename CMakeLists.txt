@@ -93,8 +93,19 @@ get_directory_property(engine_options COMPILE_OPTIONS)
 list(REMOVE_ITEM engine_options -Werror)
 string(REPLACE ";" " " engine_options "${engine_options}")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+# Besides the compiler, a run's bits depend on the C library (libm's log and exp in a scene's
+# derived values, strtod under the scene reader), on the scene reader (toml11, which parses every
+# number a scene gives), on Eigen (the stability limits a fault's diagnostic gives, in
+# integrators/stability.cpp) and on the link options: a build that differs in one of them does
+# not reuse another's finished runs.
+execute_process(COMMAND getconf GNU_LIBC_VERSION OUTPUT_VARIABLE engine_libc OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE libc_status)
+if(NOT libc_status EQUAL 0 OR NOT engine_libc)
+  set(engine_libc "libc unknown")
+endif()
 string(CONCAT engine_build "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} "
-              "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}")
+              "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}; link: ${CMAKE_EXE_LINKER_FLAGS}; "
+              "${engine_libc}; toml11 ${toml11_VERSION}; Eigen ${Eigen3_VERSION}")
 # generated/NAME_sources.txt lists the files (relative to the source tree); the target
 # drumdem_NAME writes `output` with drumdem::NAME, the SHA-256 of their text and of engine_build,
 # rewritten only when it changes: a header, or for an output ending in .cpp the definition that

@@ -9,9 +9,13 @@
 #include <random>
 #include <set>
 
+#include <gnu/libc-version.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <toml.hpp>
 
 #include "app/build_fingerprint.hpp"
+#include "drumdem/engine_fingerprint.hpp"
 #include "physics/parallel.hpp"
 #include "studies/study_file.hpp"
 
@@ -90,6 +94,23 @@ struct UninterruptedStudy {
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(study)
+
+// The engine fingerprint decides whether a study reuses a finished run, so it is made from what
+// a run's bits depend on besides the engine's sources and the compiler: the C library this binary
+// runs with, the toml11 its scene reader was compiled against, Eigen's version and the link options.
+BOOST_AUTO_TEST_CASE(the_engine_fingerprint_is_made_from_the_c_library_and_the_scene_reader_too,
+                     *boost::unit_test::label("unit")) {
+  const std::string made_from = drumdem::engine_fingerprint_build;
+  const std::string libc = std::string("glibc ") + gnu_get_libc_version();
+  const std::string toml11 = "toml11 " + std::to_string(TOML11_VERSION_MAJOR) + "." +
+                             std::to_string(TOML11_VERSION_MINOR) + "." + std::to_string(TOML11_VERSION_PATCH);
+  BOOST_TEST(made_from.find(libc) != std::string::npos, made_from << " does not name " << libc);
+  BOOST_TEST(made_from.find(toml11) != std::string::npos, made_from << " does not name " << toml11);
+  const std::string eigen = "Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                            "." + std::to_string(EIGEN_MINOR_VERSION);
+  BOOST_TEST(made_from.find(eigen) != std::string::npos, made_from << " does not name " << eigen);
+  BOOST_TEST(made_from.find("link: ") != std::string::npos, made_from);
+}
 
 // Every study shipped in studies/ loads (its keys and sweeps, and every point's scene with its
 // overrides: load_study refuses a point whose scene is refused) and states what it costs. A
