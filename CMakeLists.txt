@@ -97,15 +97,19 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 # derived values, strtod under the scene reader), on the scene reader (toml11, which parses every
 # number a scene gives), on Eigen (the stability limits a fault's diagnostic gives, in
 # integrators/stability.cpp) and on the link options: a build that differs in one of them does
-# not reuse another's finished runs.
+# not reuse another's finished runs. The C library's version is read when CMake configures, which
+# scripts/build.sh and scripts/test.sh do at every build: a glibc upgrade is seen at the next one.
 execute_process(COMMAND getconf GNU_LIBC_VERSION OUTPUT_VARIABLE engine_libc OUTPUT_STRIP_TRAILING_WHITESPACE
                 ERROR_QUIET RESULT_VARIABLE libc_status)
 if(NOT libc_status EQUAL 0 OR NOT engine_libc)
   set(engine_libc "libc unknown")
 endif()
+get_directory_property(engine_link_options LINK_OPTIONS)
+string(REPLACE ";" " " engine_link_options "${engine_link_options}")
 string(CONCAT engine_build "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} "
-              "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}; link: ${CMAKE_EXE_LINKER_FLAGS}; "
-              "${engine_libc}; toml11 ${toml11_VERSION}; Eigen ${Eigen3_VERSION}")
+              "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} ${engine_options}; link: ${CMAKE_EXE_LINKER_FLAGS} "
+              "${CMAKE_EXE_LINKER_FLAGS_${build_type}} ${engine_link_options}; ${engine_libc}; toml11 ${toml11_VERSION}; "
+              "Eigen ${Eigen3_VERSION}")
 # generated/NAME_sources.txt lists the files (relative to the source tree); the target
 # drumdem_NAME writes `output` with drumdem::NAME, the SHA-256 of their text and of engine_build,
 # rewritten only when it changes: a header, or for an output ending in .cpp the definition that

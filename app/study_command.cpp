@@ -285,8 +285,11 @@ bool measured_by_this_build(const nlohmann::json& done) {
 }
 
 // Runs (or resumes, or reuses) one point. Returns its result, or nothing when interrupted.
+// run_setup: how this study runs its points ({ranks, jobs, threads}), recorded in the point.json
+// of a run this process ran or resumed, so that a partial report can say how its wall times were
+// made (a finished study's study.json says it for all of them).
 std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& point, const std::filesystem::path& out,
-                                        int threads, std::string& line) {
+                                        int threads, const nlohmann::json& run_setup, std::string& line) {
   const std::filesystem::path dir = out / "points" / point.id;
   const std::filesystem::path run_dir = dir / "run";
   const nlohmann::json identity = point_identity(study, point);
@@ -364,6 +367,7 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   if (ran && ran->status == RunStatus::interrupted) return std::nullopt;
   if (ran) {
     const SimulationReport& report = ran->report;
+    if (process) result["run_setup"] = run_setup;  // a reused run's wall time is its earlier run's
     result["steps"] = report.steps;
     result["simulated_time"] = ran->simulated_time();
     result["force_evaluations"] = report.force_evaluations;
@@ -390,6 +394,13 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   write_file_atomically(dir / "point.json", result.dump(1) + "\n");
   line += result["status"].get<std::string>();
   return result;
+}
+
+// study.json's "ranks" or "jobs": 1 where an older file lacks it, 0 where it is null (a partial
+// report whose points did not run one way: StudyReportSettings).
+int run_setting(const nlohmann::json& study, const char* key) {
+  if (!study.contains(key)) return 1;
+  return study[key].is_number_integer() ? study[key].get<int>() : 0;
 }
 
 // --report-only: the points of a finished study, from `written` (its DIR/study.json), and the
@@ -422,8 +433,8 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
                        "': was the study file changed since the study ran?");
     all.push_back(points[k]);
   }
-  settings.ranks = made.value("ranks", 1);
-  settings.jobs = made.value("jobs", 1);
+  settings.ranks = run_setting(made, "ranks");
+  settings.jobs = run_setting(made, "jobs");
   return all;
 }
 
@@ -473,6 +484,24 @@ std::vector<nlohmann::json> points_so_far(const Study& study, const StudyOptions
                      " has finished there yet; --report-only writes the report of the points a study has "
                      "finished: run it first without --report-only");
   return all;
+}
+
+// The ranks and concurrent runs that the finished points of a partial report ran with, when they
+// all record the same (point.json's run_setup); 0 and 0 otherwise: the report then says so instead
+// of stating a setting that made none of them.
+void run_setup_of_finished_points(const std::vector<nlohmann::json>& all, StudyReportSettings& settings) {
+  std::optional<nlohmann::json> common;
+  bool agree = true;
+  for (const auto& p : all) {
+    if (p.value("status", "") == to_string(PointStatus::pending) || !p.contains("wall_seconds")) continue;
+    const nlohmann::json these = p.contains("run_setup") ? nlohmann::json{{"ranks", p["run_setup"].value("ranks", 0)},
+                                                                          {"jobs", p["run_setup"].value("jobs", 0)}}
+                                                         : nlohmann::json();
+    if (!common) common = these;
+    agree = agree && these == *common && !these.is_null();
+  }
+  settings.ranks = agree && common ? (*common)["ranks"].get<int>() : 0;
+  settings.jobs = agree && common ? (*common)["jobs"].get<int>() : 0;
 }
 
 // --remeasure: every point of a finished study measured again by this build from the frames its
@@ -572,6 +601,7 @@ int study_command(const StudyOptions& options) {
                            " (from " + (options.out / "study.json").string() + "; no point run)");
     }
     const auto all = points_so_far(study, options, settings.pending);
+    run_setup_of_finished_points(all, settings);
     return write_reports(study, all, options, settings,
                          " (a partial report: " + std::to_string(study.points.size() - settings.pending) + " of " +
                              std::to_string(study.points.size()) + " points finished so far, from " +
@@ -589,8 +619,8 @@ int study_command(const StudyOptions& options) {
     }
     StudyReportSettings settings;
     if (const auto written = read_json(options.out / "study.json")) {  // the run that made the points
-      settings.ranks = (*written)["study"].value("ranks", 1);
-      settings.jobs = (*written)["study"].value("jobs", 1);
+      settings.ranks = run_setting((*written)["study"], "ranks");
+      settings.jobs = run_setting((*written)["study"], "jobs");
     }
     return write_reports(study, *all, options, settings, " (every finished run measured again; no point run)");
   }
@@ -621,6 +651,7 @@ int study_command(const StudyOptions& options) {
   if (!options.quiet && ranks.rank() == 0)
     std::fputs(oversubscription_note(options.jobs, threads_per_point, largest, mine.size()).c_str(), stderr);
 
+  const nlohmann::json run_setup = {{"ranks", ranks.size()}, {"jobs", options.jobs}, {"threads", threads_per_point}};
   std::vector<std::optional<nlohmann::json>> results(mine.size());
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{0};
@@ -634,7 +665,7 @@ int study_command(const StudyOptions& options) {
       const auto started = std::chrono::steady_clock::now();
       std::string line;
       try {
-        results[k] = run_point(study, *mine[k], options.out, threads_per_point, line);
+        results[k] = run_point(study, *mine[k], options.out, threads_per_point, run_setup, line);
       } catch (...) {
         std::lock_guard lock(print);
         if (!error) error = std::current_exception();

@@ -16,6 +16,17 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
+// A configuration's name among the others of its curve or family: its settings but `left_out`
+// ("all" when that leaves none). The families of the dt selection and the curves of the
+// convergence analysis along dt are named by this one function, so the report can match them.
+std::string name_without(const std::vector<std::pair<std::string, std::string>>& settings,
+                         const std::string& left_out) {
+  std::string name;
+  for (const auto& [key, label] : settings)
+    if (key != left_out) name += (name.empty() ? "" : ", ") + setting_name(key, settings) + " " + label;
+  return name.empty() ? "all" : name;
+}
+
 std::vector<Configuration> configurations(const Study& study, const std::vector<nlohmann::json>& points) {
   std::vector<Configuration> out(static_cast<std::size_t>(study.configurations));
   for (const auto& p : study.points) {
@@ -24,12 +35,9 @@ std::vector<Configuration> configurations(const Study& study, const std::vector<
     if (c.settings.empty()) {
       for (const auto& [key, value] : p.settings) {
         c.settings.emplace_back(key, value.label);
-        if (key == "integrator.dt")
-          c.dt = value.number;
-        else
-          c.family += (c.family.empty() ? "" : ", ") + setting_name(key, p.settings) + " " + value.label;
+        if (key == "integrator.dt") c.dt = value.number;
       }
-      if (c.family.empty()) c.family = "all";
+      c.family = name_without(c.settings, "integrator.dt");
     }
     c.runs.push_back(&points[static_cast<std::size_t>(p.index)]);
   }
@@ -508,12 +516,7 @@ double axis_value(const Configuration& c, const std::string& key) {
 std::map<std::string, std::vector<const Configuration*>> curves(const std::vector<Configuration>& configs,
                                                                 const std::string& axis) {
   std::map<std::string, std::vector<const Configuration*>> out;
-  for (const auto& c : configs) {
-    std::string name;
-    for (const auto& [key, label] : c.settings)
-      if (key != axis) name += (name.empty() ? "" : ", ") + setting_name(key, c.settings) + " " + label;
-    out[name.empty() ? "all" : name].push_back(&c);
-  }
+  for (const auto& c : configs) out[name_without(c.settings, axis)].push_back(&c);
   for (auto& [name, members] : out)
     std::sort(members.begin(), members.end(),
               [&](auto* a, auto* b) { return axis_value(*a, axis) < axis_value(*b, axis); });

@@ -290,8 +290,8 @@ void write_study_json(const Study& study, const std::vector<nlohmann::json>& poi
                 {"scene", study.scene.string()},
                 {"set", study.base_overrides()},
                 {"seeds", study.seeds},
-                {"ranks", settings.ranks},
-                {"jobs", settings.jobs},
+                {"ranks", settings.ranks > 0 ? json(settings.ranks) : json()},  // null: not one setting
+                {"jobs", settings.jobs > 0 ? json(settings.jobs) : json()},
                 {"points_pending", settings.pending}};  // > 0: a partial report (--report-only reads the points)
   for (const auto& [key, values] : study.sweep) {
     json list = json::array();
@@ -485,9 +485,12 @@ void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis&
             "beyond the tolerance was shown; longer runs or more seeds would sharpen it.";
   md << "\nTolerances: ";
   for (const auto& [name, tol] : study.tolerances) md << "`" << name << "` " << format_significant(tol) << "; ";
-  md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs
-     << " concurrent run(s) per rank (concurrent runs share the memory bus: single-run timings are a little "
-        "lower).\n\n";
+  if (settings.ranks > 0)
+    md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs << " concurrent run(s) per rank";
+  else  // a partial report whose points ran in ways that differ, or do not say (before run_setup)
+    md << "wall times of runs made with differing or unrecorded ranks and concurrent runs (each point.json's "
+          "`run_setup` says how its run was made)";
+  md << " (concurrent runs share the memory bus: single-run timings are a little lower).\n\n";
 }
 
 void verification_section(std::ostream& md, const Study& study, const Verification& verification) {

@@ -17,6 +17,8 @@
 namespace drumdem {
 
 struct StudyReportSettings {
+  // How the points' runs were made; 0: not one setting (a partial report whose points ran
+  // differently, or do not record it).
   int ranks = 1;
   int jobs = 1;
   std::size_t pending = 0;  // points not run yet: a partial report of an unfinished study

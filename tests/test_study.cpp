@@ -9,8 +9,10 @@
 #include <random>
 #include <set>
 
-#include <gnu/libc-version.h>
 #include <Eigen/Core>
+#if __has_include(<gnu/libc-version.h>)
+#include <gnu/libc-version.h>
+#endif
 #include <nlohmann/json.hpp>
 #include <toml.hpp>
 
@@ -96,20 +98,27 @@ struct UninterruptedStudy {
 BOOST_AUTO_TEST_SUITE(study)
 
 // The engine fingerprint decides whether a study reuses a finished run, so it is made from what
-// a run's bits depend on besides the engine's sources and the compiler: the C library this binary
-// runs with, the toml11 its scene reader was compiled against, Eigen's version and the link options.
+// a run's bits depend on besides the engine's sources and the compiler: the C library (as of the
+// last configure, which every scripts/build.sh runs: after a glibc upgrade without one this test
+// fails, saying the fingerprint is stale), the toml11 the scene reader was compiled against,
+// Eigen's version and the link options.
 BOOST_AUTO_TEST_CASE(the_engine_fingerprint_is_made_from_the_c_library_and_the_scene_reader_too,
                      *boost::unit_test::label("unit")) {
   const std::string made_from = drumdem::engine_fingerprint_build;
-  const std::string libc = std::string("glibc ") + gnu_get_libc_version();
-  const std::string toml11 = "toml11 " + std::to_string(TOML11_VERSION_MAJOR) + "." +
-                             std::to_string(TOML11_VERSION_MINOR) + "." + std::to_string(TOML11_VERSION_PATCH);
+#ifdef __GLIBC__
+  const std::string libc = std::string("; glibc ") + gnu_get_libc_version() + ";";
+#else
+  const std::string libc = "; libc unknown;";
+#endif
+  const std::string toml11 = "; toml11 " + std::to_string(TOML11_VERSION_MAJOR) + "." +
+                             std::to_string(TOML11_VERSION_MINOR) + "." + std::to_string(TOML11_VERSION_PATCH) + ";";
+  const std::string eigen = "; Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." +
+                            std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION);
   BOOST_TEST(made_from.find(libc) != std::string::npos, made_from << " does not name " << libc);
   BOOST_TEST(made_from.find(toml11) != std::string::npos, made_from << " does not name " << toml11);
-  const std::string eigen = "Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-                            "." + std::to_string(EIGEN_MINOR_VERSION);
-  BOOST_TEST(made_from.find(eigen) != std::string::npos, made_from << " does not name " << eigen);
-  BOOST_TEST(made_from.find("link: ") != std::string::npos, made_from);
+  BOOST_TEST_REQUIRE(made_from.size() >= eigen.size());
+  BOOST_TEST(made_from.substr(made_from.size() - eigen.size()) == eigen, made_from << " does not end with " << eigen);
+  BOOST_TEST(made_from.find("; link: ") != std::string::npos, made_from);
 }
 
 // Every study shipped in studies/ loads (its keys and sweeps, and every point's scene with its
@@ -559,6 +568,10 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   BOOST_TEST(contains(slurp(s.dir / "report.md"), "**A partial report**: 2 of 4 points have not finished"));
   const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
   BOOST_TEST(j["study"]["points_pending"] == 2);
+  // Its wall times are said to come from how the finished points ran (--jobs 2, which each
+  // point.json records), not from this command's defaults (one job).
+  BOOST_TEST(contains(slurp(s.dir / "report.md"), "wall times on 1 rank(s) x 2 concurrent run(s) per rank"));
+  BOOST_TEST(j["study"]["jobs"] == 2);
   std::map<std::string, nlohmann::json> by_id;
   for (const auto& p : j["points"]) by_id[p["id"].get<std::string>()] = p;
   BOOST_TEST(by_id[never.filename().string()]["status"] == "pending");
@@ -580,6 +593,17 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   // A second --report-only reads the points again (the partial study.json is not a finished one).
   const Result again = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
   BOOST_TEST(contains(again.output, "a partial report: 2 of 4"), again.output);
+  // A finished point that does not say how it ran (made before run_setup): no setting is claimed.
+  auto unrecorded = nlohmann::json::parse(slurp(points[0] / "point.json"));
+  BOOST_TEST_REQUIRE(unrecorded["run_setup"]["jobs"] == 2);
+  unrecorded.erase("run_setup");
+  std::ofstream(points[0] / "point.json") << unrecorded.dump(1);
+  BOOST_TEST_REQUIRE(run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only").status ==
+                     0);
+  const std::string unclaimed = slurp(s.dir / "report.md");
+  BOOST_TEST(!contains(unclaimed, "rank(s) x"));
+  BOOST_TEST(contains(unclaimed, "wall times of runs made with differing or unrecorded ranks and concurrent runs"));
+  BOOST_TEST(nlohmann::json::parse(slurp(s.dir / "study.json"))["study"]["jobs"].is_null());
 
   // Running the study runs the two others; the report is whole, and as the uninterrupted study's.
   const Result rest = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --jobs 2");
