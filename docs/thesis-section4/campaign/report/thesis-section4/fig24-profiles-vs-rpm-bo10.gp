@@ -5,6 +5,4 @@ set key outside bottom center horizontal maxrows 4 font ',9'
 set title 'Velocity profiles, Bo 10 (thesis Figure 24)'
 set xlabel 'depth d/R'
 set ylabel 'velocity in the drum frame (m/s)'
-set label 1 'no profile' at graph 0.5, 0.5 center
-set yrange [0:1]
-plot 0 notitle lc rgb 'white'
+plot 'fig24-profiles-vs-rpm-bo10.dat' index 0 using 1:2 with lines lw 1.5 lc 1 dt 1 title '10 rpm, coulomb, dt 5e-6', 'fig24-profiles-vs-rpm-bo10.dat' index 1 using 1:2 with lines lw 1.5 lc 2 dt 1 title '20 rpm, coulomb, dt 5e-6', 'fig24-profiles-vs-rpm-bo10.dat' index 2 using 1:2 with lines lw 1.5 lc 3 dt 1 title '30 rpm, coulomb, dt 5e-6'
