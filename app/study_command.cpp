@@ -490,18 +490,17 @@ std::vector<nlohmann::json> points_so_far(const Study& study, const StudyOptions
 // all record the same (point.json's run_setup); 0 and 0 otherwise: the report then says so instead
 // of stating a setting that made none of them.
 void run_setup_of_finished_points(const std::vector<nlohmann::json>& all, StudyReportSettings& settings) {
-  std::optional<nlohmann::json> common;
+  std::optional<std::pair<int, int>> common;  // ranks, jobs
   bool agree = true;
   for (const auto& p : all) {
     if (p.value("status", "") == to_string(PointStatus::pending) || !p.contains("wall_seconds")) continue;
-    const nlohmann::json these = p.contains("run_setup") ? nlohmann::json{{"ranks", p["run_setup"].value("ranks", 0)},
-                                                                          {"jobs", p["run_setup"].value("jobs", 0)}}
-                                                         : nlohmann::json();
+    const auto setup = p.value("run_setup", nlohmann::json::object());
+    const std::pair these{setup.value("ranks", 0), setup.value("jobs", 0)};
     if (!common) common = these;
-    agree = agree && these == *common && !these.is_null();
+    agree = agree && these == *common && these.first > 0;
   }
-  settings.ranks = agree && common ? (*common)["ranks"].get<int>() : 0;
-  settings.jobs = agree && common ? (*common)["jobs"].get<int>() : 0;
+  settings.ranks = agree && common ? common->first : 0;
+  settings.jobs = agree && common ? common->second : 0;
 }
 
 // --remeasure: every point of a finished study measured again by this build from the frames its
