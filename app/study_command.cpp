@@ -459,30 +459,59 @@ nlohmann::json require_same_settings(const Study& study, const StudyOptions& opt
   return now;
 }
 
+// A point's result as its DIR/points/ID/point.json records it (without its identity), or a pending
+// result when it has not run yet or its run was interrupted (running the study again resumes it).
+nlohmann::json recorded_or_pending(const Study& study, const StudyOptions& options, const StudyPoint& point) {
+  auto done = read_json(options.out / "points" / point.id / "point.json");
+  if (!done || done->value("retry", false)) {
+    nlohmann::json waiting = point_header(point);
+    waiting["status"] = std::string(to_string(PointStatus::pending));
+    waiting["diagnostic"] = done ? "interrupted: " + done->value("diagnostic", std::string()) : "not run yet";
+    return waiting;
+  }
+  require_same_settings(study, options, point, *done);
+  done->erase("identity");
+  return std::move(*done);
+}
+
 // --report-only on an unfinished study (no DIR/study.json, or a partial one): the points finished
-// so far, from their point.json, and a pending result for every other point (not run yet, or its
-// run interrupted: running the study again resumes it). `pending` counts those.
+// so far and a pending result for every other point. `pending` counts those.
 std::vector<nlohmann::json> points_so_far(const Study& study, const StudyOptions& options, std::size_t& pending) {
   std::vector<nlohmann::json> all;
   pending = 0;
   for (const auto& point : study.points) {
-    auto done = read_json(options.out / "points" / point.id / "point.json");
-    if (!done || done->value("retry", false)) {
-      nlohmann::json waiting = point_header(point);
-      waiting["status"] = std::string(to_string(PointStatus::pending));
-      waiting["diagnostic"] = done ? "interrupted: " + done->value("diagnostic", std::string()) : "not run yet";
-      all.push_back(std::move(waiting));
-      ++pending;
-      continue;
-    }
-    require_same_settings(study, options, point, *done);
-    done->erase("identity");
-    all.push_back(std::move(*done));
+    all.push_back(recorded_or_pending(study, options, point));
+    if (all.back().value("status", "") == to_string(PointStatus::pending)) ++pending;
   }
   if (pending == study.points.size())
     throw StudyError((options.out / "points").string() + ": no point of " + options.study.string() +
                      " has finished there yet; --report-only writes the report of the points a study has "
                      "finished: run it first without --report-only");
+  return all;
+}
+
+// The options a study's stand-ins (Study::stand_ins) run and are read with: their own file, in
+// DIR/stand-ins.
+StudyOptions stand_in_options(const Study& study, const StudyOptions& options) {
+  StudyOptions sub = options;
+  sub.study = study.stand_ins_file;
+  sub.out = options.out / "stand-ins";
+  sub.plan = sub.report_only = sub.remeasure = false;
+  return sub;
+}
+
+// The stand-ins' results as far as they have run (a pending result for each of the others), for
+// the grid's claims; none when the study has no stand-ins.
+std::optional<std::vector<nlohmann::json>> stand_in_points(const Study& study, const StudyOptions& options) {
+  if (!study.stand_ins) return std::nullopt;
+  const StudyOptions sub = stand_in_options(study, options);
+  if (const auto written = read_json(sub.out / "study.json");
+      written && (*written)["study"].value("points_pending", 0) == 0) {  // finished: as the grid's own report does
+    StudyReportSettings unused;
+    return points_from_study_json(*study.stand_ins, sub, *written, unused);
+  }
+  std::vector<nlohmann::json> all;
+  for (const auto& point : study.stand_ins->points) all.push_back(recorded_or_pending(*study.stand_ins, sub, point));
   return all;
 }
 
@@ -541,16 +570,20 @@ std::optional<std::vector<nlohmann::json>> remeasured_points(const Study& study,
 }
 
 // The study's reports from its points' results, and where they are.
+// The stand-ins' results are given when this process has just run them, read from DIR/stand-ins
+// otherwise.
 int write_reports(const Study& study, const std::vector<nlohmann::json>& all, const StudyOptions& options,
-                  const StudyReportSettings& settings, const std::string& whence) {
+                  const StudyReportSettings& settings, const std::string& whence,
+                  const std::vector<nlohmann::json>* stand_in_results = nullptr) {
   std::optional<Verification> verification;
   if (study.verification != "none") {
     if (!options.quiet)
       std::fprintf(stderr, "drumdem study: verification catalogue (%s)\n", study.verification.c_str());
     verification = run_verification({study.verification == "quick"});
   }
-  const nlohmann::ordered_json selection =
-      write_study_report(study, all, verification ? &*verification : nullptr, options.out, settings);
+  const auto stand_ins = stand_in_results ? std::optional(*stand_in_results) : stand_in_points(study, options);
+  const nlohmann::ordered_json selection = write_study_report(study, all, verification ? &*verification : nullptr,
+                                                              options.out, settings, stand_ins ? &*stand_ins : nullptr);
   if (options.select_dt || !options.quiet) std::printf("%s", selection_summary(selection).c_str());
   std::printf("drumdem study: report %s%s\n", (options.out / "report.md").c_str(), whence.c_str());
   if (!study.claims.empty())
@@ -558,71 +591,13 @@ int write_reports(const Study& study, const std::vector<nlohmann::json>& all, co
   return exit_ok;
 }
 
-}  // namespace
-
-int study_command(const StudyOptions& options) {
-  Ranks ranks;
-  const Study study = load_study(options.study);
-  if (options.jobs < 1 || options.jobs > 256)
-    throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
-  const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
+// Runs the study's points that are not finished yet (this rank's share), then writes its reports.
+// `stand_in_results`: the stand-ins' results for the claims report; `results`, when given, gets
+// this study's (on rank 0), for the grid's report when this study is its stand-ins.
+int run_study(const Study& study, const StudyOptions& options, Ranks& ranks, int threads_per_point,
+              const std::vector<nlohmann::json>* stand_in_results = nullptr,
+              std::vector<nlohmann::json>* results_out = nullptr) {
   const ParsedSceneFile scene_file(study.scene);
-  if (options.plan) {
-    double total = 0, equivalent = 0, largest = 0;
-    for (const auto& p : study.points) {
-      const PointCost cost = estimated_cost(study, scene_file, p);
-      total += cost.grain_steps;
-      largest = std::max(largest, cost.grains);
-      equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point, options.jobs);
-      std::string settings;
-      for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
-      std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());
-    }
-    const double workers = static_cast<double>(ranks.size()) * options.jobs;
-    std::printf(
-        "drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
-        "concurrent run(s) of %d thread(s) at %.2g slip-only grain-steps/s each on one thread (each thread more "
-        "adds %.2f of it from %zu grains up; a static-friction step counts %.2f, with rolling resistance %.2f)%s\n",
-        study.points.size(), total, equivalent / (planning_grain_steps_per_second * workers) / 60.0, workers,
-        threads_per_point, planning_grain_steps_per_second, planning_gain_per_extra_thread, parallel_grains,
-        static_friction_step_cost, rolling_resistance_step_cost,
-        study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
-    std::fputs(oversubscription_note(options.jobs, threads_per_point, largest, study.points.size()).c_str(), stdout);
-    return exit_ok;
-  }
-  if (options.report_only) {
-    if (ranks.rank() != 0) return exit_ok;
-    StudyReportSettings settings;
-    const auto written = read_json(options.out / "study.json");
-    if (written && (*written)["study"].value("points_pending", 0) == 0) {  // a finished study
-      const auto all = points_from_study_json(study, options, *written, settings);
-      return write_reports(study, all, options, settings,
-                           " (from " + (options.out / "study.json").string() + "; no point run)");
-    }
-    const auto all = points_so_far(study, options, settings.pending);
-    run_setup_of_finished_points(all, settings);
-    return write_reports(study, all, options, settings,
-                         " (a partial report: " + std::to_string(study.points.size() - settings.pending) + " of " +
-                             std::to_string(study.points.size()) + " points finished so far, from " +
-                             (options.out / "points").string() + "; no point run)");
-  }
-  if (options.remeasure) {
-    if (ranks.rank() != 0) return exit_ok;
-    install_stop_handlers();
-    const auto all = remeasured_points(study, options);
-    if (!all) {
-      std::fprintf(stderr,
-                   "drumdem study: interrupted; the points measured again so far keep their new point.json; run "
-                   "the same command again to measure them all\n");
-      return exit_interrupted;
-    }
-    StudyReportSettings settings;
-    if (const auto written = read_json(options.out / "study.json")) {  // the run that made the points
-      settings.ranks = run_setting((*written)["study"], "ranks");
-      settings.jobs = run_setting((*written)["study"], "jobs");
-    }
-    return write_reports(study, *all, options, settings, " (every finished run measured again; no point run)");
-  }
   std::filesystem::create_directories(options.out / "points");
   install_stop_handlers();
 
@@ -720,7 +695,100 @@ int study_command(const StudyOptions& options) {
   StudyReportSettings settings;
   settings.ranks = ranks.size();
   settings.jobs = options.jobs;
-  return write_reports(study, all, options, settings, "");
+  if (results_out) *results_out = all;
+  return write_reports(study, all, options, settings, "", stand_in_results);
+}
+
+// --plan: every point and its estimated cost, and the whole study's.
+void print_plan(const Study& study, const StudyOptions& options, const Ranks& ranks, int threads_per_point) {
+  const ParsedSceneFile scene_file(study.scene);
+  double total = 0, equivalent = 0, largest = 0;
+  for (const auto& p : study.points) {
+    const PointCost cost = estimated_cost(study, scene_file, p);
+    total += cost.grain_steps;
+    largest = std::max(largest, cost.grains);
+    equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point, options.jobs);
+    std::string settings;
+    for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
+    std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());
+  }
+  const double workers = static_cast<double>(ranks.size()) * options.jobs;
+  std::printf(
+      "drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
+      "concurrent run(s) of %d thread(s) at %.2g slip-only grain-steps/s each on one thread (each thread more "
+      "adds %.2f of it from %zu grains up; a static-friction step counts %.2f, with rolling resistance %.2f)%s\n",
+      study.points.size(), total, equivalent / (planning_grain_steps_per_second * workers) / 60.0, workers,
+      threads_per_point, planning_grain_steps_per_second, planning_gain_per_extra_thread, parallel_grains,
+      static_friction_step_cost, rolling_resistance_step_cost,
+      study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
+  std::fputs(oversubscription_note(options.jobs, threads_per_point, largest, study.points.size()).c_str(), stdout);
+}
+
+}  // namespace
+
+int study_command(const StudyOptions& options) {
+  Ranks ranks;
+  const Study study = load_study(options.study);
+  if (options.jobs < 1 || options.jobs > 256)
+    throw StudyError("--jobs = " + std::to_string(options.jobs) + " is out of range; allowed: [1, 256]");
+  const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
+  if (options.plan) {
+    if (study.stand_ins) {
+      std::printf("drumdem study --plan: first the stand-ins, %s, into %s:\n", study.stand_ins_file.c_str(),
+                  (options.out / "stand-ins").c_str());
+      print_plan(*study.stand_ins, stand_in_options(study, options), ranks, threads_per_point);
+      std::printf("drumdem study --plan: then the grid, %s:\n", options.study.c_str());
+    }
+    print_plan(study, options, ranks, threads_per_point);
+    return exit_ok;
+  }
+  if (options.report_only) {
+    if (ranks.rank() != 0) return exit_ok;
+    StudyReportSettings settings;
+    const auto written = read_json(options.out / "study.json");
+    if (written && (*written)["study"].value("points_pending", 0) == 0) {  // a finished study
+      const auto all = points_from_study_json(study, options, *written, settings);
+      return write_reports(study, all, options, settings,
+                           " (from " + (options.out / "study.json").string() + "; no point run)");
+    }
+    const auto all = points_so_far(study, options, settings.pending);
+    run_setup_of_finished_points(all, settings);
+    return write_reports(study, all, options, settings,
+                         " (a partial report: " + std::to_string(study.points.size() - settings.pending) + " of " +
+                             std::to_string(study.points.size()) + " points finished so far, from " +
+                             (options.out / "points").string() + "; no point run)");
+  }
+  if (options.remeasure) {
+    if (ranks.rank() != 0) return exit_ok;
+    install_stop_handlers();
+    const auto all = remeasured_points(study, options);
+    if (!all) {
+      std::fprintf(stderr,
+                   "drumdem study: interrupted; the points measured again so far keep their new point.json; run "
+                   "the same command again to measure them all\n");
+      return exit_interrupted;
+    }
+    StudyReportSettings settings;
+    if (const auto written = read_json(options.out / "study.json")) {  // the run that made the points
+      settings.ranks = run_setting((*written)["study"], "ranks");
+      settings.jobs = run_setting((*written)["study"], "jobs");
+    }
+    return write_reports(study, *all, options, settings, " (every finished run measured again; no point run)");
+  }
+  // The stand-ins first: the grid's claims report, written at its end, judges with them.
+  if (!study.stand_ins) return run_study(study, options, ranks, threads_per_point);
+  std::vector<nlohmann::json> stand_in_results;
+  try {
+    if (const int status = run_study(*study.stand_ins, stand_in_options(study, options), ranks, threads_per_point,
+                                     nullptr, &stand_in_results);
+        status != exit_ok)
+      return status;
+  } catch (const std::exception& e) {
+    // Rank 0 writes the stand-ins' report while the others go on to the grid: they would wait for it.
+    if (ranks.distributed()) ranks.abort_all(e.what());
+    throw;
+  }
+  return run_study(study, options, ranks, threads_per_point, ranks.rank() == 0 ? &stand_in_results : nullptr);
 }
 
 }  // namespace drumdem

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "integrators/integrators.hpp"
 #include "scene/scene.hpp"
@@ -102,14 +103,66 @@ std::vector<std::string> Study::run_overrides(const StudyPoint& point) const {
   return out;
 }
 
+namespace {
+Study load_study_text(const std::string& text, const std::filesystem::path& file, bool as_stand_in);
+}
+
 Study load_study_from_string(const std::string& text, const std::filesystem::path& file) {
+  return load_study_text(text, file, false);
+}
+
+namespace {
+
+// What a stand-in must share with the grid configuration it stands in for: the friction law and its
+// rolling resistance, the speed, Bo and mu (as the scene reads them, whichever keys set them).
+std::tuple<FrictionModel, double, double, double, double> claim_coordinates(const Scene& scene) {
+  return {scene.contact.friction_model, scene.rolling.friction, scene.drum ? scene.drum->rpm : 0.0, scene.cohesion.bond,
+          scene.contact.friction};
+}
+
+std::string settings_text(const StudyPoint& p) {
+  std::string settings;
+  for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
+  return settings;
+}
+
+// Every stand-in configuration stands in for exactly one grid configuration, and no two for the same
+// one: refused before anything runs, not when the report is written hours later.
+void match_stand_ins(const Study& grid, const Study& stand_ins, const ParsedSceneFile& scene_file) {
+  std::map<std::tuple<FrictionModel, double, double, double, double>, std::vector<const StudyPoint*>> grid_at;
+  for (const auto& p : grid.points)
+    if (p.seed == grid.seeds.front())
+      grid_at[claim_coordinates(scene_file.load(parse_overrides(grid.run_overrides(p))))].push_back(&p);
+  std::map<const StudyPoint*, const StudyPoint*> taken;
+  const std::string origin = grid.file.string() + ": stand_ins: " + stand_ins.file.string() + ": point ";
+  for (const auto& q : stand_ins.points) {
+    if (q.seed != stand_ins.seeds.front()) continue;
+    const auto found = grid_at.find(claim_coordinates(scene_file.load(parse_overrides(stand_ins.run_overrides(q)))));
+    if (found == grid_at.end())
+      throw StudyError(origin + std::to_string(q.index) + " (" + settings_text(q) +
+                       ") stands in for no configuration of the grid; allowed: the friction law, rolling "
+                       "resistance, rpm, Bo and mu of one of its configurations");
+    if (found->second.size() > 1)
+      throw StudyError(origin + std::to_string(q.index) + " (" + settings_text(q) + ") could stand in for point " +
+                       std::to_string(found->second[0]->index) + " or point " +
+                       std::to_string(found->second[1]->index) + " of the grid (" + settings_text(*found->second[1]) +
+                       "); allowed: one grid configuration with its friction law, rolling resistance, rpm, Bo and mu");
+    if (const auto [at, fresh] = taken.emplace(found->second[0], &q); !fresh)
+      throw StudyError(origin + std::to_string(q.index) + " and point " + std::to_string(at->second->index) +
+                       " both stand in for point " + std::to_string(found->second[0]->index) + " of the grid (" +
+                       settings_text(*found->second[0]) + "); allowed: one stand-in per grid configuration");
+  }
+}
+
+Study load_study_text(const std::string& text, const std::filesystem::path& file, bool as_stand_in) {
   const std::string origin = file.string();
   const Value root = parse_toml<StudyError, Value>(text, origin, study_toml_limits);
   if (!root.is_table()) throw StudyError(origin + ": a study must be a TOML table");
   Reader top(root, "", origin);
   // Every key a study may have is known before any is read, so an unknown key is refused first.
-  for (const char* key : {"name", "description", "expected_run_time", "scene", "allow_coarse_dt", "seeds",
-                          "verification", "work_precision", "set", "sweep", "reference", "tolerance", "claims"})
+  for (const char* key :
+       {"name", "description", "expected_run_time", "scene", "allow_coarse_dt", "seeds", "verification",
+        "work_precision", "set", "sweep", "reference", "tolerance", "claims", "stand_ins"})
     top.has(key);
   top.refuse_unknown_keys();
 
@@ -133,6 +186,20 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
   s.claims = top.string("claims", "");
   if (!s.claims.empty() && s.claims != "thesis-section4")
     top.fail("claims", "= \"" + s.claims + "\" is not known; allowed: \"thesis-section4\" (or no key)");
+  if (top.has("stand_ins")) {
+    const std::string named = top.string("stand_ins", "");
+    if (as_stand_in)
+      top.fail("stand_ins", "= \"" + named + "\": a stand-in study names no stand-ins of its own; allowed: no key");
+    if (s.claims != "thesis-section4")
+      top.fail(
+          "stand_ins",
+          "= \"" + named + "\": stand-ins serve the claims report; allowed only with claims = \"thesis-section4\"");
+    s.stand_ins_file = (file.parent_path() / named).lexically_normal();
+    std::error_code stand_in_lookup;
+    if (named.empty() || !std::filesystem::is_regular_file(s.stand_ins_file, stand_in_lookup))
+      top.fail("stand_ins", "= '" + s.stand_ins_file.string() + "': no such file; allowed: a study file, relative to " +
+                                file.filename().string());
+  }
   if (top.has("seeds")) {
     const auto& v = top.raw("seeds");
     const std::string where = top.where(v) + "seeds: ";
@@ -366,8 +433,30 @@ Study load_study_from_string(const std::string& text, const std::filesystem::pat
       throw StudyError(origin + ": point " + std::to_string(p.index) + " (" + settings + "): " + e.what());
     }
   }
+
+  if (!s.stand_ins_file.empty()) {
+    const auto stand_in_text = read_toml_file(s.stand_ins_file, study_toml_limits.max_bytes);
+    if (!stand_in_text)
+      throw StudyError(origin + ": stand_ins: cannot open study file '" + s.stand_ins_file.string() + "'");
+    Study stand_ins = [&] {
+      try {
+        return load_study_text(*stand_in_text, s.stand_ins_file, true);
+      } catch (const StudyError& e) {
+        throw StudyError(origin + ": stand_ins: " + e.what());
+      }
+    }();
+    std::error_code same_check;
+    if (!std::filesystem::equivalent(stand_ins.scene, s.scene, same_check))
+      throw StudyError(origin + ": stand_ins: " + s.stand_ins_file.string() + " runs the scene '" +
+                       stand_ins.scene.string() + "', this study '" + s.scene.string() +
+                       "'; allowed: the same scene file (a stand-in changes numerics, not the drum)");
+    match_stand_ins(s, stand_ins, *scene_file);
+    s.stand_ins = std::make_shared<const Study>(std::move(stand_ins));
+  }
   return s;
 }
+
+}  // namespace
 
 Study load_study(const std::filesystem::path& file) {
   const auto text = read_toml_file(file, study_toml_limits.max_bytes);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -50,6 +51,14 @@ struct Study {
   // A report of claims checked against the study's results, besides report.md: "" (none) or
   // "thesis-section4" (studies/thesis_claims.hpp, written to DIR/thesis-section4/).
   std::string claims;
+  // With claims = "thesis-section4" only: a companion study (stand_ins = "FILE", relative to this
+  // one) on the same scene whose configurations ran with other numerics (a stiffer contact at a
+  // smaller dt, say) where the grid's own stop at a fault. The claims take a stand-in's result in
+  // place of a grid configuration that stopped at a fault, say so, and give the stand-in's offset
+  // from the grid where both completed. `drumdem study` runs it into DIR/stand-ins, before the
+  // grid's points. A stand-in study names no stand-ins of its own.
+  std::filesystem::path stand_ins_file;
+  std::shared_ptr<const Study> stand_ins;
   bool allow_coarse_dt = false;
   std::vector<StudyPoint> points;  // grid of every sweep value, times the seeds
   int configurations = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -755,13 +756,22 @@ std::string selection_summary(const json& selection) {
 }
 
 json write_study_report(const Study& study, const std::vector<nlohmann::json>& points, const Verification* verification,
-                        const std::filesystem::path& out, const StudyReportSettings& settings) {
+                        const std::filesystem::path& out, const StudyReportSettings& settings,
+                        const std::vector<nlohmann::json>* stand_in_points) {
   const StudyAnalysis analysis = analyse_study(study, points);
   write_points_csv(study, points, out);
   write_study_json(study, points, analysis, settings, out);
   write_figures(study, analysis, verification, out);
   write_report_md(study, analysis, verification, settings, out);
-  if (study.claims == "thesis-section4") write_thesis_claims(study, analysis, out / "thesis-section4");
+  if (study.claims == "thesis-section4") {
+    std::optional<StudyAnalysis> stand_in_analysis;
+    StandIns stand_ins;
+    if (study.stand_ins && stand_in_points) {
+      stand_in_analysis = analyse_study(*study.stand_ins, *stand_in_points);
+      stand_ins = {study.stand_ins.get(), &*stand_in_analysis};
+    }
+    write_thesis_claims(study, analysis, out / "thesis-section4", stand_ins);
+  }
   return analysis.selection;
 }
 

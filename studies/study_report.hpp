@@ -24,11 +24,13 @@ struct StudyReportSettings {
   std::size_t pending = 0;  // points not run yet: a partial report of an unfinished study
 };
 
-// points: one result per study point, in index order (as run_point writes them). Returns the
-// dt selection (also in study.json).
+// points: one result per study point, in index order (as run_point writes them); stand_in_points
+// the same for the study's stand-ins (Study::stand_ins), pending where they have not run, for its
+// claims report. Returns the dt selection (also in study.json).
 nlohmann::ordered_json write_study_report(const Study& study, const std::vector<nlohmann::json>& points,
                                           const Verification* verification, const std::filesystem::path& out,
-                                          const StudyReportSettings& settings);
+                                          const StudyReportSettings& settings,
+                                          const std::vector<nlohmann::json>* stand_in_points = nullptr);
 
 // The selection as a few lines of text, for the terminal.
 std::string selection_summary(const nlohmann::ordered_json& selection);

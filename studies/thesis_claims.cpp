@@ -102,7 +102,8 @@ struct GridPoint {
 
 struct Model {
   std::string name;
-  std::vector<GridPoint> points;  // completed configurations only
+  std::string law;                // the friction law and its rolling resistance: what a stand-in must match
+  std::vector<GridPoint> points;  // completed configurations only (with the stand-ins used in place of others)
   std::vector<GridPoint> all;     // every configuration, completed or not
 };
 
@@ -706,7 +707,7 @@ std::vector<Model> models_of(const StudyAnalysis& analysis, const Scene& base) {
     const std::string key = law + others + ", dt " + short_number(c.dt);
     if (!index.count(key)) {
       index[key] = out.size();
-      out.push_back({key, {}, {}});
+      out.push_back({key, law, {}, {}});
     }
     if (!rolling_label.empty()) rolling[key] = std::max(rolling[key], std::stod(rolling_label));
     const auto value = [&](const std::string& k, double fallback) {
@@ -725,9 +726,91 @@ std::vector<Model> models_of(const StudyAnalysis& analysis, const Scene& base) {
     if (r > 0) {
       const auto comma = m.name.find(',');
       m.name = m.name.substr(0, comma) + " + rolling " + number(r) + m.name.substr(comma);
+      m.law += " + rolling " + number(r);
     }
   }
   return out;
+}
+
+Scene base_scene(const Study& study);
+
+// The stand-in study's [set] values that the grid's [set] does not give alike: what its numerics
+// change (contact.stiffness = 800.0, say).
+std::string changed_settings(const Study& grid, const Study& stand_ins) {
+  std::string out;
+  for (const auto& [key, text] : stand_ins.set) {
+    const bool alike = std::any_of(grid.set.begin(), grid.set.end(),
+                                   [&](const auto& g) { return g.first == key && g.second == text; });
+    if (!alike) out += (out.empty() ? "" : ", ") + key + " = " + text;
+  }
+  return out;
+}
+
+// A seed of the configuration stopped at a numerical fault: a run that failed, not one killed or
+// refused a write (point.json's retry: running the study again reruns those), nor one still pending.
+bool stopped_at_a_fault(const Configuration& c) {
+  return std::any_of(c.runs.begin(), c.runs.end(), [](const nlohmann::json* run) {
+    return run->value("status", "") == to_string(PointStatus::failed) && !run->value("retry", false);
+  });
+}
+
+// Puts each completed stand-in configuration in place of the grid's configuration of the same law,
+// rpm, Bo and mu when a seed of that one stopped at a fault (stopped_at_a_fault), and records every stand-in: used, or
+// compared with the grid's configuration where both completed (the offset its numerics make).
+std::vector<StandInRecord> apply_stand_ins(std::vector<Model>& models, const Study& grid, const StandIns& stand_ins) {
+  std::vector<StandInRecord> records;
+  if (!stand_ins.study || !stand_ins.analysis) return records;
+  const Scene stand_in_base = base_scene(*stand_ins.study);
+  std::vector<Model> companions = models_of(*stand_ins.analysis, stand_in_base);
+  const std::string changed = changed_settings(grid, *stand_ins.study);
+  for (const auto& companion : companions) {
+    Model* target = nullptr;
+    for (auto& m : models) {
+      if (m.law != companion.law) continue;
+      if (target)
+        throw StudyError(stand_ins.study->file.string() + ": its " + companion.law +
+                         " configurations could stand in for " + target->name + " or " + m.name + " of " +
+                         grid.file.string() + "; allowed: a stand-in's friction law is one model of the grid");
+      target = &m;
+    }
+    if (!target)
+      throw StudyError(stand_ins.study->file.string() + ": it runs " + companion.law + ", which " + grid.file.string() +
+                       " does not; allowed: the grid's friction laws (with their rolling resistance)");
+    for (const auto& q : companion.all) {
+      StandInRecord r;
+      r.model = target->name;
+      r.where = "rpm " + number(q.rpm) + ", Bo " + number(q.bond) + ", mu " + number(q.mu);
+      r.numerics = companion.name.substr(companion.law.size() + 2);  // its other swept keys and dt
+      if (!changed.empty()) r.numerics = changed + ", " + r.numerics;
+      const auto found = std::find_if(target->all.begin(), target->all.end(), [&](const GridPoint& p) {
+        return same(p.rpm, q.rpm) && same(p.bond, q.bond) && same(p.mu, q.mu);
+      });
+      const auto status_of = [](const Configuration& c) {
+        return std::string(to_string(c.status)) + (c.diagnostic.empty() ? "" : ": " + c.diagnostic);
+      };
+      r.stand_in = status_of(*q.c);
+      if (found == target->all.end()) {
+        r.grid = "not in the grid";
+      } else {
+        r.grid = status_of(*found->c);
+        if (stopped_at_a_fault(*found->c) && q.c->completed()) {
+          r.used = true;
+          target->points.push_back(q);
+        } else if (found->c->completed() && q.c->completed()) {
+          for (const char* name :
+               {"angle_global_deg", "angle_mid_deg", "angle_bottom_deg", "angle_top_deg", "surface_velocity",
+                "flowing_layer_depth_over_R", "plug_flow_depth_over_R", "isoperimetric_ratio", "fluct_theta_mid_deg"}) {
+            const auto a = observable(q, name), b = observable(*found, name);
+            if (!a || !b) continue;
+            r.offsets.push_back(
+                {name, a->first - b->first, std::hypot(a->second, b->second), "", Verdict::not_measured});
+          }
+        }
+      }
+      records.push_back(std::move(r));
+    }
+  }
+  return records;
 }
 
 Scene base_scene(const Study& study) {
@@ -1022,6 +1105,27 @@ std::vector<std::pair<std::string, std::string>> write_figures(const std::vector
 
 namespace {
 
+// Which grid configurations a stand-in replaced, and what its numerics moved where both ran.
+void write_stand_ins(std::ostream& md, const Study& stand_ins, const std::vector<StandInRecord>& records) {
+  int used = 0;
+  for (const auto& r : records) used += r.used;
+  md << "\n## Stand-ins (" << stand_ins.file.filename().string() << ")\n\n"
+     << used << " of the grid's configurations that stopped at a fault are judged on a stand-in instead: the same "
+     << "law, rpm, Bo and mu, run with the numerics below (`" << stand_ins.file.filename().string()
+     << "`, run into `stand-ins/`). Where both completed, the offset (stand-in minus grid, with its standard "
+        "uncertainty) is what the stand-in's numerics move: read a used stand-in's values with it.\n\n"
+     << "| model | configuration | stand-in's numerics | grid's run | stand-in's run | used | offset where both "
+        "completed |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& r : records) {
+    std::string offsets;
+    for (const auto& t : r.offsets)
+      offsets += (offsets.empty() ? "" : "<br>") + t.what + " " + number(t.value) + " ± " + number(t.uncertainty, 2);
+    md << "| " << escaped(r.model) << " | " << r.where << " | " << escaped(r.numerics) << " | " << escaped(r.grid)
+       << " | " << escaped(r.stand_in) << " | " << (r.used ? "**yes**" : "no") << " | " << offsets << " |\n";
+  }
+}
+
 ThesisClaims evaluate_models(const std::vector<Model>& models, const Fixed& fixed, const Scene& base) {
   ThesisClaims out;
   for (const auto& m : models) out.models.push_back(m.name);
@@ -1035,16 +1139,22 @@ ThesisClaims evaluate_models(const std::vector<Model>& models, const Fixed& fixe
 
 }  // namespace
 
-ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis) {
+ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis, const StandIns& stand_ins) {
   const Scene base = base_scene(study);
-  return evaluate_models(models_of(analysis, base), fixed_values(study, base), base);
+  auto models = models_of(analysis, base);
+  auto records = apply_stand_ins(models, study, stand_ins);
+  ThesisClaims claims = evaluate_models(models, fixed_values(study, base), base);
+  claims.stand_ins = std::move(records);
+  return claims;
 }
 
-void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, const std::filesystem::path& dir) {
+void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, const std::filesystem::path& dir,
+                         const StandIns& stand_ins) {
   std::filesystem::create_directories(dir);
   const Scene base = base_scene(study);
   const Fixed fixed = fixed_values(study, base);
-  const auto models = models_of(analysis, base);
+  auto models = models_of(analysis, base);
+  const auto records = apply_stand_ins(models, study, stand_ins);
   const ThesisClaims claims = evaluate_models(models, fixed, base);
 
   json j;
@@ -1071,6 +1181,19 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
       row["outcomes"].push_back(o);
     }
     j["rows"].push_back(row);
+  }
+  if (stand_ins.study) {
+    j["stand_ins"] = {{"study", stand_ins.study->file.filename().string()}, {"configurations", json::array()}};
+    for (const auto& r : records) {
+      json o = {{"model", r.model}, {"where", r.where},       {"numerics", r.numerics},
+                {"grid", r.grid},   {"stand_in", r.stand_in}, {"used", r.used}};
+      o["offsets"] = json::array();
+      for (const auto& t : r.offsets)
+        o["offsets"].push_back({{"observable", t.what},
+                                {"value", t.value},
+                                {"uncertainty", std::isfinite(t.uncertainty) ? json(t.uncertainty) : json(nullptr)}});
+      j["stand_ins"]["configurations"].push_back(o);
+    }
   }
 
   const auto figures = write_figures(models, fixed, base.drum->radius, base.gravity, dir);
@@ -1109,6 +1232,7 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
     }
     md << " " << (r.per_model.size() < 2 || !all_measured ? "" : agree ? "yes" : "**no**") << " |\n";
   }
+  if (stand_ins.study) write_stand_ins(md, *stand_ins.study, records);
   md << "\n## The claims\n\n";
   n = 0;
   for (const auto& r : claims.rows) {
@@ -1120,6 +1244,9 @@ void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, cons
     md << "\n";
   }
   md << "## Figures (the thesis's data figures, both models on the same axes: one dash type per model)\n\n";
+  if (const auto used = std::count_if(records.begin(), records.end(), [](const auto& r) { return r.used; }))
+    md << "The " << used << " stand-in configuration(s) used (\"Stand-ins\" above) are drawn on their model's curves, "
+       << "in place of the grid's.\n\n";
   for (const auto& [thesis, png] : figures) md << "Thesis Figure " << thesis << ": ![](" << png << ")\n\n";
   md << "The thesis's Figures 25, 53 and 54 are snapshots: each point's own is "
         "`points/ID/run/analysis/snapshot.png`. Figures 28 (the profiles' derivatives) are drawn per point "

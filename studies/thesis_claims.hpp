@@ -70,14 +70,37 @@ struct ClaimRow {
   std::vector<ClaimOutcome> per_model;  // in ThesisClaims::models order
 };
 
+// A configuration of the stand-in study (Study::stand_ins) and what became of it.
+struct StandInRecord {
+  std::string model;               // the grid's model it may stand in for (the same friction law and rolling)
+  std::string where;               // "rpm 70, Bo 20, mu 0.6"
+  std::string numerics;            // what it runs differently: its study's [set] values the grid's lacks, and its dt
+  std::string grid, stand_in;      // each configuration's status (and diagnostic), or "not in the grid"
+  bool used = false;               // judged in place of the grid's configuration, which did not complete
+  std::vector<ClaimTest> offsets;  // stand-in minus grid per observable, where both completed
+};
+
 struct ThesisClaims {
   std::vector<std::string> models;  // one per friction law and dt the study ran
   std::vector<ClaimRow> rows;
+  std::vector<StandInRecord> stand_ins;
 };
 
-ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis);
+// The stand-in study and its results, when the grid has one.
+struct StandIns {
+  const Study* study = nullptr;
+  const StudyAnalysis* analysis = nullptr;
+};
 
-// report.md, claims.json and the figures, in dir.
-void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, const std::filesystem::path& dir);
+// A stand-in configuration replaces the grid's of the same law, rpm, Bo and mu only when a seed of
+// that one stopped at a numerical fault (not a run killed or refused a write, which running the
+// study again reruns, nor one pending); its points then enter every test and figure of that model.
+// Throws StudyError when a stand-in's law is not exactly one of the grid's models (load_study
+// refuses such a stand-in study first).
+ThesisClaims evaluate_thesis_claims(const Study& study, const StudyAnalysis& analysis, const StandIns& stand_ins = {});
+
+// report.md (with a "Stand-ins" section when there are stand-ins), claims.json and the figures, in dir.
+void write_thesis_claims(const Study& study, const StudyAnalysis& analysis, const std::filesystem::path& dir,
+                         const StandIns& stand_ins = {});
 
 }  // namespace drumdem

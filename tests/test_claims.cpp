@@ -125,6 +125,61 @@ drumdem::ThesisClaims claims_of(const std::function<Values(double, double, doubl
   return drumdem::evaluate_thesis_claims(study, analysis);
 }
 
+// A stand-in study for the tiny grid (Study::stand_ins): the given sweep at k_n x 4 and half the dt.
+std::string tiny_stand_ins(const std::string& extra_set, const std::string& sweep) {
+  return std::string("name = \"tiny-stand-ins\"\nscene = \"") + DRUMDEM_SOURCE_DIR + R"(/scenes/small-drum.toml"
+allow_coarse_dt = true
+seeds = [1]
+verification = "none"
+
+[set]
+"run.duration" = 0.5
+"run.transient" = 0.2
+"run.fps" = 20.0
+"fill.settle" = 0.1
+"cohesion.range" = 5e-4
+"contact.overlap_fault_fraction" = 0.3
+"contact.stiffness" = 800.0
+)" + extra_set +
+         "\n[[sweep]]\n" + sweep + R"(
+[tolerance]
+angle_global_deg = 1.0
+)";
+}
+
+// The tiny grid's points, made by `make`, except those `status_of` gives another status (with a
+// diagnostic, and no measurements).
+std::vector<nlohmann::json> grid_points(const drumdem::Study& study,
+                                        const std::function<Values(double, double, double, double)>& make,
+                                        const std::function<std::string(const drumdem::StudyPoint&)>& status_of,
+                                        double dt) {
+  std::vector<nlohmann::json> points;
+  for (const auto& p : study.points) {
+    const double rpm = setting(p, "drum.rpm"), omega = rpm * 2 * M_PI / 60;
+    const double froude = omega * omega * 0.015 / 9.81;  // the small drum's radius
+    auto j = synthetic_point(p, make(rpm, froude, setting(p, "cohesion.bond"), setting(p, "contact.friction")));
+    j["dt"] = dt;
+    const std::string status = status_of(p);
+    if (status != "completed") {
+      j["status"] = status;
+      j["diagnostic"] = "a grain on the wall overlaps it by 31 % of its radius";
+      j.erase("observables");
+      j.erase("uncertainties");
+      j.erase("profile");
+    }
+    points.push_back(std::move(j));
+  }
+  return points;
+}
+
+bool is_at(const drumdem::StudyPoint& p, const char* law, double rpm, double bond) {
+  std::string label;
+  for (const auto& [k, v] : p.settings)
+    if (k == "contact.friction_model") label = v.label;
+  return label == law && setting(p, "drum.rpm") == rpm && setting(p, "cohesion.bond") == bond &&
+         setting(p, "contact.friction") == 0.6;
+}
+
 // The global angle as the cohesive Dury model gives it at mu 0.6 (c = 100 s/m^2), plus a bump of
 // 1 degree at Bo 5: a slight maximum against Bo.
 double dury_like(double rpm, double bond) {
@@ -240,6 +295,245 @@ BOOST_AUTO_TEST_CASE(every_test_of_every_claim_fails_on_a_grid_made_against_the_
                                                                << t.value << " +- " << t.uncertainty << " ("
                                                                << drumdem::verdict_text(t.verdict) << ")");
     }
+}
+
+// A grid whose static-friction points at Bo 10 and 70 and 100 rpm stopped at a fault cannot judge
+// the Fr trends at Bo 10; stand-ins at those configurations (made alike) give back every verdict of
+// the whole grid. A stand-in where the grid's point completed is not used but gives its offset;
+// one where the grid's point is only pending is not used either; a stand-in of a law the grid
+// does not run is refused.
+BOOST_AUTO_TEST_CASE(stand_ins_take_the_place_of_the_grids_configurations_that_stopped_and_only_those,
+                     *boost::unit_test::label("unit")) {
+  const fs::path file = fs::path(DRUMDEM_SOURCE_DIR) / "studies" / "tiny.toml";
+  const drumdem::Study study = drumdem::load_study_from_string(tiny_grid("0.5"), file);
+  const auto whole = claims_of(as_the_thesis_says);
+  const auto stopped = [](const drumdem::StudyPoint& p) {
+    return is_at(p, "cundall-strack", 70, 10) || is_at(p, "cundall-strack", 100, 10) ? "failed" : "completed";
+  };
+  const auto points = grid_points(study, as_the_thesis_says, stopped, 2e-5);
+  const auto analysis = drumdem::analyse_study(study, points);
+  const auto with_holes = drumdem::evaluate_thesis_claims(study, analysis);
+  int changed = 0;  // the holes matter: otherwise this test could not tell stand-ins from none
+  for (std::size_t r = 0; r < whole.rows.size(); ++r)
+    changed += with_holes.rows[r].per_model[1].verdict != whole.rows[r].per_model[1].verdict;
+  BOOST_TEST_REQUIRE(changed > 0);
+
+  const drumdem::Study stand_in_study =
+      drumdem::load_study_from_string(tiny_stand_ins("", R"("contact.friction_model" = ["cundall-strack"]
+"integrator.dt" = [1e-5]
+"drum.rpm" = [30.0, 70.0, 100.0]
+"cohesion.bond" = [10.0]
+"contact.friction" = [0.6]
+)"),
+                                      fs::path(DRUMDEM_SOURCE_DIR) / "studies" / "tiny-stand-ins.toml");
+  // Made as the grid's, with the global angle 0.4 degrees higher at 30 rpm: an offset to find.
+  const auto shifted = [](double rpm, double fr, double bond, double mu) {
+    Values v = as_the_thesis_says(rpm, fr, bond, mu);
+    if (rpm == 30) v.observables["angle_global_deg"] += 0.4;
+    return v;
+  };
+  const auto stand_in_points = grid_points(
+      stand_in_study, shifted, [](const drumdem::StudyPoint&) { return "completed"; }, 1e-5);
+  const auto stand_in_analysis = drumdem::analyse_study(stand_in_study, stand_in_points);
+  const auto filled = drumdem::evaluate_thesis_claims(study, analysis, {&stand_in_study, &stand_in_analysis});
+  for (std::size_t r = 0; r < whole.rows.size(); ++r)
+    for (std::size_t k = 0; k < 2; ++k)
+      BOOST_TEST(filled.rows[r].per_model[k].verdict == whole.rows[r].per_model[k].verdict,
+                 whole.rows[r].id << ", " << whole.models[k]);
+  BOOST_TEST_REQUIRE(filled.stand_ins.size() == 3u);
+  for (const auto& record : filled.stand_ins) {
+    BOOST_TEST(record.model == "cundall-strack, dt 2e-5");
+    BOOST_TEST(record.numerics == "contact.stiffness = 800, dt 1e-5");
+    const bool at_30 = record.where == "rpm 30, Bo 10, mu 0.6";
+    BOOST_TEST(record.used == !at_30, record.where);
+    BOOST_TEST(record.grid == (at_30 ? "completed" : "failed: a grain on the wall overlaps it by 31 % of its radius"));
+    BOOST_TEST(record.offsets.empty() == !at_30, record.where);
+    for (const auto& offset : record.offsets) {
+      const double grid_value =
+          as_the_thesis_says(30, std::pow(M_PI, 2) * 0.015 / 9.81, 10, 0.6).observables.at(offset.what);
+      const double expected = offset.what == "angle_global_deg" ? 0.4 : 0.0;
+      BOOST_TEST(offset.value == expected, boost::test_tools::tolerance(1e-9));
+      const double u = 0.002 * std::abs(grid_value) + 0.005;
+      BOOST_TEST(offset.uncertainty == std::hypot(u, 0.002 * std::abs(grid_value + expected) + 0.005),
+                 boost::test_tools::tolerance(1e-9));
+    }
+  }
+
+  // The report on disk says which were used, and that the figures draw them.
+  const fs::path dir = scratch("stand-ins-report");
+  drumdem::write_thesis_claims(study, analysis, dir, {&stand_in_study, &stand_in_analysis});
+  const std::string md = slurp(dir / "report.md");
+  BOOST_TEST(contains(md, "2 of the grid's configurations that stopped at a fault are judged on a stand-in"));
+  BOOST_TEST(contains(md,
+                      "| cundall-strack, dt 2e-5 | rpm 70, Bo 10, mu 0.6 | contact.stiffness = 800, dt 1e-5 | failed: "
+                      "a grain on the wall overlaps it by 31 % of its radius | completed | **yes** |  |"),
+             md);
+  BOOST_TEST(contains(md, "The 2 stand-in configuration(s) used"));
+  BOOST_TEST(nlohmann::json::parse(slurp(dir / "claims.json"))["stand_ins"]["configurations"].size() == 3u);
+
+  // A stand-in that stopped too is no stand-in.
+  const auto stand_ins_stopped = grid_points(
+      stand_in_study, shifted,
+      [](const drumdem::StudyPoint& p) { return is_at(p, "cundall-strack", 70, 10) ? "failed" : "completed"; }, 1e-5);
+  const auto stopped_analysis = drumdem::analyse_study(stand_in_study, stand_ins_stopped);
+  for (const auto& record :
+       drumdem::evaluate_thesis_claims(study, analysis, {&stand_in_study, &stopped_analysis}).stand_ins)
+    BOOST_TEST(record.used == (record.where == "rpm 100, Bo 10, mu 0.6"), record.where);
+
+  // A grid run killed (point.json's retry: the next run of the study reruns it) is no fault either.
+  auto killed = points;
+  for (auto& j : killed)
+    if (j["status"] == "failed") j["retry"] = true;
+  const auto killed_analysis = drumdem::analyse_study(study, killed);
+  for (const auto& record :
+       drumdem::evaluate_thesis_claims(study, killed_analysis, {&stand_in_study, &stand_in_analysis}).stand_ins)
+    BOOST_TEST(!record.used, record.where);
+
+  // The grid's point at 100 rpm, Bo 10 not run yet: its stand-in waits, unused.
+  const auto pending = grid_points(
+      study, as_the_thesis_says,
+      [](const drumdem::StudyPoint& p) { return is_at(p, "cundall-strack", 100, 10) ? "pending" : "completed"; }, 2e-5);
+  const auto pending_analysis = drumdem::analyse_study(study, pending);
+  const auto waiting = drumdem::evaluate_thesis_claims(study, pending_analysis, {&stand_in_study, &stand_in_analysis});
+  for (const auto& record : waiting.stand_ins) BOOST_TEST(!record.used, record.where);
+
+  // Static friction with rolling resistance is no model of this grid.
+  const drumdem::Study rolling = drumdem::load_study_from_string(
+      tiny_stand_ins("\"contact.friction_model\" = \"cundall-strack\"\n\"rolling.friction\" = 0.1\n",
+                     R"("integrator.dt" = [1e-5]
+"drum.rpm" = [70.0]
+"cohesion.bond" = [10.0]
+"contact.friction" = [0.6]
+)"),
+      fs::path(DRUMDEM_SOURCE_DIR) / "studies" / "tiny-stand-ins.toml");
+  const auto rolling_points = grid_points(
+      rolling, as_the_thesis_says, [](const drumdem::StudyPoint&) { return "completed"; }, 1e-5);
+  const auto rolling_analysis = drumdem::analyse_study(rolling, rolling_points);
+  BOOST_CHECK_EXCEPTION(drumdem::evaluate_thesis_claims(study, analysis, {&rolling, &rolling_analysis}),
+                        drumdem::StudyError, [](const drumdem::StudyError& e) {
+                          BOOST_TEST_MESSAGE(e.what());
+                          return contains(e.what(), "runs cundall-strack + rolling 0.1, which") &&
+                                 contains(e.what(), "does not");
+                        });
+}
+
+// `drumdem study` on a grid that names stand-ins: --plan lists them first, the run makes them in
+// DIR/stand-ins before the grid's points, and the claims report lists each with its offset where
+// both completed; --report-only reads them again, a missing one as not run yet. Refused: stand-ins
+// without claims, a stand-in file that is not there, one that names stand-ins itself, one on
+// another scene, one standing in for no grid configuration, two for one.
+BOOST_AUTO_TEST_CASE(a_study_runs_its_stand_ins_first_and_its_claims_report_lists_them,
+                     *boost::unit_test::label("integration")) {
+  const std::string one_point = R"("contact.friction_model" = ["coulomb"]
+"integrator.dt" = [1e-5]
+"drum.rpm" = [30.0]
+"cohesion.bond" = [0.0]
+"contact.friction" = [0.6]
+)";
+  const fs::path stand_ins = write_scene("mini-stand-ins", tiny_stand_ins("", one_point));
+  std::string grid = tiny_grid("0.5");
+  grid = grid.substr(0, grid.find("[[sweep]]")) + "[[sweep]]\n" +
+         R"("contact.friction_model" = ["coulomb"]
+"integrator.dt" = [2e-5]
+"drum.rpm" = [30.0]
+"cohesion.bond" = [0.0]
+"contact.friction" = [0.6]
+
+[tolerance]
+angle_global_deg = 1.0
+)";
+  grid.insert(grid.find("claims = "), "stand_ins = \"" + stand_ins.filename().string() + "\"\n");
+  const fs::path file = write_scene("mini-section4", grid);
+  const fs::path dir = scratch("mini-section4");
+
+  const Result plan = run_drumdem("study " + file.string() + " --out " + dir.string() + " --plan");
+  BOOST_TEST_REQUIRE(plan.status == 0, plan.output);
+  BOOST_TEST(plan.output.find("first the stand-ins") < plan.output.find("then the grid"), plan.output);
+
+  const Result r = run_drumdem("study " + file.string() + " --out " + dir.string() + " --quiet");
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  BOOST_TEST(fs::exists(dir / "stand-ins" / "report.md"));
+  const fs::path stand_in_point =
+      dir / "stand-ins" / "points" / "p0000_bond-0_friction-0.6_friction_model-coulomb_rpm-30_dt-1e-05_seed-1";
+  BOOST_TEST_REQUIRE(fs::exists(stand_in_point / "point.json"));
+  const bool stand_in_first =
+      fs::last_write_time(stand_in_point / "point.json") <=
+      fs::last_write_time(dir / "points" / "p0000_bond-0_friction-0.6_friction_model-coulomb_rpm-30_dt-2e-05_seed-1" /
+                          "point.json");
+  BOOST_TEST(stand_in_first);
+  const auto j = nlohmann::json::parse(slurp(dir / "thesis-section4" / "claims.json"));
+  BOOST_TEST_REQUIRE(j["stand_ins"]["configurations"].size() == 1u);
+  const auto& record = j["stand_ins"]["configurations"][0];
+  BOOST_TEST(record["model"] == "coulomb, dt 2e-5");
+  BOOST_TEST(record["numerics"] == "contact.stiffness = 800, dt 1e-5");
+  BOOST_TEST(record["grid"] == "completed");
+  BOOST_TEST(record["used"] == false);
+  BOOST_TEST(record["offsets"].size() >= 4u);  // the angles at least
+  const std::string md = slurp(dir / "thesis-section4" / "report.md");
+  BOOST_TEST(contains(md, "## Stand-ins (mini-stand-ins.toml)"));
+  BOOST_TEST(contains(md,
+                      "| coulomb, dt 2e-5 | rpm 30, Bo 0, mu 0.6 | contact.stiffness = 800, dt 1e-5 | completed | "
+                      "completed | no | angle_global_deg "),
+             md);
+
+  // Finished, the stand-ins are read from their study.json, as the grid is; unfinished, from their
+  // points, a missing one as not run yet.
+  fs::remove_all(dir / "stand-ins" / "points");
+  const Result again = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");
+  BOOST_TEST_REQUIRE(again.status == 0, again.output);
+  BOOST_TEST(
+      contains(slurp(dir / "thesis-section4" / "report.md"), "| completed | completed | no | angle_global_deg "));
+  fs::remove(dir / "stand-ins" / "study.json");
+  const Result partial = run_drumdem("study " + file.string() + " --out " + dir.string() + " --report-only");
+  BOOST_TEST_REQUIRE(partial.status == 0, partial.output);
+  BOOST_TEST(contains(slurp(dir / "thesis-section4" / "report.md"), "| completed | pending: not run yet | no |  |"));
+
+  const auto refused = [&](const std::string& name, const std::string& text, const std::string& expected) {
+    const Result bad = run_drumdem("study " + write_scene(name, text).string() + " --out " + dir.string() + " --plan");
+    BOOST_TEST(bad.status == 2, name);
+    BOOST_TEST(contains(bad.output, expected), name << ": " << bad.output);
+  };
+  std::string no_claims = grid;
+  no_claims.erase(no_claims.find("claims = "), std::string("claims = \"thesis-section4\"\n").size());
+  refused("no-claims", no_claims, "stand-ins serve the claims report; allowed only with claims = \"thesis-section4\"");
+  std::string missing = grid;
+  missing.replace(missing.find("mini-stand-ins.toml"), 19, "nowhere.toml");
+  refused("missing", missing, "nowhere.toml': no such file; allowed: a study file");
+  std::string nested = tiny_stand_ins("", one_point);
+  nested.insert(nested.find("seeds = "), "stand_ins = \"mini-stand-ins.toml\"\n");
+  write_scene("mini-nested-stand-ins", nested);
+  std::string names_nested = grid;
+  names_nested.replace(names_nested.find("mini-stand-ins.toml"), 19, "mini-nested-stand-ins.toml");
+  refused("names-nested", names_nested, "a stand-in study names no stand-ins of its own");
+  // Checked when the study is loaded, not when its report is written hours later.
+  const auto named = [&](const std::string& name, const std::string& sweep) {
+    write_scene(name, tiny_stand_ins("", sweep));
+    std::string text = grid;
+    text.replace(text.find("mini-stand-ins.toml"), 19, name + ".toml");
+    return text;
+  };
+  refused(
+      "stands-in-for-nothing", named("mini-stand-ins-at-70", R"("contact.friction_model" = ["coulomb"]
+"integrator.dt" = [1e-5]
+"drum.rpm" = [70.0]
+"cohesion.bond" = [0.0]
+"contact.friction" = [0.6]
+)"),
+      "(cohesion.bond=0, contact.friction=0.6, contact.friction_model=\"coulomb\", drum.rpm=70, integrator.dt=1e-05, "
+      "run.seed=1) stands in for no configuration of the grid");
+  refused("two-for-one", named("mini-stand-ins-two-dts", R"("contact.friction_model" = ["coulomb"]
+"integrator.dt" = [1e-5, 5e-6]
+"drum.rpm" = [30.0]
+"cohesion.bond" = [0.0]
+"contact.friction" = [0.6]
+)"),
+          "both stand in for point 0 of the grid");
+  std::string other_scene = tiny_stand_ins("", one_point);
+  other_scene.replace(other_scene.find("small-drum.toml"), 15, "thesis-drum.toml");
+  write_scene("mini-other-scene", other_scene);
+  std::string names_other = grid;
+  names_other.replace(names_other.find("mini-stand-ins.toml"), 19, "mini-other-scene.toml");
+  refused("names-other-scene", names_other, "allowed: the same scene file");
 }
 
 // The pipeline on real runs: 30 configurations of 400 grains, 0.4 s each. Every claim gets a
