@@ -592,7 +592,7 @@ int write_reports(const Study& study, const std::vector<nlohmann::json>& all, co
 }
 
 // Runs the study's points that are not finished yet (this rank's share), then writes its reports.
-// `stand_in_results`: the stand-ins' results for the claims report; `results`, when given, gets
+// `stand_in_results`: the stand-ins' results for the claims report; `results_out`, when given, gets
 // this study's (on rank 0), for the grid's report when this study is its stand-ins.
 int run_study(const Study& study, const StudyOptions& options, Ranks& ranks, int threads_per_point,
               const std::vector<nlohmann::json>* stand_in_results = nullptr,

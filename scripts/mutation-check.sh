@@ -36,10 +36,20 @@ for name in "${names[@]}"; do
   fi
 done
 
-# The scratch source: the working tree as it is (tracked and untracked-not-ignored files), with
-# mtimes kept so that the scratch build stays incremental; files gone from the tree go too.
+# The scratch source: the working tree as it is (tracked and untracked-not-ignored files); files
+# gone from the tree go too. Only a file whose content changed is written, with a fresh mtime:
+# copying the tree's own mtimes would leave a scratch object stale when the file was edited
+# after its last copy but before that copy's build finished (the object is then the newer one).
 (cd "$repo" && git ls-files -z --cached --others --exclude-standard) >"$scratch/files"
-(cd "$repo" && tar --null -T "$scratch/files" -cf - 2>/dev/null) | tar -xf - -C "$src"
+incoming="$scratch/incoming"
+rm -rf "$incoming" && mkdir -p "$incoming"
+(cd "$repo" && tar --null -T "$scratch/files" -cf - 2>/dev/null) | tar -xf - -C "$incoming"
+(cd "$incoming" && find . -type f -print0) | while IFS= read -r -d '' f; do
+  if ! cmp -s "$incoming/$f" "$src/$f"; then
+    mkdir -p "$(dirname "$src/$f")" && cp "$incoming/$f" "$src/$f" && touch "$src/$f"
+  fi
+done
+rm -rf "$incoming"
 (cd "$src" && find . -path ./build -prune -o -type f -print0) | while IFS= read -r -d '' f; do
   grep -qxzF "${f#./}" "$scratch/files" || rm -f "$src/$f"
 done
