@@ -699,8 +699,8 @@ int run_study(const Study& study, const StudyOptions& options, Ranks& ranks, int
   return write_reports(study, all, options, settings, "", stand_in_results);
 }
 
-// --plan: every point and its estimated cost, and the whole study's.
-void print_plan(const Study& study, const StudyOptions& options, const Ranks& ranks, int threads_per_point) {
+// --plan: every point and its estimated cost, and the whole study's (returned, in minutes).
+double print_plan(const Study& study, const StudyOptions& options, const Ranks& ranks, int threads_per_point) {
   const ParsedSceneFile scene_file(study.scene);
   double total = 0, equivalent = 0, largest = 0;
   for (const auto& p : study.points) {
@@ -713,15 +713,16 @@ void print_plan(const Study& study, const StudyOptions& options, const Ranks& ra
     std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());
   }
   const double workers = static_cast<double>(ranks.size()) * options.jobs;
+  const double minutes = equivalent / (planning_grain_steps_per_second * workers) / 60.0;
   std::printf(
       "drumdem study --plan: %zu points, %.3g grain-steps (settling included); about %.1f min with %g "
       "concurrent run(s) of %d thread(s) at %.2g slip-only grain-steps/s each on one thread (each thread more "
       "adds %.2f of it from %zu grains up; a static-friction step counts %.2f, with rolling resistance %.2f)%s\n",
-      study.points.size(), total, equivalent / (planning_grain_steps_per_second * workers) / 60.0, workers,
-      threads_per_point, planning_grain_steps_per_second, planning_gain_per_extra_thread, parallel_grains,
-      static_friction_step_cost, rolling_resistance_step_cost,
+      study.points.size(), total, minutes, workers, threads_per_point, planning_grain_steps_per_second,
+      planning_gain_per_extra_thread, parallel_grains, static_friction_step_cost, rolling_resistance_step_cost,
       study.expected_run_time.empty() ? "" : ("; the file says: " + study.expected_run_time).c_str());
   std::fputs(oversubscription_note(options.jobs, threads_per_point, largest, study.points.size()).c_str(), stdout);
+  return minutes;
 }
 
 }  // namespace
@@ -736,8 +737,13 @@ int study_command(const StudyOptions& options) {
     if (study.stand_ins) {
       std::printf("drumdem study --plan: first the stand-ins, %s, into %s:\n", study.stand_ins_file.c_str(),
                   (options.out / "stand-ins").c_str());
-      print_plan(*study.stand_ins, stand_in_options(study, options), ranks, threads_per_point);
+      const double stand_ins = print_plan(*study.stand_ins, stand_in_options(study, options), ranks, threads_per_point);
       std::printf("drumdem study --plan: then the grid, %s:\n", options.study.c_str());
+      const double grid = print_plan(study, options, ranks, threads_per_point);
+      std::printf(
+          "drumdem study --plan: in all, %zu points, about %.1f min (%.1f for the stand-ins, %.1f for the grid)\n",
+          study.stand_ins->points.size() + study.points.size(), stand_ins + grid, stand_ins, grid);
+      return exit_ok;
     }
     print_plan(study, options, ranks, threads_per_point);
     return exit_ok;

@@ -449,6 +449,7 @@ angle_global_deg = 1.0
   const Result plan = run_drumdem("study " + file.string() + " --out " + dir.string() + " --plan");
   BOOST_TEST_REQUIRE(plan.status == 0, plan.output);
   BOOST_TEST(plan.output.find("first the stand-ins") < plan.output.find("then the grid"), plan.output);
+  BOOST_TEST(contains(plan.output, "drumdem study --plan: in all, 2 points, about "), plan.output);
 
   const Result r = run_drumdem("study " + file.string() + " --out " + dir.string() + " --quiet");
   BOOST_TEST_REQUIRE(r.status == 0, r.output);
