@@ -738,10 +738,9 @@ Scene base_scene(const Study& study);
 // change (contact.stiffness = 800.0, say).
 std::string changed_settings(const Study& grid, const Study& stand_ins) {
   std::string out;
-  for (const auto& [key, text] : stand_ins.set) {
-    const bool alike = std::any_of(grid.set.begin(), grid.set.end(),
-                                   [&](const auto& g) { return g.first == key && g.second == text; });
-    if (!alike) out += (out.empty() ? "" : ", ") + key + " = " + text;
+  for (const auto& setting : stand_ins.set) {  // not a structured binding: clang 14 cannot capture one
+    const bool alike = std::any_of(grid.set.begin(), grid.set.end(), [&](const auto& g) { return g == setting; });
+    if (!alike) out += (out.empty() ? "" : ", ") + setting.first + " = " + setting.second;
   }
   return out;
 }
