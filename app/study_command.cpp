@@ -494,7 +494,7 @@ std::vector<nlohmann::json> points_so_far(const Study& study, const StudyOptions
 // DIR/stand-ins.
 StudyOptions stand_in_options(const Study& study, const StudyOptions& options) {
   StudyOptions sub = options;
-  sub.study = study.stand_ins_file;
+  sub.study = study.stand_ins->file;
   sub.out = options.out / "stand-ins";
   sub.plan = sub.report_only = sub.remeasure = false;
   return sub;
@@ -708,9 +708,7 @@ double print_plan(const Study& study, const StudyOptions& options, const Ranks& 
     total += cost.grain_steps;
     largest = std::max(largest, cost.grains);
     equivalent += cost.slip_only_equivalent / planned_thread_speedup(cost.grains, threads_per_point, options.jobs);
-    std::string settings;
-    for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
-    std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, settings.c_str());
+    std::printf("  %s  %.3g grain-steps  (%s)\n", p.id.c_str(), cost.grain_steps, p.overrides_text().c_str());
   }
   const double workers = static_cast<double>(ranks.size()) * options.jobs;
   const double minutes = equivalent / (planning_grain_steps_per_second * workers) / 60.0;
@@ -735,7 +733,7 @@ int study_command(const StudyOptions& options) {
   const int threads_per_point = options.threads.value_or(std::max(1, available_cores() / options.jobs));
   if (options.plan) {
     if (study.stand_ins) {
-      std::printf("drumdem study --plan: first the stand-ins, %s, into %s:\n", study.stand_ins_file.c_str(),
+      std::printf("drumdem study --plan: first the stand-ins, %s, into %s:\n", study.stand_ins->file.c_str(),
                   (options.out / "stand-ins").c_str());
       const double stand_ins = print_plan(*study.stand_ins, stand_in_options(study, options), ranks, threads_per_point);
       std::printf("drumdem study --plan: then the grid, %s:\n", options.study.c_str());

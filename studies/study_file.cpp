@@ -77,6 +77,12 @@ std::vector<std::string> StudyPoint::overrides() const {
   return out;
 }
 
+std::string StudyPoint::overrides_text() const {
+  std::string text;
+  for (const auto& o : overrides()) text += (text.empty() ? "" : ", ") + o;
+  return text;
+}
+
 std::string setting_name(const std::string& key, const std::vector<std::string>& swept_keys) {
   const auto after_section = [](const std::string& k) { return k.substr(k.find('.') + 1); };
   const std::string name = after_section(key);
@@ -104,57 +110,61 @@ std::vector<std::string> Study::run_overrides(const StudyPoint& point) const {
 }
 
 namespace {
-Study load_study_text(const std::string& text, const std::filesystem::path& file, bool as_stand_in);
-}
+// What a stand-in must share with the grid configuration it stands in for: the friction law and its
+// rolling resistance, the speed, Bo and mu (as the scene reads them, whichever keys set them).
+using ClaimCoordinates = std::tuple<FrictionModel, double, double, double, double>;
+
+// A study, and for each of its points with the first seed the coordinates its scene reads, taken
+// from the load that checks the point's scene (by the point's index): match_stand_ins needs them and
+// loads no scene again.
+struct LoadedStudy {
+  Study study;
+  std::vector<std::pair<int, ClaimCoordinates>> first_seed_coordinates;
+};
+LoadedStudy load_study_text(const std::string& text, const std::filesystem::path& file, bool as_stand_in);
+}  // namespace
 
 Study load_study_from_string(const std::string& text, const std::filesystem::path& file) {
-  return load_study_text(text, file, false);
+  return load_study_text(text, file, false).study;
 }
 
 namespace {
 
-// What a stand-in must share with the grid configuration it stands in for: the friction law and its
-// rolling resistance, the speed, Bo and mu (as the scene reads them, whichever keys set them).
-std::tuple<FrictionModel, double, double, double, double> claim_coordinates(const Scene& scene) {
+ClaimCoordinates claim_coordinates(const Scene& scene) {
   return {scene.contact.friction_model, scene.rolling.friction, scene.drum ? scene.drum->rpm : 0.0, scene.cohesion.bond,
           scene.contact.friction};
 }
 
-std::string settings_text(const StudyPoint& p) {
-  std::string settings;
-  for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
-  return settings;
-}
-
 // Every stand-in configuration stands in for exactly one grid configuration, and no two for the same
 // one: refused before anything runs, not when the report is written hours later.
-void match_stand_ins(const Study& grid, const Study& stand_ins, const ParsedSceneFile& scene_file) {
-  std::map<std::tuple<FrictionModel, double, double, double, double>, std::vector<const StudyPoint*>> grid_at;
-  for (const auto& p : grid.points)
-    if (p.seed == grid.seeds.front())
-      grid_at[claim_coordinates(scene_file.load(parse_overrides(grid.run_overrides(p))))].push_back(&p);
+void match_stand_ins(const LoadedStudy& grid_loaded, const LoadedStudy& stand_ins_loaded) {
+  const Study& grid = grid_loaded.study;
+  const Study& stand_ins = stand_ins_loaded.study;
+  std::map<ClaimCoordinates, std::vector<const StudyPoint*>> grid_at;
+  for (const auto& [index, at] : grid_loaded.first_seed_coordinates)
+    grid_at[at].push_back(&grid.points[static_cast<std::size_t>(index)]);
   std::map<const StudyPoint*, const StudyPoint*> taken;
   const std::string origin = grid.file.string() + ": stand_ins: " + stand_ins.file.string() + ": point ";
-  for (const auto& q : stand_ins.points) {
-    if (q.seed != stand_ins.seeds.front()) continue;
-    const auto found = grid_at.find(claim_coordinates(scene_file.load(parse_overrides(stand_ins.run_overrides(q)))));
+  for (const auto& [index, at] : stand_ins_loaded.first_seed_coordinates) {
+    const StudyPoint& q = stand_ins.points[static_cast<std::size_t>(index)];
+    const auto found = grid_at.find(at);
     if (found == grid_at.end())
-      throw StudyError(origin + std::to_string(q.index) + " (" + settings_text(q) +
+      throw StudyError(origin + std::to_string(q.index) + " (" + q.overrides_text() +
                        ") stands in for no configuration of the grid; allowed: the friction law, rolling "
                        "resistance, rpm, Bo and mu of one of its configurations");
     if (found->second.size() > 1)
-      throw StudyError(origin + std::to_string(q.index) + " (" + settings_text(q) + ") could stand in for point " +
+      throw StudyError(origin + std::to_string(q.index) + " (" + q.overrides_text() + ") could stand in for point " +
                        std::to_string(found->second[0]->index) + " or point " +
-                       std::to_string(found->second[1]->index) + " of the grid (" + settings_text(*found->second[1]) +
+                       std::to_string(found->second[1]->index) + " of the grid (" + found->second[1]->overrides_text() +
                        "); allowed: one grid configuration with its friction law, rolling resistance, rpm, Bo and mu");
-    if (const auto [at, fresh] = taken.emplace(found->second[0], &q); !fresh)
-      throw StudyError(origin + std::to_string(q.index) + " and point " + std::to_string(at->second->index) +
+    if (const auto [held, fresh] = taken.emplace(found->second[0], &q); !fresh)
+      throw StudyError(origin + std::to_string(q.index) + " and point " + std::to_string(held->second->index) +
                        " both stand in for point " + std::to_string(found->second[0]->index) + " of the grid (" +
-                       settings_text(*found->second[0]) + "); allowed: one stand-in per grid configuration");
+                       found->second[0]->overrides_text() + "); allowed: one stand-in per grid configuration");
   }
 }
 
-Study load_study_text(const std::string& text, const std::filesystem::path& file, bool as_stand_in) {
+LoadedStudy load_study_text(const std::string& text, const std::filesystem::path& file, bool as_stand_in) {
   const std::string origin = file.string();
   const Value root = parse_toml<StudyError, Value>(text, origin, study_toml_limits);
   if (!root.is_table()) throw StudyError(origin + ": a study must be a TOML table");
@@ -166,7 +176,8 @@ Study load_study_text(const std::string& text, const std::filesystem::path& file
     top.has(key);
   top.refuse_unknown_keys();
 
-  Study s;
+  LoadedStudy loaded;
+  Study& s = loaded.study;
   s.file = file;
   s.name = top.string("name", file.stem().string());
   s.description = top.string("description", "");
@@ -186,6 +197,7 @@ Study load_study_text(const std::string& text, const std::filesystem::path& file
   s.claims = top.string("claims", "");
   if (!s.claims.empty() && s.claims != "thesis-section4")
     top.fail("claims", "= \"" + s.claims + "\" is not known; allowed: \"thesis-section4\" (or no key)");
+  std::filesystem::path stand_ins_file;
   if (top.has("stand_ins")) {
     const std::string named = top.string("stand_ins", "");
     if (as_stand_in)
@@ -194,10 +206,10 @@ Study load_study_text(const std::string& text, const std::filesystem::path& file
       top.fail(
           "stand_ins",
           "= \"" + named + "\": stand-ins serve the claims report; allowed only with claims = \"thesis-section4\"");
-    s.stand_ins_file = (file.parent_path() / named).lexically_normal();
+    stand_ins_file = (file.parent_path() / named).lexically_normal();
     std::error_code stand_in_lookup;
-    if (named.empty() || !std::filesystem::is_regular_file(s.stand_ins_file, stand_in_lookup))
-      top.fail("stand_ins", "= '" + s.stand_ins_file.string() + "': no such file; allowed: a study file, relative to " +
+    if (named.empty() || !std::filesystem::is_regular_file(stand_ins_file, stand_in_lookup))
+      top.fail("stand_ins", "= '" + stand_ins_file.string() + "': no such file; allowed: a study file, relative to " +
                                 file.filename().string());
   }
   if (top.has("seeds")) {
@@ -426,34 +438,35 @@ Study load_study_text(const std::string& text, const std::filesystem::path& file
     // checked, in every combination that a scene check could tell apart.
     if (p.configuration != 0 && p.seed != s.seeds.front()) continue;
     try {
-      make_integrator(scene_file->load(parse_overrides(s.run_overrides(p))).integrator.scheme);
+      const Scene scene = scene_file->load(parse_overrides(s.run_overrides(p)));
+      make_integrator(scene.integrator.scheme);
+      if (p.seed == s.seeds.front()) loaded.first_seed_coordinates.emplace_back(p.index, claim_coordinates(scene));
     } catch (const SceneError& e) {
-      std::string settings;
-      for (const auto& o : p.overrides()) settings += (settings.empty() ? "" : ", ") + o;
-      throw StudyError(origin + ": point " + std::to_string(p.index) + " (" + settings + "): " + e.what());
+      throw StudyError(origin + ": point " + std::to_string(p.index) + " (" + p.overrides_text() + "): " + e.what());
     }
   }
 
-  if (!s.stand_ins_file.empty()) {
-    const auto stand_in_text = read_toml_file(s.stand_ins_file, study_toml_limits.max_bytes);
+  if (!stand_ins_file.empty()) {
+    const auto stand_in_text = read_toml_file(stand_ins_file, study_toml_limits.max_bytes);
     if (!stand_in_text)
-      throw StudyError(origin + ": stand_ins: cannot open study file '" + s.stand_ins_file.string() + "'");
-    Study stand_ins = [&] {
+      throw StudyError(origin + ": stand_ins: cannot open study file '" + stand_ins_file.string() + "'");
+    LoadedStudy stand_ins_loaded = [&] {
       try {
-        return load_study_text(*stand_in_text, s.stand_ins_file, true);
+        return load_study_text(*stand_in_text, stand_ins_file, true);
       } catch (const StudyError& e) {
         throw StudyError(origin + ": stand_ins: " + e.what());
       }
     }();
+    const Study& stand_ins = stand_ins_loaded.study;
     std::error_code same_check;
     if (!std::filesystem::equivalent(stand_ins.scene, s.scene, same_check))
-      throw StudyError(origin + ": stand_ins: " + s.stand_ins_file.string() + " runs the scene '" +
+      throw StudyError(origin + ": stand_ins: " + stand_ins_file.string() + " runs the scene '" +
                        stand_ins.scene.string() + "', this study '" + s.scene.string() +
                        "'; allowed: the same scene file (a stand-in changes numerics, not the drum)");
-    match_stand_ins(s, stand_ins, *scene_file);
-    s.stand_ins = std::make_shared<const Study>(std::move(stand_ins));
+    match_stand_ins(loaded, stand_ins_loaded);
+    s.stand_ins = std::make_shared<const Study>(std::move(stand_ins_loaded.study));
   }
-  return s;
+  return loaded;
 }
 
 }  // namespace

@@ -35,6 +35,7 @@ struct StudyPoint {
   int configuration = 0;                       // index of its settings without the seed
   std::string id;                              // directory name under DIR/points
   std::vector<std::string> overrides() const;  // base [set] not included
+  std::string overrides_text() const;          // overrides(), joined by ", " for messages and plans
 };
 
 struct Study {
@@ -57,7 +58,6 @@ struct Study {
   // place of a grid configuration that stopped at a fault, say so, and give the stand-in's offset
   // from the grid where both completed. `drumdem study` runs it into DIR/stand-ins, before the
   // grid's points. A stand-in study names no stand-ins of its own.
-  std::filesystem::path stand_ins_file;
   std::shared_ptr<const Study> stand_ins;
   bool allow_coarse_dt = false;
   std::vector<StudyPoint> points;  // grid of every sweep value, times the seeds
