@@ -396,10 +396,10 @@ std::optional<nlohmann::json> run_point(const Study& study, const StudyPoint& po
   return result;
 }
 
-// study.json's "ranks" or "jobs": 1 where an older file lacks it, 0 where it is null (a partial
-// report whose points did not run one way: StudyReportSettings).
-int run_setting(const nlohmann::json& study, const char* key) {
-  if (!study.contains(key)) return 1;
+// study.json's "ranks", "jobs" or "threads": `missing` where an older file lacks it, 0 where it is
+// null (a partial report whose points did not run one way: StudyReportSettings).
+int run_setting(const nlohmann::json& study, const char* key, int missing = 1) {
+  if (!study.contains(key)) return missing;
   return study[key].is_number_integer() ? study[key].get<int>() : 0;
 }
 
@@ -435,6 +435,7 @@ std::vector<nlohmann::json> points_from_study_json(const Study& study, const Stu
   }
   settings.ranks = run_setting(made, "ranks");
   settings.jobs = run_setting(made, "jobs");
+  settings.threads = run_setting(made, "threads", 0);
   return all;
 }
 
@@ -519,17 +520,18 @@ std::optional<std::vector<nlohmann::json>> stand_in_points(const Study& study, c
 // all record the same (point.json's run_setup); 0 and 0 otherwise: the report then says so instead
 // of stating a setting that made none of them.
 void run_setup_of_finished_points(const std::vector<nlohmann::json>& all, StudyReportSettings& settings) {
-  std::optional<std::pair<int, int>> common;  // ranks, jobs
+  std::optional<std::tuple<int, int, int>> common;  // ranks, jobs, threads
   bool agree = true;
   for (const auto& p : all) {
     if (p.value("status", "") == to_string(PointStatus::pending) || !p.contains("wall_seconds")) continue;
     const auto setup = p.value("run_setup", nlohmann::json::object());
-    const std::pair these{setup.value("ranks", 0), setup.value("jobs", 0)};
+    const std::tuple these{setup.value("ranks", 0), setup.value("jobs", 0), setup.value("threads", 0)};
     if (!common) common = these;
-    agree = agree && these == *common && these.first > 0;
+    agree = agree && these == *common && std::get<0>(these) > 0;
   }
-  settings.ranks = agree && common ? common->first : 0;
-  settings.jobs = agree && common ? common->second : 0;
+  settings.ranks = agree && common ? std::get<0>(*common) : 0;
+  settings.jobs = agree && common ? std::get<1>(*common) : 0;
+  settings.threads = agree && common ? std::get<2>(*common) : 0;
 }
 
 // --remeasure: every point of a finished study measured again by this build from the frames its
@@ -695,6 +697,7 @@ int run_study(const Study& study, const StudyOptions& options, Ranks& ranks, int
   StudyReportSettings settings;
   settings.ranks = ranks.size();
   settings.jobs = options.jobs;
+  settings.threads = threads_per_point;
   if (results_out) *results_out = all;
   return write_reports(study, all, options, settings, "", stand_in_results);
 }
@@ -776,6 +779,7 @@ int study_command(const StudyOptions& options) {
     if (const auto written = read_json(options.out / "study.json")) {  // the run that made the points
       settings.ranks = run_setting((*written)["study"], "ranks");
       settings.jobs = run_setting((*written)["study"], "jobs");
+      settings.threads = run_setting((*written)["study"], "threads", 0);
     }
     return write_reports(study, *all, options, settings, " (every finished run measured again; no point run)");
   }

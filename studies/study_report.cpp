@@ -293,6 +293,7 @@ void write_study_json(const Study& study, const std::vector<nlohmann::json>& poi
                 {"seeds", study.seeds},
                 {"ranks", settings.ranks > 0 ? json(settings.ranks) : json()},  // null: not one setting
                 {"jobs", settings.jobs > 0 ? json(settings.jobs) : json()},
+                {"threads", settings.threads > 0 ? json(settings.threads) : json()},
                 {"points_pending", settings.pending}};  // > 0: a partial report (--report-only reads the points)
   for (const auto& [key, values] : study.sweep) {
     json list = json::array();
@@ -487,9 +488,10 @@ void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis&
   md << "\nTolerances: ";
   for (const auto& [name, tol] : study.tolerances) md << "`" << name << "` " << format_significant(tol) << "; ";
   if (settings.ranks > 0)
-    md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs << " concurrent run(s) per rank";
+    md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs << " concurrent run(s) per rank"
+       << (settings.threads > 0 ? ", each given " + std::to_string(settings.threads) + " thread(s)" : "");
   else  // a partial report whose points ran in ways that differ, or do not say (before run_setup)
-    md << "wall times of runs made with differing or unrecorded ranks and concurrent runs (each point.json's "
+    md << "wall times of runs made with differing or unrecorded ranks, concurrent runs and threads (each point.json's "
           "`run_setup` says how its run was made)";
   md << " (concurrent runs share the memory bus: single-run timings are a little lower).\n\n";
 }

@@ -21,6 +21,7 @@ struct StudyReportSettings {
   // differently, or do not record it).
   int ranks = 1;
   int jobs = 1;
+  int threads = 0;          // each run's kernel threads; 0: not recorded (a study.json from before it was)
   std::size_t pending = 0;  // points not run yet: a partial report of an unfinished study
 };
 

@@ -568,10 +568,16 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   BOOST_TEST(contains(slurp(s.dir / "report.md"), "**A partial report**: 2 of 4 points have not finished"));
   const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
   BOOST_TEST(j["study"]["points_pending"] == 2);
-  // Its wall times are said to come from how the finished points ran (--jobs 2, which each
-  // point.json records), not from this command's defaults (one job).
-  BOOST_TEST(contains(slurp(s.dir / "report.md"), "wall times on 1 rank(s) x 2 concurrent run(s) per rank"));
+  // Its wall times are said to come from how the finished points ran (--jobs 2, and the threads
+  // that gave each run on this machine, which each point.json records), not from this command's
+  // defaults (one job, every core).
+  const int threads = nlohmann::json::parse(slurp(points[0] / "point.json"))["run_setup"]["threads"].get<int>();
+  BOOST_TEST_REQUIRE(threads >= 1);
+  BOOST_TEST(contains(
+      slurp(s.dir / "report.md"),
+      "wall times on 1 rank(s) x 2 concurrent run(s) per rank, each given " + std::to_string(threads) + " thread(s)"));
   BOOST_TEST(j["study"]["jobs"] == 2);
+  BOOST_TEST(j["study"]["threads"] == threads);
   std::map<std::string, nlohmann::json> by_id;
   for (const auto& p : j["points"]) by_id[p["id"].get<std::string>()] = p;
   BOOST_TEST(by_id[never.filename().string()]["status"] == "pending");
@@ -602,8 +608,10 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
                      0);
   const std::string unclaimed = slurp(s.dir / "report.md");
   BOOST_TEST(!contains(unclaimed, "rank(s) x"));
-  BOOST_TEST(contains(unclaimed, "wall times of runs made with differing or unrecorded ranks and concurrent runs"));
+  BOOST_TEST(
+      contains(unclaimed, "wall times of runs made with differing or unrecorded ranks, concurrent runs and threads"));
   BOOST_TEST(nlohmann::json::parse(slurp(s.dir / "study.json"))["study"]["jobs"].is_null());
+  BOOST_TEST(nlohmann::json::parse(slurp(s.dir / "study.json"))["study"]["threads"].is_null());
 
   // Running the study runs the two others; the report is whole, and as the uninterrupted study's.
   const Result rest = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --jobs 2");
