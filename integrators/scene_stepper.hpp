@@ -7,7 +7,6 @@
 // (integrators/scene_steppers/), instead of again in each of those loops: each had instantiated
 // all 144, 4-5 minutes of the build's CPU each (README, Tests: the CI's time). A virtual call per
 // step costs nothing beside the step it makes (tens of microseconds for a thousand grains).
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
