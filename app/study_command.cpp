@@ -516,9 +516,10 @@ std::optional<std::vector<nlohmann::json>> stand_in_points(const Study& study, c
   return all;
 }
 
-// The ranks and concurrent runs that the finished points of a partial report ran with, when they
-// all record the same (point.json's run_setup); 0 and 0 otherwise: the report then says so instead
-// of stating a setting that made none of them.
+// The ranks, concurrent runs and threads that a report's finished points ran with (a partial
+// report's, or a whole study's, some of whose points an earlier command may have run), when they
+// all record the same (point.json's run_setup); 0 otherwise: the report then says so instead of
+// stating a setting that made none of them.
 void run_setup_of_finished_points(const std::vector<nlohmann::json>& all, StudyReportSettings& settings) {
   std::optional<std::tuple<int, int, int>> common;  // ranks, jobs, threads
   bool agree = true;
@@ -694,10 +695,10 @@ int run_study(const Study& study, const StudyOptions& options, Ranks& ranks, int
     const auto index = j["index"].get<std::size_t>();  // before the move: C++17 evaluates the right side first
     all[index] = std::move(j);
   }
+  // Said from the points' own records, not this command's: points finished by an earlier command
+  // (resumed with other --jobs, say, or on another machine) keep the wall times it made.
   StudyReportSettings settings;
-  settings.ranks = ranks.size();
-  settings.jobs = options.jobs;
-  settings.threads = threads_per_point;
+  run_setup_of_finished_points(all, settings);
   if (results_out) *results_out = all;
   return write_reports(study, all, options, settings, "", stand_in_results);
 }

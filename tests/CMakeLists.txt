@@ -31,14 +31,16 @@ if(DRUMDEM_TSAN)
   add_test(NAME ${tsan_study} COMMAND sh -c
     "rm -rf '${tsan_study_dir}' && '$<TARGET_FILE:drumdem>' study '${CMAKE_CURRENT_SOURCE_DIR}/tsan/two-points-at-once.toml' --out '${tsan_study_dir}' --jobs 2 --threads 2 --quiet && test $(grep -c ',completed,' '${tsan_study_dir}/points.csv') -eq 2 && ! grep -l ThreadSanitizer '${tsan_study_dir}'/points/*/run.log")
   set_tests_properties(${tsan_study} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment};DRUMDEM_PARALLEL_GRAINS=1")
-  # The workers' error path: the second point's folder is a file, so its worker throws while the
-  # first point runs; the worker keeps the error under the lock, asks the other to stop, and the
-  # study fails naming the folder. What it prints must hold no TSan report (halt_on_error would
-  # fail it too, but with TSan's exit code, which the check below does not take for the study's).
+  # The workers' error path: the second point's folder is a file, so its worker throws (at once:
+  # the longest point, twice the other's steps, is handed out first) while the other worker
+  # starts or runs the first point; the thrower keeps the error under the lock and asks the other
+  # to stop, and the study fails naming the folder. The first point must have been stopped (an
+  # interrupted point writes no point.json), and nothing printed may hold a TSan report
+  # (halt_on_error would fail the study too, but with TSan's exit code 66, not 1).
   set(tsan_study_error tsan/a_study_worker_that_throws_stops_the_other_without_a_data_race)
   set(tsan_error_dir ${CMAKE_CURRENT_BINARY_DIR}/tsan-study-error)
   add_test(NAME ${tsan_study_error} COMMAND sh -c
-    "rm -rf '${tsan_error_dir}' && mkdir -p '${tsan_error_dir}/points' && touch '${tsan_error_dir}/points/p0001_dt-5e-05_seed-1' && { '$<TARGET_FILE:drumdem>' study '${CMAKE_CURRENT_SOURCE_DIR}/tsan/two-points-at-once.toml' --out '${tsan_error_dir}' --jobs 2 --threads 2 --quiet >'${tsan_error_dir}.log' 2>&1; test $? -eq 1; } && grep -q 'drumdem: error: .*p0001_dt-5e-05_seed-1' '${tsan_error_dir}.log' && ! grep -q ThreadSanitizer '${tsan_error_dir}.log' && ! grep -l ThreadSanitizer '${tsan_error_dir}'/points/*/run.log")
+    "rm -rf '${tsan_error_dir}' && mkdir -p '${tsan_error_dir}/points' && touch '${tsan_error_dir}/points/p0001_dt-5e-05_seed-1' && { '$<TARGET_FILE:drumdem>' study '${CMAKE_CURRENT_SOURCE_DIR}/tsan/two-points-at-once.toml' --out '${tsan_error_dir}' --jobs 2 --threads 2 --quiet >'${tsan_error_dir}.log' 2>&1; test $? -eq 1; } && grep -q 'drumdem: error: .*p0001_dt-5e-05_seed-1' '${tsan_error_dir}.log' && test ! -e '${tsan_error_dir}/points/p0000_dt-1e-04_seed-1/point.json' && ! cat '${tsan_error_dir}.log' '${tsan_error_dir}'/points/*/run.log 2>/dev/null | grep -q ThreadSanitizer")
   set_tests_properties(${tsan_study_error} PROPERTIES LABELS tsan ENVIRONMENT "${tsan_environment};DRUMDEM_PARALLEL_GRAINS=1")
   return()
 endif()

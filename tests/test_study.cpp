@@ -552,6 +552,13 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   for (const auto& e : fs::directory_iterator(s.dir / "points")) points.push_back(e.path());
   std::sort(points.begin(), points.end());
   BOOST_TEST_REQUIRE(points.size() == 4u);
+  // The whole study's report says how its points ran: --jobs 2, and the threads each was given.
+  const int threads = nlohmann::json::parse(slurp(points[0] / "point.json"))["run_setup"]["threads"].get<int>();
+  BOOST_TEST_REQUIRE(threads >= 1);
+  const std::string setting =
+      "wall times on 1 rank(s) x 2 concurrent run(s) per rank, each given " + std::to_string(threads) + " thread(s)";
+  BOOST_TEST(contains(slurp(s.dir / "report.md"), setting));
+  BOOST_TEST(nlohmann::json::parse(slurp(s.dir / "study.json"))["study"]["threads"] == threads);
   // As an interrupted study leaves it: no study.json, one point never run, one killed (retry).
   fs::remove(s.dir / "study.json");
   const fs::path never = points[3], killed = points[2];
@@ -569,13 +576,9 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   const auto j = nlohmann::json::parse(slurp(s.dir / "study.json"));
   BOOST_TEST(j["study"]["points_pending"] == 2);
   // Its wall times are said to come from how the finished points ran (--jobs 2, and the threads
-  // that gave each run on this machine, which each point.json records), not from this command's
-  // defaults (one job, every core).
-  const int threads = nlohmann::json::parse(slurp(points[0] / "point.json"))["run_setup"]["threads"].get<int>();
-  BOOST_TEST_REQUIRE(threads >= 1);
-  BOOST_TEST(contains(
-      slurp(s.dir / "report.md"),
-      "wall times on 1 rank(s) x 2 concurrent run(s) per rank, each given " + std::to_string(threads) + " thread(s)"));
+  // each run was given, which each point.json records), not from this command's defaults (one
+  // job, every core).
+  BOOST_TEST(contains(slurp(s.dir / "report.md"), setting));
   BOOST_TEST(j["study"]["jobs"] == 2);
   BOOST_TEST(j["study"]["threads"] == threads);
   std::map<std::string, nlohmann::json> by_id;
@@ -619,6 +622,8 @@ BOOST_AUTO_TEST_CASE(report_only_on_an_unfinished_study_reports_the_points_finis
   BOOST_TEST(contains(rest.output, "already done"), rest.output);
   BOOST_TEST(nlohmann::json::parse(slurp(s.dir / "study.json"))["study"]["points_pending"] == 0);
   BOOST_TEST(!contains(slurp(s.dir / "report.md"), "partial report"));
+  // One of its points does not say how it ran (run_setup erased above): nor does the whole report.
+  BOOST_TEST(contains(slurp(s.dir / "report.md"), "differing or unrecorded ranks, concurrent runs and threads"));
   BOOST_TEST(outcomes(s.dir) == whole);
   BOOST_TEST(without_timings(s.dir / "points.csv") == whole_csv);
   const Result finished = run_drumdem("study " + s.file.string() + " --out " + s.dir.string() + " --report-only");
