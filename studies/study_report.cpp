@@ -490,7 +490,7 @@ void timestep_section(std::ostream& md, const Study& study, const StudyAnalysis&
   if (settings.ranks > 0)
     md << "wall times on " << settings.ranks << " rank(s) x " << settings.jobs << " concurrent run(s) per rank"
        << (settings.threads > 0 ? ", each given " + std::to_string(settings.threads) + " thread(s)" : "");
-  else  // a partial report whose points ran in ways that differ, or do not say (before run_setup)
+  else  // points that ran in ways that differ, or do not say (before run_setup, or a reused run)
     md << "wall times of runs made with differing or unrecorded ranks, concurrent runs and threads (each point.json's "
           "`run_setup` says how its run was made)";
   md << " (concurrent runs share the memory bus: single-run timings are a little lower).\n\n";

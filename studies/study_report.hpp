@@ -17,11 +17,11 @@
 namespace drumdem {
 
 struct StudyReportSettings {
-  // How the points' runs were made; 0: not one setting (a partial report whose points ran
-  // differently, or do not record it).
+  // How the points' runs were made; 0: not one setting (points that ran differently, or do not
+  // record it: run_setup in each point.json).
   int ranks = 1;
   int jobs = 1;
-  int threads = 0;          // each run's kernel threads; 0: not recorded (a study.json from before it was)
+  int threads = 0;          // the kernel threads each run was given (a scene below 1024 grains uses one)
   std::size_t pending = 0;  // points not run yet: a partial report of an unfinished study
 };
 
